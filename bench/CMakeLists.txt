@@ -1,0 +1,2 @@
+add_executable(sdfc_bench_compile compile_bench.cpp)
+target_link_libraries(sdfc_bench_compile PRIVATE sdfc_compiler)

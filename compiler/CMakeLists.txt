@@ -1,0 +1,35 @@
+# The compiler library: one folder per layer (support → catalogue → scene → ir → passes → glsl),
+# the CPU reference evaluator beside it, and the CLI on top.
+add_library(sdfc_compiler STATIC
+  support/diagnostics.cpp
+  support/float_format.cpp
+  catalogue/catalogue.cpp
+  catalogue/docs.cpp
+  scene/read_json.cpp
+  scene/validate.cpp
+  ir/ir.cpp
+  ir/print.cpp
+  ir/lower.cpp
+  passes/constant_fold.cpp
+  passes/simplify.cpp
+  passes/dead_nodes.cpp
+  passes/pipeline.cpp
+  eval/eval.cpp
+  glsl/emit.cpp
+  glsl/kinds_glsl.cpp
+  glsl/full_shader.cpp
+  glsl/targets.cpp
+  glsl/validate_glslang.cpp
+  driver.cpp
+)
+target_include_directories(sdfc_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sdfc_compiler PUBLIC SDFC_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sdfc_compiler PUBLIC nlohmann_json::nlohmann_json glm::glm
+  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads)
+# The CPU evaluator is the oracle the shaders are tested against: no fast-math, no fused
+# multiply-add contraction, so it computes exactly the float operations it spells out.
+set_source_files_properties(eval/eval.cpp passes/constant_fold.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-fast-math")
+
+add_executable(sdfc cli/main.cpp)
+target_link_libraries(sdfc PRIVATE sdfc_compiler)

@@ -1,0 +1,104 @@
+#pragma once
+// The catalogue of scene node kinds: the one table that the validator, the lowering, the IR printer,
+// the docs table, the JSON Schema and the test generators read. Adding a node kind is one entry here
+// (plus its X-macro line) and its two implementations: CPU in eval/eval.cpp, GLSL in glsl/kinds_glsl.cpp.
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace sdfc {
+
+// Kind ids are stable: append new kinds, never renumber (golden files and IR dumps name them).
+#define SDFC_NODE_KINDS(X)                                                                        \
+  X(Sphere, "sphere") X(Box, "box") X(RoundBox, "round_box") X(Torus, "torus")                    \
+  X(Capsule, "capsule") X(CappedCylinder, "capped_cylinder") X(CappedCone, "capped_cone")         \
+  X(Plane, "plane") X(Ellipsoid, "ellipsoid") X(Octahedron, "octahedron")                         \
+  X(Union, "union") X(Intersection, "intersection") X(Subtraction, "subtraction")                 \
+  X(SmoothUnion, "smooth_union") X(SmoothIntersection, "smooth_intersection")                     \
+  X(SmoothSubtraction, "smooth_subtraction")                                                      \
+  X(Translate, "translate") X(Rotate, "rotate") X(Scale, "scale") X(Round, "round")               \
+  X(Onion, "onion") X(Mirror, "mirror") X(Repeat, "repeat") X(RepeatFinite, "repeat_finite")      \
+  X(Instances, "instances") X(Iterate, "iterate")
+
+enum class KindId : std::uint16_t {
+#define SDFC_ENUM(id, name) id,
+  SDFC_NODE_KINDS(SDFC_ENUM)
+#undef SDFC_ENUM
+  Count
+};
+constexpr std::size_t kKindCount = static_cast<std::size_t>(KindId::Count);
+
+enum class Category { Primitive, Boolean, SmoothBlend, Transform, DistanceOffset, Fold, Instances, Iterate };
+const char* category_name(Category c);
+
+enum class FieldType {
+  Float,      // a number or {"param": NAME} of a float param
+  Vec3,       // [x, y, z] (each a number or float param), or {"param": NAME} of a vec3 param
+  Count,      // a whole number, fixed at compile time (a literal or a static param)
+  CountVec3,  // three whole numbers, fixed at compile time
+  Axes,       // a non-empty subset of "xyz", e.g. "xz"
+  Enum,       // one of `choices`
+  Node,       // one child: an inline node or the name of a named node
+  NodeList,   // an array of children, at least `min_children` long
+  ArrayParam  // the name of a vec3_array param
+};
+const char* field_type_name(FieldType t);
+
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_open = false;  // true: min itself is excluded
+  bool contains(double v) const { return (min_open ? v > min : v >= min) && v <= max; }
+  std::string describe() const;  // "must be >= 0", "must be > 0", "any finite float"
+};
+
+struct FieldSpec {
+  std::string name;
+  FieldType type;
+  bool required = true;
+  std::vector<double> default_value;  // used when optional and absent
+  Range range;                        // per component for Float/Vec3/Count/CountVec3
+  std::vector<std::string> choices;   // Enum
+  std::string default_choice;         // Enum default
+  std::size_t min_children = 0;       // NodeList
+  std::string doc;
+};
+
+enum class Exactness { Exact, Bound, ExactIfChildrenExact };
+const char* exactness_name(Exactness e);
+
+struct NodeKind {
+  KindId id;
+  std::string op;
+  Category category;
+  std::string summary;
+  std::string formula;  // plain-text formula for the docs table
+  Exactness exactness;
+  std::string exactness_note;  // when the result stops being an exact distance
+  std::vector<FieldSpec> fields;
+  const FieldSpec* field(const std::string& name) const;
+};
+
+const std::vector<NodeKind>& catalogue();
+const NodeKind& kind_info(KindId id);
+const NodeKind* find_kind(const std::string& op);
+std::vector<std::string> kind_names();
+
+// Smooth-blend kernels; the index is stored in the IR, so append only.
+enum class Kernel : std::int32_t { Quadratic = 0, Cubic = 1, Exponential = 2 };
+const std::vector<std::string>& kernel_names();
+
+// Below this blend radius a smooth blend is the hard operation: GLSL may flush subnormals to zero,
+// and the blend divides by k.
+constexpr double kSmallestBlendRadius = 1.17549435e-38;  // FLT_MIN
+
+// Limits that keep bad input from exhausting the stack or memory; documented in spec/diagnostics.md.
+constexpr std::size_t kMaxJsonDepth = 512;
+constexpr std::size_t kMaxSceneNodes = 200000;
+constexpr std::size_t kMaxGraphDepth = 1000;
+constexpr std::size_t kMaxIterateCount = 64;
+constexpr std::size_t kMaxArrayLength = 1024;
+constexpr std::size_t kMaxFileBytes = 64u << 20;
+
+}  // namespace sdfc

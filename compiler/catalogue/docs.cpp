@@ -1,0 +1,161 @@
+#include "catalogue/docs.h"
+
+#include "catalogue/catalogue.h"
+#include "support/float_format.h"
+
+namespace sdfc {
+
+namespace {
+
+std::string field_summary(const FieldSpec& f) {
+  std::string s = "`" + f.name + "` " + field_type_name(f.type);
+  if (f.type == FieldType::Enum) {
+    std::string list;
+    for (const auto& c : f.choices) list += (list.empty() ? "" : "\\|") + c;
+    s += " (" + list + ")";
+  }
+  if ((f.type == FieldType::Float || f.type == FieldType::Vec3 || f.type == FieldType::Count ||
+       f.type == FieldType::CountVec3) &&
+      f.range.describe() != "any finite float") {
+    std::string r = f.range.describe();
+    s += ", " + r.substr(std::string("must be ").size());
+  }
+  if (f.type == FieldType::NodeList) s += ", at least " + std::to_string(f.min_children);
+  if (!f.required) {
+    if (!f.default_value.empty()) {
+      s += ", default ";
+      if (f.default_value.size() == 1) s += shortest_double(f.default_value[0]);
+      else {
+        s += "[";
+        for (std::size_t i = 0; i < f.default_value.size(); ++i) s += (i ? ", " : "") + shortest_double(f.default_value[i]);
+        s += "]";
+      }
+    } else if (!f.default_choice.empty()) {
+      s += ", default " + f.default_choice;
+    } else {
+      s += ", optional";
+    }
+  }
+  return s;
+}
+
+std::string escape_cell(std::string s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string catalogue_markdown() {
+  std::string out = "| op | category | fields | distance | exactness |\n|---|---|---|---|---|\n";
+  for (const auto& k : catalogue()) {
+    std::string fields;
+    for (const auto& f : k.fields) fields += (fields.empty() ? "" : "<br>") + field_summary(f);
+    std::string exact = exactness_name(k.exactness);
+    if (!k.exactness_note.empty()) exact += ": " + k.exactness_note;
+    out += "| `" + k.op + "` | " + category_name(k.category) + " | " + fields + " | " + escape_cell(k.summary) +
+           ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " |\n";
+  }
+  return out;
+}
+
+std::string catalogue_text() {
+  std::string out;
+  for (const auto& k : catalogue()) {
+    out += k.op + " (" + category_name(k.category) + "): " + k.summary + "\n";
+    for (const auto& f : k.fields) {
+      std::string s = field_summary(f);
+      std::string plain;
+      for (char c : s)
+        if (c != '`' && c != '\\') plain += c;
+      out += "    " + plain + "\n";
+    }
+  }
+  return out;
+}
+
+nlohmann::json scene_json_schema() {
+  using nlohmann::json;
+  json defs;
+  defs["param_ref"] = {{"type", "object"},
+                       {"description", "a reference to a param: its value (a uniform) or its default (static)"},
+                       {"required", {"param"}},
+                       {"additionalProperties", false},
+                       {"properties", {{"param", {{"type", "string"}}}}}};
+  defs["float"] = {{"anyOf", {{{"type", "number"}}, {{"$ref", "#/$defs/param_ref"}}}}};
+  defs["vec3"] = {{"anyOf",
+                   {{{"type", "array"}, {"items", {{"$ref", "#/$defs/float"}}}, {"minItems", 3}, {"maxItems", 3}},
+                    {{"$ref", "#/$defs/float"}}}}};
+  defs["child"] = {{"anyOf", {{{"type", "string"}, {"description", "the name of a node under \"nodes\""}},
+                              {{"$ref", "#/$defs/node"}}}}};
+  json node_kinds = json::array();
+  for (const auto& k : catalogue()) {
+    json props = {{"op", {{"const", k.op}}}, {"description", {{"type", "string"}}}};
+    json required = json::array({"op"});
+    for (const auto& f : k.fields) {
+      json s;
+      switch (f.type) {
+        case FieldType::Float: s = {{"$ref", "#/$defs/float"}}; break;
+        case FieldType::Vec3: s = {{"$ref", "#/$defs/vec3"}}; break;
+        case FieldType::Count: s = {{"anyOf", {{{"type", "integer"}}, {{"$ref", "#/$defs/param_ref"}}}}}; break;
+        case FieldType::CountVec3:
+          s = {{"anyOf", {{{"type", "array"}, {"items", {{"type", "integer"}}}, {"minItems", 3}, {"maxItems", 3}},
+                          {{"type", "integer"}}}}};
+          break;
+        case FieldType::Axes: s = {{"type", "string"}, {"pattern", "^(?!.*(.).*\\1)[xyz]{1,3}$"}}; break;
+        case FieldType::Enum: s = {{"enum", f.choices}}; break;
+        case FieldType::Node: s = {{"$ref", "#/$defs/child"}}; break;
+        case FieldType::NodeList:
+          s = {{"type", "array"}, {"items", {{"$ref", "#/$defs/child"}}}, {"minItems", f.min_children}};
+          break;
+        case FieldType::ArrayParam: s = {{"type", "string"}}; break;
+      }
+      if (std::isfinite(f.range.min) && (f.type == FieldType::Float || f.type == FieldType::Count))
+        s[f.range.min_open ? "exclusiveMinimum" : "minimum"] = f.range.min;
+      if (std::isfinite(f.range.max) && (f.type == FieldType::Float || f.type == FieldType::Count)) s["maximum"] = f.range.max;
+      s["description"] = f.doc;
+      props[f.name] = s;
+      if (f.required) required.push_back(f.name);
+    }
+    node_kinds.push_back({{"type", "object"},
+                          {"title", k.op},
+                          {"description", k.summary},
+                          {"properties", props},
+                          {"required", required},
+                          {"additionalProperties", false}});
+  }
+  defs["node"] = {{"type", "object"}, {"required", {"op"}}, {"oneOf", node_kinds}};
+  json bound = {{"anyOf", {{{"type", "number"}}, {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}}}};
+  defs["param"] = {{"type", "object"},
+                   {"required", {"type", "default"}},
+                   {"additionalProperties", false},
+                   {"properties",
+                    {{"type", {{"enum", {"float", "vec3", "vec3_array"}}}},
+                     {"default", {{"description", "a number, [x, y, z], or an array of [x, y, z] for vec3_array"}}},
+                     {"min", bound},
+                     {"max", bound},
+                     {"static", {{"type", "boolean"}, {"description", "fold into the code as a constant"}}},
+                     {"max_count", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxArrayLength}}},
+                     {"description", {{"type", "string"}}}}}};
+  return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+          {"title", "sdfc scene, version 1"},
+          {"type", "object"},
+          {"required", {"version", "root"}},
+          {"additionalProperties", false},
+          {"properties",
+           {{"$schema", {{"type", "string"}}},
+            {"description", {{"type", "string"}}},
+            {"version", {{"const", 1}}},
+            {"root", {{"$ref", "#/$defs/child"}}},
+            {"nodes", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/node"}}}}},
+            {"params", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/param"}}}}},
+            {"render", {{"type", "object"}, {"description", "reserved for the renderer: camera, lights, effects"}}},
+            {"physics", {{"type", "object"}, {"description", "reserved for physics-driven params"}}}}},
+          {"$defs", defs}};
+}
+
+}  // namespace sdfc

@@ -1,0 +1,221 @@
+// sdfc: the command-line front end. Parses arguments, runs the driver, maps outcomes to exit codes.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+#include "catalogue/docs.h"
+#include "driver.h"
+#include "eval/eval.h"
+#include "support/float_format.h"
+
+namespace {
+
+using namespace sdfc;
+
+const char* kHelp = R"(sdfc - compiles signed-distance-field scenes (JSON node graphs) to GLSL
+
+Usage:
+  sdfc compile SCENE [options]   compile a scene to GLSL (validated by glslang)
+  sdfc eval SCENE X Y Z [options]
+                                 evaluate the scene's distance at a point on the CPU
+  sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
+  sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
+  sdfc --help | --version
+
+compile options:
+  --target T         glsl410 (default; OpenGL 4.1 core), glsl300es (WebGL2, Shadertoy),
+                     vulkan450 (Vulkan GLSL; params in a std140 block at set 0, binding 0)
+  -o, --output FILE  write the GLSL to FILE instead of standard output
+  --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)
+                     instead of the snippet that defines float sceneSDF(vec3 p)
+  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON
+  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)
+  --no-opt           skip the optimization passes
+  --stats            print node counts before and after each pass (to standard error)
+  --dump-ir          print the IR as text to standard output instead of the GLSL
+                     (the optimized IR; with --no-opt the lowered one)
+
+eval options:
+  --double           evaluate in double precision (the reference) instead of float (as GLSL)
+  --no-opt           evaluate the unoptimized IR
+
+Exit codes:
+  0  success
+  1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...)
+  2  bad usage: unknown command or option, missing argument
+  3  internal error: a bug in sdfc (please report it with the scene)
+
+The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.
+)";
+
+struct UsageError {
+  std::string message;
+};
+
+int usage_error(const std::string& msg) {
+  std::fprintf(stderr, "sdfc: error: %s\nRun 'sdfc --help' for usage.\n", msg.c_str());
+  return kExitBadUsage;
+}
+
+bool write_file(const std::string& path, const void* data, std::size_t size) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return static_cast<bool>(out);
+}
+
+struct Args {
+  std::vector<std::string> positional;
+  std::vector<std::pair<std::string, std::string>> options;  // name, value ("" for flags)
+  bool has(const std::string& name) const {
+    for (const auto& [n, v] : options)
+      if (n == name) return true;
+    return false;
+  }
+  std::string get(const std::string& name) const {
+    for (const auto& [n, v] : options)
+      if (n == name) return v;
+    return "";
+  }
+};
+
+Args parse_args(int argc, char** argv, int first, const std::vector<std::string>& flags,
+                const std::vector<std::string>& valued) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s == "-o") s = "--output";
+    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.'))) {
+      if (std::find(flags.begin(), flags.end(), s) != flags.end()) {
+        a.options.push_back({s, ""});
+      } else if (std::find(valued.begin(), valued.end(), s) != valued.end()) {
+        if (i + 1 >= argc) throw UsageError{s + " needs a value"};
+        a.options.push_back({s, argv[++i]});
+      } else {
+        std::vector<std::string> all = flags;
+        all.insert(all.end(), valued.begin(), valued.end());
+        std::string hint = did_you_mean(s, all);
+        throw UsageError{"unknown option " + s + (hint.empty() ? "" : "; did you mean " + hint + "?")};
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+int report(const DiagnosticSink& sink) {
+  std::fputs(sink.format_all().c_str(), stderr);
+  return kExitBadInput;
+}
+
+int cmd_compile(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--stats", "--dump-ir"},
+                      {"--target", "--output", "--uniforms", "--spirv"});
+  if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
+  CompileOptions opt;
+  if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
+    throw UsageError{"unknown target '" + a.get("--target") + "' (glsl410, glsl300es or vulkan450)"};
+  opt.optimize = !a.has("--no-opt");
+  opt.full_shader = a.has("--full-shader");
+  opt.spirv = a.has("--spirv");
+  if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
+
+  const std::string path = a.positional[0];
+  DiagnosticSink sink(path);
+  Scene scene;
+  if (!load_scene_file(path, sink, scene)) return report(sink);
+  std::fputs(sink.format_all().c_str(), stderr);  // warnings
+  CompileOutput out = compile_scene(scene, opt, base_name(path));
+
+  if (a.has("--stats")) {
+    std::fprintf(stderr, "%-14s %8s %8s %8s %8s\n", "pass", "nodes", "->", "shapes", "->");
+    std::fprintf(stderr, "%-14s %8zu %8s %8zu %8s\n", "lowered", out.lowered.size(), "", out.lowered.shape_count(), "");
+    for (const auto& s : out.stats)
+      std::fprintf(stderr, "%-14s %8zu %8zu %8zu %8zu\n", s.pass.c_str(), s.nodes_before, s.nodes_after, s.shapes_before, s.shapes_after);
+  }
+  if (a.has("--uniforms")) {
+    std::string text = uniforms_json(out.uniforms, opt.target).dump(2) + "\n";
+    if (!write_file(a.get("--uniforms"), text.data(), text.size()))
+      throw UsageError{"cannot write " + a.get("--uniforms")};
+  }
+  if (opt.spirv && !write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t)))
+    throw UsageError{"cannot write " + a.get("--spirv")};
+  if (a.has("--output")) {
+    if (!write_file(a.get("--output"), out.glsl.data(), out.glsl.size())) throw UsageError{"cannot write " + a.get("--output")};
+  }
+  if (a.has("--dump-ir")) std::fputs(print_module(out.module).c_str(), stdout);
+  else if (!a.has("--output")) std::fputs(out.glsl.c_str(), stdout);
+  return kExitOk;
+}
+
+int cmd_eval(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt"}, {});
+  if (a.positional.size() != 4) throw UsageError{"eval takes a scene file and three coordinates"};
+  double xyz[3];
+  for (int i = 0; i < 3; ++i) {
+    const std::string& s = a.positional[static_cast<std::size_t>(i + 1)];
+    char* end = nullptr;
+    xyz[i] = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0' || !std::isfinite(xyz[i])) throw UsageError{"coordinate '" + s + "' is not a finite number"};
+  }
+  DiagnosticSink sink(a.positional[0]);
+  Scene scene;
+  if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
+  Module m = lower_scene(scene);
+  if (!a.has("--no-opt")) m = optimize(m);
+  if (a.has("--double")) {
+    Evaluator<double> e(m);
+    std::printf("%s\n", shortest_double(e.distance({xyz[0], xyz[1], xyz[2]})).c_str());
+  } else {
+    Evaluator<float> e(m);
+    float d = e.distance({static_cast<float>(xyz[0]), static_cast<float>(xyz[1]), static_cast<float>(xyz[2])});
+    std::printf("%.9g\n", static_cast<double>(d));
+  }
+  return kExitOk;
+}
+
+int run(int argc, char** argv) {
+  if (argc < 2) return usage_error("no command given");
+  std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::fputs(kHelp, stdout);
+    return kExitOk;
+  }
+  if (cmd == "--version") {
+    std::printf("sdfc %s\n", SDFC_VERSION);
+    return kExitOk;
+  }
+  if (cmd == "compile") return cmd_compile(argc, argv);
+  if (cmd == "eval") return cmd_eval(argc, argv);
+  if (cmd == "catalogue") {
+    Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
+    if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
+    std::fputs(a.has("--markdown") ? catalogue_markdown().c_str() : catalogue_text().c_str(), stdout);
+    return kExitOk;
+  }
+  if (cmd == "schema") {
+    Args a = parse_args(argc, argv, 2, {}, {});
+    if (!a.positional.empty()) throw UsageError{"schema takes no arguments"};
+    std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
+    return kExitOk;
+  }
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "catalogue", "schema"});
+  return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    return usage_error(e.message);
+  } catch (const InternalError& e) {
+    std::fprintf(stderr, "sdfc: %s\n", e.what());
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sdfc: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,103 @@
+#include "driver.h"
+
+#include <cmath>
+
+#include "glsl/validate_glslang.h"
+
+namespace sdfc {
+
+std::string base_name(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+bool load_scene_text(const std::string& bytes, DiagnosticSink& sink, Scene& scene) {
+  nlohmann::json doc;
+  if (!read_scene_json(bytes, sink, doc)) return false;
+  return validate_scene(doc, sink, scene);
+}
+
+bool load_scene_file(const std::string& path, DiagnosticSink& sink, Scene& scene) {
+  std::string bytes;
+  if (!read_file_bytes(path, bytes, sink)) return false;
+  return load_scene_text(bytes, sink, scene);
+}
+
+void validate_generated(const GlslCode& code, Target target, const Module& m, std::vector<std::uint32_t>* spirv) {
+  GlslangResult r = glslang_check(code.text(), target, spirv);
+  if (r.ok) return;
+  std::string msg = "glslang rejected the generated " + std::string(target_name(target)) + " code";
+  if (!r.errors.empty()) {
+    const GlslangError& e = r.errors.front();
+    if (e.line >= 1 && static_cast<std::size_t>(e.line) <= code.lines.size()) {
+      std::size_t i = static_cast<std::size_t>(e.line) - 1;
+      msg += " at line " + std::to_string(e.line) + " `" + code.lines[i].substr(code.lines[i].find_first_not_of(' ')) + "`";
+      NodeId owner = code.owners[i];
+      if (owner != kNoNode && owner < m.size() && !m.provenance(owner).empty())
+        msg += ", generated for scene node " + m.file + ":" + m.provenance(owner);
+    }
+    msg += ": " + e.message;
+  }
+  throw InternalError(msg + " (please report this with the scene file)");
+}
+
+CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, const std::string& source_name) {
+  CompileOutput out;
+  out.lowered = lower_scene(scene);
+  out.module = options.optimize ? optimize(out.lowered, &out.stats) : out.lowered;
+  SceneGlsl parts = emit_scene(out.module, options.target);
+  GlslCode full = assemble_full_shader(parts, options.target, source_name);
+  GlslCode snippet = assemble_snippet(parts, options.target, source_name);
+  if (options.full_shader || options.spirv) validate_generated(full, options.target, out.module, options.spirv ? &out.spirv : nullptr);
+  if (!options.full_shader) {
+    // The snippet has no entry point: validate it inside a minimal harness.
+    GlslCode harness;
+    for (const auto& line : target_preamble(options.target)) harness.add(line);
+    harness.append(snippet);
+    harness.add(target_frag_output(options.target, "sdfc_harness_color"));
+    harness.add("void main() { sdfc_harness_color = vec4(sceneSDF(vec3(gl_FragCoord.xy, 0.0))); }");
+    validate_generated(harness, options.target, out.module, nullptr);
+  }
+  const GlslCode& chosen = options.full_shader ? full : snippet;
+  out.glsl = chosen.text();
+  out.uniforms = parts.uniforms;
+  if (options.full_shader)
+    for (const auto& u : full_shader_uniforms()) out.uniforms.push_back(u);
+  return out;
+}
+
+nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target) {
+  using nlohmann::json;
+  json list = json::array();
+  auto numbers = [](const std::vector<double>& v) {
+    json a = json::array();
+    for (double d : v) {
+      if (std::isfinite(d)) a.push_back(d);
+      else a.push_back(nullptr);  // JSON has no infinity: null means unbounded
+    }
+    return a;
+  };
+  for (const auto& u : uniforms) {
+    json e = {{"name", u.name}, {"type", u.type}, {"role", u.role}};
+    if (u.array_size) e["array_size"] = u.array_size;
+    if (!u.param.empty()) e["param"] = u.param;
+    if (u.array_size) {
+      json positions = json::array();
+      for (std::size_t i = 0; i + 2 < u.default_value.size(); i += 3)
+        positions.push_back({u.default_value[i], u.default_value[i + 1], u.default_value[i + 2]});
+      e["default"] = positions;
+    } else if (u.default_value.size() == 1) {
+      e["default"] = u.default_value[0];
+    } else {
+      e["default"] = numbers(u.default_value);
+    }
+    if (!u.min.empty()) e["min"] = u.min.size() == 1 ? json(numbers(u.min)[0]) : numbers(u.min);
+    if (!u.max.empty()) e["max"] = u.max.size() == 1 ? json(numbers(u.max)[0]) : numbers(u.max);
+    list.push_back(e);
+  }
+  json doc = {{"target", target_name(target)}, {"uniforms", list}};
+  if (target == Target::Vulkan450) doc["block"] = {{"name", "SdfcParams"}, {"layout", "std140"}, {"set", 0}, {"binding", 0}};
+  return doc;
+}
+
+}  // namespace sdfc

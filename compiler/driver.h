@@ -1,0 +1,48 @@
+#pragma once
+// The pipeline in one place: read → validate → lower → optimize → emit → glslang. The CLI, the tests
+// and the benchmarks all go through here, so they exercise exactly what users run.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "glsl/emit.h"
+#include "ir/ir.h"
+#include "passes/pass.h"
+#include "scene/scene.h"
+
+namespace sdfc {
+
+struct CompileOptions {
+  Target target = Target::Glsl410;
+  bool optimize = true;
+  bool full_shader = false;  // write the complete fragment shader instead of the snippet
+  bool spirv = false;        // also produce SPIR-V of the full shader (vulkan450 only)
+};
+
+struct CompileOutput {
+  Module lowered;
+  Module module;  // what the GLSL was emitted from (optimized unless --no-opt)
+  std::vector<PassStats> stats;
+  std::string glsl;
+  std::vector<std::uint32_t> spirv;
+  std::vector<UniformInfo> uniforms;
+};
+
+// Reads and validates a scene. Returns false with diagnostics in the sink on bad input.
+bool load_scene_file(const std::string& path, DiagnosticSink& sink, Scene& scene);
+bool load_scene_text(const std::string& bytes, DiagnosticSink& sink, Scene& scene);
+
+// Compiles a validated scene. Throws InternalError when the compiler is at fault, including when
+// glslang rejects generated code (the message names the GLSL line and the scene node behind it).
+CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, const std::string& source_name);
+
+// Validates generated code with glslang, mapping a rejection back to the scene: `code` is a complete
+// shader whose line i came from IR node code.owners[i].
+void validate_generated(const GlslCode& code, Target target, const Module& m, std::vector<std::uint32_t>* spirv);
+
+// The uniform list for engine integration (--uniforms FILE).
+nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target);
+
+std::string base_name(const std::string& path);
+
+}  // namespace sdfc

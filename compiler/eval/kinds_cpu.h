@@ -1,0 +1,126 @@
+#pragma once
+// CPU implementations of each node kind, one function per kind, spelled to match the GLSL helpers in
+// glsl/kinds_glsl.cpp operation for operation (same order of float operations, GLSL built-in
+// semantics), so float results agree to rounding of the built-ins (length, exp2, log2...).
+#include <algorithm>
+#include <cmath>
+#include <glm/glm.hpp>
+
+namespace sdfc::cpu {
+
+template <typename T> using V3 = glm::vec<3, T, glm::defaultp>;
+template <typename T> using V2 = glm::vec<2, T, glm::defaultp>;
+
+// GLSL built-ins with GLSL definitions (not C's): mod is floor-based, clamp is min(max()).
+template <typename T> T mod(T x, T y) { return x - y * std::floor(x / y); }
+template <typename T> T clamp(T x, T lo, T hi) { return std::min(std::max(x, lo), hi); }
+template <typename T> T length(V3<T> v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+template <typename T> T length(V2<T> v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+template <typename T> T dot(V3<T> a, V3<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <typename T> T dot(V2<T> a, V2<T> b) { return a.x * b.x + a.y * b.y; }
+template <typename T> V3<T> vmax(V3<T> v, T m) { return {std::max(v.x, m), std::max(v.y, m), std::max(v.z, m)}; }
+template <typename T> V2<T> vmax(V2<T> v, T m) { return {std::max(v.x, m), std::max(v.y, m)}; }
+template <typename T> V3<T> vabs(V3<T> v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
+
+constexpr double kMinBlend = 1.17549435e-38;  // below this a blend is hard (catalogue.h)
+
+template <typename T> T sphere(V3<T> p, T r) { return length(p) - r; }
+
+template <typename T> T box(V3<T> p, V3<T> b) {
+  V3<T> q = vabs(p) - b;
+  return length(vmax(q, T(0))) + std::min(std::max(q.x, std::max(q.y, q.z)), T(0));
+}
+
+template <typename T> T round_box(V3<T> p, V3<T> b, T r) {
+  V3<T> q = vabs(p) - b + V3<T>(r);
+  return length(vmax(q, T(0))) + std::min(std::max(q.x, std::max(q.y, q.z)), T(0)) - r;
+}
+
+template <typename T> T torus(V3<T> p, T major, T minor) {
+  V2<T> q(length(V2<T>(p.x, p.z)) - major, p.y);
+  return length(q) - minor;
+}
+
+template <typename T> T capsule(V3<T> p, V3<T> a, V3<T> b, T r) {
+  V3<T> pa = p - a, ba = b - a;
+  T dd = dot(ba, ba);
+  T h = dd > T(0) ? clamp(dot(pa, ba) / dd, T(0), T(1)) : T(0);
+  return length(pa - ba * h) - r;
+}
+
+template <typename T> T capped_cylinder(V3<T> p, T h, T r) {
+  V2<T> d = V2<T>(std::fabs(length(V2<T>(p.x, p.z))), std::fabs(p.y)) - V2<T>(r, h);
+  return std::min(std::max(d.x, d.y), T(0)) + length(vmax(d, T(0)));
+}
+
+template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
+  V2<T> q(length(V2<T>(p.x, p.z)), p.y);
+  V2<T> k1(r2, h);
+  V2<T> k2(r2 - r1, T(2) * h);
+  V2<T> ca(q.x - std::min(q.x, q.y < T(0) ? r1 : r2), std::fabs(q.y) - h);
+  V2<T> cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / dot(k2, k2), T(0), T(1));
+  T s = (cb.x < T(0) && ca.y < T(0)) ? T(-1) : T(1);
+  return s * std::sqrt(std::min(dot(ca, ca), dot(cb, cb)));
+}
+
+template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - offset; }
+
+template <typename T> T ellipsoid(V3<T> p, V3<T> r) {
+  T k0 = length(p / r);
+  T k1 = length(p / (r * r));
+  // At the centre both are 0; the distance there is the smallest semi-axis, inside.
+  return k1 > T(0) ? k0 * (k0 - T(1)) / k1 : -std::min(r.x, std::min(r.y, r.z));
+}
+
+template <typename T> T octahedron(V3<T> p, T s) {
+  p = vabs(p);
+  T m = p.x + p.y + p.z - s;
+  V3<T> q;
+  if (T(3) * p.x < m) q = p;
+  else if (T(3) * p.y < m) q = V3<T>(p.y, p.z, p.x);
+  else if (T(3) * p.z < m) q = V3<T>(p.z, p.x, p.y);
+  else return m * T(0.57735027);
+  T k = clamp(T(0.5) * (q.z - q.y + s), T(0), s);
+  return length(V3<T>(q.x, q.y - s + k, q.z - k));
+}
+
+template <typename T> T smin_quadratic(T a, T b, T k) {
+  if (k < T(kMinBlend)) return std::min(a, b);
+  T h = std::max(k - std::fabs(a - b), T(0)) / k;
+  return std::min(a, b) - h * h * k * T(0.25);
+}
+
+template <typename T> T smin_cubic(T a, T b, T k) {
+  if (k < T(kMinBlend)) return std::min(a, b);
+  T h = std::max(k - std::fabs(a - b), T(0)) / k;
+  return std::min(a, b) - h * h * h * k * T(0.16666666666666666);
+}
+
+// Shifted by the minimum so one exponent is exactly 0: no underflow to log2(0) for distant points.
+template <typename T> T smin_exponential(T a, T b, T k) {
+  if (k < T(kMinBlend)) return std::min(a, b);
+  T m = std::min(a, b);
+  return m - k * std::log2(std::exp2((m - a) / k) + std::exp2((m - b) / k));
+}
+
+template <typename T> T smin(int kernel, T a, T b, T k) {
+  switch (kernel) {
+    case 1: return smin_cubic(a, b, k);
+    case 2: return smin_exponential(a, b, k);
+    default: return smin_quadratic(a, b, k);
+  }
+}
+
+template <typename T> T repeat_axis(T x, T c) {
+  if (!(c > T(0))) return x;
+  return mod(x + T(0.5) * c, c) - T(0.5) * c;
+}
+
+template <typename T> T repeat_finite_axis(T x, T s, T n) {
+  if (!(s > T(0))) return x;
+  T shifted = x + s * ((n - T(1)) * T(0.5));
+  T index = clamp(std::floor(shifted / s + T(0.5)), T(0), n - T(1));
+  return shifted - s * index;
+}
+
+}  // namespace sdfc::cpu

@@ -1,0 +1,228 @@
+#include "glsl/emit.h"
+
+#include <algorithm>
+#include <functional>
+
+#include "eval/eval.h"
+#include "support/float_format.h"
+
+namespace sdfc {
+
+void GlslCode::append(const GlslCode& other) {
+  lines.insert(lines.end(), other.lines.begin(), other.lines.end());
+  owners.insert(owners.end(), other.owners.begin(), other.owners.end());
+}
+
+std::string GlslCode::text() const {
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+std::string uniform_name(const Param& p) { return "u_" + p.name; }
+std::string uniform_count_name(const Param& p) { return "u_" + p.name + "_count"; }
+
+namespace {
+std::string literal(double v) {
+  std::string s = glsl_float(static_cast<float>(v));
+  return s[0] == '-' ? "(" + s + ")" : s;
+}
+std::string vec3_literal(const double* v) {
+  if (v[0] == v[1] && v[1] == v[2]) return "vec3(" + glsl_float(static_cast<float>(v[0])) + ")";
+  return "vec3(" + glsl_float(static_cast<float>(v[0])) + ", " + glsl_float(static_cast<float>(v[1])) + ", " +
+         glsl_float(static_cast<float>(v[2])) + ")";
+}
+}  // namespace
+
+GlslWriter::GlslWriter(const Module& m, Target t) : module_(m), target_(t) { memo_.emplace_back(); }
+
+std::string GlslWriter::fresh(const std::string& prefix) { return prefix + std::to_string(counters_[prefix]++); }
+
+void GlslWriter::statement(const std::string& text, NodeId owner) {
+  body_.add(std::string(static_cast<std::size_t>(indent_) * 2, ' ') + text, owner);
+}
+
+std::string GlslWriter::point(const std::string& expr, NodeId owner) {
+  std::string name = fresh("p");
+  statement("vec3 " + name + " = " + expr + ";", owner);
+  return name;
+}
+
+std::string GlslWriter::dist(const std::string& expr, NodeId owner) {
+  std::string name = fresh("d");
+  statement("float " + name + " = " + expr + ";", owner);
+  return name;
+}
+
+void GlslWriter::open_block(const std::string& header, NodeId owner) {
+  statement(header + " {", owner);
+  ++indent_;
+  memo_.emplace_back();  // what is computed inside the block is not visible after it
+}
+
+void GlslWriter::close_block(NodeId owner) {
+  memo_.pop_back();
+  --indent_;
+  statement("}", owner);
+}
+
+void GlslWriter::use_helper(const std::string& name) {
+  if (helpers_.count(name)) return;
+  const auto& all = helper_sources();
+  auto it = std::find_if(all.begin(), all.end(), [&](const HelperSource& h) { return h.name == name; });
+  if (it == all.end()) throw InternalError("no GLSL helper named " + name);
+  for (const auto& d : it->deps) use_helper(d);
+  helpers_.insert(name);
+}
+
+std::string GlslWriter::array_global(NodeId id) {
+  auto it = arrays_.find(id);
+  if (it != arrays_.end()) return it->second;
+  const auto& data = node(id).data;
+  std::size_t n = data.size() / 3;
+  std::string name = "sdfc_points" + std::to_string(arrays_.size());
+  std::string init;
+  for (std::size_t i = 0; i < n; ++i) init += (i ? ", " : "") + vec3_literal(&data[3 * i]);
+  globals_.add("const vec3 " + name + "[" + std::to_string(n) + "] = vec3[" + std::to_string(n) + "](" + init + ");", id);
+  arrays_[id] = name;
+  return name;
+}
+
+std::string GlslWriter::value(NodeId v) {
+  const Node& n = node(v);
+  if (n.is_shape) throw InternalError("a shape used as a value");
+  auto known = value_names_.find(v);
+  if (known != value_names_.end()) return known->second;
+  std::string expr;
+  switch (n.value_op()) {
+    case ValueOp::Const:
+      switch (n.type) {
+        case ValueType::Float: return literal(n.data[0]);
+        case ValueType::Vec3: return vec3_literal(n.data.data());
+        case ValueType::Mat3: {
+          std::string s = "mat3(";
+          for (std::size_t i = 0; i < 9; ++i) s += (i ? ", " : "") + glsl_float(static_cast<float>(n.data[i]));
+          return s + ")";
+        }
+        case ValueType::Vec3Array: return array_global(v);
+        case ValueType::Shape: break;
+      }
+      throw InternalError("constant of no GLSL type");
+    case ValueOp::Uniform: {
+      int param = n.attrs[attr::kParam];
+      uniform_params_.insert(param);
+      return uniform_name(module_.params[static_cast<std::size_t>(param)]);
+    }
+    case ValueOp::MakeVec3: expr = "vec3(" + value(n.args[0]) + ", " + value(n.args[1]) + ", " + value(n.args[2]) + ")"; break;
+    case ValueOp::Add: expr = value(n.args[0]) + " + " + value(n.args[1]); break;
+    case ValueOp::Mul: expr = value(n.args[0]) + " * " + value(n.args[1]); break;
+    case ValueOp::MatMul: expr = value(n.args[0]) + " * " + value(n.args[1]); break;
+    case ValueOp::Normalize:
+      use_helper("sdfc_safe_normalize");
+      expr = "sdfc_safe_normalize(" + value(n.args[0]) + ")";
+      break;
+    case ValueOp::RotAxisAngle:
+      use_helper("sdfc_rotation_axis_angle");
+      expr = "sdfc_rotation_axis_angle(" + value(n.args[0]) + ", " + value(n.args[1]) + ")";
+      break;
+    case ValueOp::RotEuler:
+      use_helper("sdfc_rotation_euler");
+      expr = "sdfc_rotation_euler(" + value(n.args[0]) + ")";
+      break;
+  }
+  // Point-independent values are computed once, at the top of sceneSDF.
+  std::string type = value_type_name(n.type);
+  std::string name = fresh("v");
+  prelude_.add("  " + type + " " + name + " = " + expr + ";", v);
+  value_names_[v] = name;
+  return name;
+}
+
+std::string GlslWriter::shape(NodeId id, const std::string& p) {
+  for (auto it = memo_.rbegin(); it != memo_.rend(); ++it) {
+    auto found = it->find({id, p});
+    if (found != it->end()) return found->second;
+  }
+  std::string d = emit_shape_kind(*this, id, p);
+  memo_.back()[{id, p}] = d;
+  return d;
+}
+
+SceneGlsl GlslWriter::finish(NodeId root) {
+  std::string d = shape(root, "p");
+  SceneGlsl out;
+  for (int param : uniform_params_) {
+    const Param& p = module_.params[static_cast<std::size_t>(param)];
+    UniformInfo u{uniform_name(p), p.type == ParamType::Float ? "float" : "vec3",
+                  p.type == ParamType::Vec3Array ? p.max_count : 0, p.name, "param", p.default_value, p.min, p.max};
+    out.uniforms.push_back(u);
+    if (p.type == ParamType::Vec3Array) {
+      double n = static_cast<double>(p.default_value.size() / 3);
+      out.uniforms.push_back({uniform_count_name(p), "int", 0, p.name, "count", {n}, {0.0}, {double(p.max_count)}});
+    }
+  }
+  out.globals = globals_;
+  for (const auto& h : helper_sources()) {
+    if (!helpers_.count(h.name)) continue;
+    std::size_t start = 0;
+    while (start < h.code.size()) {
+      std::size_t end = h.code.find('\n', start);
+      if (end == std::string::npos) end = h.code.size();
+      out.helpers.add(h.code.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  out.function.add("float sceneSDF(vec3 p) {");
+  out.function.append(prelude_);
+  out.function.append(body_);
+  out.function.add("  return " + d + ";");
+  out.function.add("}");
+  return out;
+}
+
+SceneGlsl emit_scene(const Module& m, Target target) {
+  GlslWriter w(m, target);
+  return w.finish(m.root);
+}
+
+GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target target) {
+  GlslCode c;
+  if (uniforms.empty()) return c;
+  auto decl = [&](const UniformInfo& u) {
+    std::string s = u.type + " " + u.name;
+    if (u.array_size) s += "[" + std::to_string(u.array_size) + "]";
+    return s;
+  };
+  auto initializer = [](const UniformInfo& u) -> std::string {
+    if (u.array_size) return "";
+    if (u.type == "int") return " = " + std::to_string(static_cast<long long>(u.default_value[0]));
+    if (u.type == "float") return " = " + glsl_float(static_cast<float>(u.default_value[0]));
+    if (u.type == "vec3") return " = " + vec3_literal(u.default_value.data());
+    if (u.type == "vec2")
+      return " = vec2(" + glsl_float(static_cast<float>(u.default_value[0])) + ", " +
+             glsl_float(static_cast<float>(u.default_value[1])) + ")";
+    return "";
+  };
+  if (target == Target::Vulkan450) {
+    // Vulkan GLSL has no loose uniforms: one std140 block, members read by their plain names.
+    c.add("layout(std140, set = 0, binding = 0) uniform SdfcParams {");
+    for (const auto& u : uniforms) c.add("  " + decl(u) + ";");
+    c.add("};");
+    return c;
+  }
+  for (const auto& u : uniforms) c.add("uniform " + decl(u) + (target == Target::Glsl410 ? initializer(u) : "") + ";");
+  return c;
+}
+
+GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name) {
+  GlslCode c;
+  c.add("// Generated by sdfc " SDFC_VERSION " from " + source_name + " for " + target_name(target) + ". Do not edit.");
+  c.add("// float sceneSDF(vec3 p): signed distance to the scene at p.");
+  c.append(declare_uniforms(s.uniforms, target));
+  c.append(s.globals);
+  c.append(s.helpers);
+  c.append(s.function);
+  return c;
+}
+
+}  // namespace sdfc

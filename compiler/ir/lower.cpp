@@ -1,0 +1,182 @@
+// Scene → IR: each scene node becomes one shape node (iterate becomes its expansion); each numeric
+// field becomes a value node, constant for literals and static params, uniform otherwise.
+#include <map>
+
+#include "ir/ir.h"
+
+namespace sdfc {
+
+namespace {
+
+class Lowering {
+ public:
+  Lowering(const Scene& s, Module& m) : scene_(s), m_(m) {}
+
+  NodeId shape(int index) {
+    auto it = memo_.find(index);
+    if (it != memo_.end()) return it->second;
+    NodeId id = lower_node(scene_.nodes[static_cast<std::size_t>(index)]);
+    memo_[index] = id;
+    return id;
+  }
+
+ private:
+  const Scene& scene_;
+  Module& m_;
+  std::map<int, NodeId> memo_;
+
+  NodeId scalar(const Scalar& s, const std::string& ptr) {
+    if (s.param < 0) return m_.constant_float(s.literal, ptr);
+    const Param& p = scene_.params[static_cast<std::size_t>(s.param)];
+    if (p.is_static) return m_.constant_float(p.default_value[0], ptr);
+    return uniform(s.param, ptr);
+  }
+
+  NodeId uniform(int param, const std::string& ptr) {
+    const Param& p = scene_.params[static_cast<std::size_t>(param)];
+    Node n;
+    n.op = static_cast<std::uint16_t>(ValueOp::Uniform);
+    n.type = p.type == ParamType::Float ? ValueType::Float : p.type == ParamType::Vec3 ? ValueType::Vec3 : ValueType::Vec3Array;
+    n.attrs = {param};
+    return m_.add(std::move(n), ptr);
+  }
+
+  NodeId field_value(const FieldSpec& spec, const FieldValue& fv, const std::string& ptr) {
+    if (spec.type == FieldType::Float || spec.type == FieldType::Count) return scalar(fv.scalars.at(0), ptr);
+    if (fv.vec_param >= 0) {
+      const Param& p = scene_.params[static_cast<std::size_t>(fv.vec_param)];
+      if (p.is_static) return m_.constant(ValueType::Vec3, p.default_value, ptr);
+      return uniform(fv.vec_param, ptr);
+    }
+    bool all_literal = true;
+    for (const auto& s : fv.scalars) all_literal &= s.param < 0 || scene_.params[static_cast<std::size_t>(s.param)].is_static;
+    if (all_literal) {
+      std::vector<double> v;
+      for (const auto& s : fv.scalars)
+        v.push_back(s.param < 0 ? s.literal : scene_.params[static_cast<std::size_t>(s.param)].default_value[0]);
+      return m_.constant(ValueType::Vec3, v, ptr);
+    }
+    std::vector<NodeId> comps;
+    for (const auto& s : fv.scalars) comps.push_back(scalar(s, ptr));
+    return m_.value(ValueOp::MakeVec3, ValueType::Vec3, comps, ptr);
+  }
+
+  NodeId value_of(const SceneNode& sn, const std::string& name) {
+    const FieldSpec* spec = sn.kind->field(name);
+    return field_value(*spec, sn.field(name), pointer_join(sn.pointer, name));
+  }
+
+  NodeId lower_node(const SceneNode& sn) {
+    if (!sn.kind) throw InternalError("lowering a node that failed validation: " + sn.pointer);
+    switch (sn.kind->id) {
+      case KindId::Iterate: return lower_iterate(sn);
+      case KindId::Rotate: {
+        Node n = shape_node(KindId::Rotate);
+        NodeId matrix;
+        if (sn.field("euler").present) {
+          matrix = m_.value(ValueOp::RotEuler, ValueType::Mat3, {value_of(sn, "euler")}, sn.pointer);
+        } else {
+          matrix = m_.value(ValueOp::RotAxisAngle, ValueType::Mat3,
+                            {value_of(sn, "axis"), value_of(sn, "angle")}, sn.pointer);
+        }
+        n.args = {matrix};
+        n.kids = {shape(sn.field("child").children.at(0))};
+        return m_.add(std::move(n), sn.pointer);
+      }
+      case KindId::Instances: {
+        Node n = shape_node(KindId::Instances);
+        n.args = {uniform_or_const_array(sn.field("positions").array_param, pointer_join(sn.pointer, "positions")),
+                  value_of(sn, "k")};
+        n.attrs = {sn.field("combine").choice, sn.field("kernel").choice};
+        n.kids = {shape(sn.field("child").children.at(0))};
+        return m_.add(std::move(n), sn.pointer);
+      }
+      default: break;
+    }
+    // The generic shape: value fields become args, enums and axes attrs, children kids, in field order.
+    Node n = shape_node(sn.kind->id);
+    for (std::size_t i = 0; i < sn.kind->fields.size(); ++i) {
+      const FieldSpec& spec = sn.kind->fields[i];
+      const FieldValue& fv = sn.fields[i];
+      switch (spec.type) {
+        case FieldType::Float:
+        case FieldType::Vec3:
+        case FieldType::Count:
+        case FieldType::CountVec3: {
+          NodeId v = field_value(spec, fv, pointer_join(sn.pointer, spec.name));
+          if (sn.kind->id == KindId::Plane && spec.name == "normal")
+            v = m_.value(ValueOp::Normalize, ValueType::Vec3, {v}, pointer_join(sn.pointer, spec.name));
+          n.args.push_back(v);
+          break;
+        }
+        case FieldType::Enum: n.attrs.push_back(fv.choice); break;
+        case FieldType::Axes: n.attrs.push_back(static_cast<std::int32_t>(fv.axes)); break;
+        case FieldType::Node:
+        case FieldType::NodeList:
+          for (int c : fv.children) n.kids.push_back(shape(c));
+          break;
+        case FieldType::ArrayParam: throw InternalError("array param outside instances");
+      }
+    }
+    return m_.add(std::move(n), sn.pointer);
+  }
+
+  NodeId uniform_or_const_array(int param, const std::string& ptr) {
+    const Param& p = scene_.params[static_cast<std::size_t>(param)];
+    if (p.is_static) return m_.constant(ValueType::Vec3Array, p.default_value, ptr);
+    return uniform(param, ptr);
+  }
+
+  static Node shape_node(KindId k) {
+    Node n;
+    n.is_shape = true;
+    n.op = static_cast<std::uint16_t>(k);
+    n.type = ValueType::Shape;
+    return n;
+  }
+
+  // iterate → combine(...combine(base, scale(s^0, body))..., scale(s^(count-1), body)).
+  NodeId lower_iterate(const SceneNode& sn) {
+    const std::string& ptr = sn.pointer;
+    const Scalar& count_s = sn.field("count").scalars.at(0);
+    double count = count_s.param < 0 ? count_s.literal : scene_.params[static_cast<std::size_t>(count_s.param)].default_value[0];
+    NodeId acc = shape(sn.field("base").children.at(0));
+    NodeId body = shape(sn.field("body").children.at(0));
+    NodeId step = value_of(sn, "scale");
+    NodeId k = value_of(sn, "k");
+    static const KindId combine_kinds[] = {KindId::Union, KindId::Intersection, KindId::Subtraction,
+                                           KindId::SmoothUnion, KindId::SmoothIntersection, KindId::SmoothSubtraction};
+    KindId combine = combine_kinds[sn.field("combine").choice];
+    bool smooth = sn.field("combine").choice >= 3;
+    NodeId factor = m_.constant_float(1.0, ptr);
+    for (int i = 0; i < static_cast<int>(count); ++i) {
+      if (i > 0) factor = m_.value(ValueOp::Mul, ValueType::Float, {factor, step}, ptr);
+      Node scaled = shape_node(KindId::Scale);
+      scaled.args = {factor};
+      scaled.kids = {body};
+      NodeId scaled_id = m_.add(std::move(scaled), ptr);
+      Node c = shape_node(combine);
+      if (smooth) {
+        c.args = {k};
+        c.attrs = {sn.field("kernel").choice};
+      }
+      c.kids = {acc, scaled_id};
+      acc = m_.add(std::move(c), ptr);
+    }
+    return acc;
+  }
+};
+
+}  // namespace
+
+Module lower_scene(const Scene& scene) {
+  Module m;
+  m.file = scene.file;
+  m.params = scene.params;
+  Lowering lowering(scene, m);
+  m.root = lowering.shape(scene.root);
+  verify_module(m, "lowering");
+  return m;
+}
+
+}  // namespace sdfc

@@ -1,0 +1,32 @@
+#pragma once
+// Optimization passes: each is Module in, Module out, in its own file, and keeps the field the
+// module describes (up to float rounding of folded constants). The pipeline verifies the IR
+// after every pass.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ir/ir.h"
+
+namespace sdfc {
+
+Module constant_fold(const Module& m);
+Module simplify(const Module& m);
+Module eliminate_dead_nodes(const Module& m);
+
+struct PassStats {
+  std::string pass;
+  std::size_t nodes_before, nodes_after;
+  std::size_t shapes_before, shapes_after;
+};
+
+// Runs constant folding and simplification until nothing changes (at most a few rounds), then
+// dead-node elimination. Appends one PassStats per pass run.
+Module optimize(const Module& m, std::vector<PassStats>* stats = nullptr);
+
+// A rebuild helper for passes: visits the old nodes in order with operands already remapped, and
+// lets `rewrite` return the id of the node that replaces each (by default the node itself, re-added).
+using RewriteFn = std::function<NodeId(Module& out, Node remapped, NodeId old_id, const std::string& pointer)>;
+Module rebuild(const Module& m, const RewriteFn& rewrite);
+
+}  // namespace sdfc
