@@ -1,1 +1,18 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+# One test binary per layer; catch_discover_tests registers every TEST_CASE with ctest by name.
+add_library(sdfc_test_support STATIC support/test_main.cpp support/scene_samples.cpp support/test_util.cpp)
+target_include_directories(sdfc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sdfc_test_support PUBLIC sdfc_compiler Catch2::Catch2)
+target_compile_definitions(sdfc_test_support PUBLIC
+  SDFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SDFC_BINARY="$<TARGET_FILE:sdfc>")
+
+foreach(suite diagnostics ir passes glsl golden examples catalogue support cli)
+  add_executable(test_${suite} ${suite}_test.cpp)
+  target_link_libraries(test_${suite} PRIVATE sdfc_test_support)
+  # The pass and evaluator tests compare float results: no contraction here either.
+  target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
+  add_dependencies(test_${suite} sdfc)
+  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}: ")
+endforeach()

@@ -1,7 +1,9 @@
 // Bytes → JSON, with the checks nlohmann-json does not make on its own: a size limit, UTF-8 with a
 // location, a nesting limit (deep input would overflow the stack when copied), and duplicate keys
 // (nlohmann keeps the last one silently, which would silently change a scene).
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -64,26 +66,37 @@ struct Frame {
 }  // namespace
 
 bool read_file_bytes(const std::string& path, std::string& out, DiagnosticSink& sink) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    sink.error("", "cannot open the file", "give the path of a readable scene file");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    sink.error("", "is a directory", "give the path of a scene file");
     return false;
   }
-  in.seekg(0, std::ios::end);
-  auto size = in.tellg();
-  if (size < 0) {
-    sink.error("", "cannot read the file", "give a regular file");
+  // "-" is standard input; pipes and /dev/stdin cannot seek, so read in chunks up to the limit.
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (path != "-") {
+    file.open(path, std::ios::binary);
+    if (!file) {
+      sink.error("", "cannot open the file", "give the path of a readable scene file");
+      return false;
+    }
+    in = &file;
+  }
+  out.clear();
+  char buf[1 << 16];
+  while (*in) {
+    in->read(buf, sizeof buf);
+    out.append(buf, static_cast<std::size_t>(in->gcount()));
+    if (out.size() > kMaxFileBytes) {
+      sink.error("", "the file is larger than " + std::to_string(kMaxFileBytes) + " bytes",
+                 "scene files are limited to " + std::to_string(kMaxFileBytes) + " bytes");
+      return false;
+    }
+  }
+  if (in->bad()) {
+    sink.error("", "cannot read the file", "give a readable regular file");
     return false;
   }
-  if (static_cast<std::size_t>(size) > kMaxFileBytes) {
-    sink.error("", "the file is " + std::to_string(static_cast<long long>(size)) + " bytes",
-               "scene files are limited to " + std::to_string(kMaxFileBytes) + " bytes");
-    return false;
-  }
-  in.seekg(0);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
   return true;
 }
 

@@ -336,7 +336,10 @@ class Validator {
                   "at most " + std::to_string(kMaxSceneNodes) + " nodes; use repeat, instances or iterate");
       throw InputRejected{};
     }
-    if (sink_.full()) throw InputRejected{};
+    if (sink_.full()) {
+      sink_.error(ptr, "too many errors");  // dropped, but marks the report as cut short
+      throw InputRejected{};
+    }
     SceneNode node;
     node.pointer = ptr;
     if (slot >= 0) node.name = scene_.nodes[slot].name;

@@ -1,0 +1,75 @@
+// The catalogue drives everything: every kind has CPU and GLSL implementations, and the docs in
+// spec/ are exactly what the catalogue generates.
+#include <catch2/catch.hpp>
+
+#include "catalogue/docs.h"
+#include "support/scene_samples.h"
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+
+TEST_CASE("the catalogue lists every kind once, in id order") {
+  REQUIRE(catalogue().size() == kKindCount);
+  for (std::size_t i = 0; i < kKindCount; ++i) {
+    CHECK(static_cast<std::size_t>(catalogue()[i].id) == i);
+    CHECK(find_kind(catalogue()[i].op) == &catalogue()[i]);
+  }
+}
+
+TEST_CASE("the issue's node kinds are all present") {
+  for (const char* op : {"sphere", "box", "round_box", "torus", "capsule", "capped_cylinder", "capped_cone", "plane",
+                         "ellipsoid", "octahedron", "union", "intersection", "subtraction", "smooth_union",
+                         "smooth_intersection", "smooth_subtraction", "translate", "rotate", "scale", "round", "onion",
+                         "mirror", "repeat", "repeat_finite", "instances", "iterate"})
+    CHECK(find_kind(op) != nullptr);
+}
+
+TEST_CASE("every kind has a CPU implementation with finite results") {
+  for (const auto& kind : catalogue()) {
+    for (int v = 0; v < variant_count(kind); ++v) {
+      INFO(kind.op << " variant " << v);
+      Module m = lower_scene(scene_from(sample_scene(kind, v).dump()));
+      Evaluator<float> ef(m);
+      Evaluator<double> ed(m);
+      // Random points: exactly on a repeat cell border the field of an off-centre child jumps, and
+      // float and double may pick different cells there (spec/tolerance.md).
+      for (const auto& p : random_points(3, 300, 3.0)) {
+        float f = ef.distance({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+        double d = ed.distance(p);
+        REQUIRE(std::isfinite(f));
+        REQUIRE(std::isfinite(d));
+        // Float vs double of the same graph: relative 1e-4 of max(1, |d|) covers float rounding of
+        // lengths and folds at |p| <= 3 (the differential tolerance policy is stricter and per scene).
+        CHECK(std::fabs(static_cast<double>(f) - d) <= 1e-4 * std::max(1.0, std::fabs(d)));
+      }
+    }
+  }
+}
+
+TEST_CASE("spec/nodes.md contains the generated node table") {
+  std::string spec = read_text(source_dir() + "/spec/nodes.md");
+  INFO("regenerate with: build/sdfc catalogue --markdown, pasted between the markers in spec/nodes.md");
+  auto begin = spec.find("<!-- BEGIN GENERATED: sdfc catalogue --markdown -->\n");
+  auto end = spec.find("<!-- END GENERATED -->");
+  REQUIRE(begin != std::string::npos);
+  REQUIRE(end != std::string::npos);
+  begin += std::string("<!-- BEGIN GENERATED: sdfc catalogue --markdown -->\n").size();
+  CHECK(spec.substr(begin, end - begin) == catalogue_markdown());
+}
+
+TEST_CASE("spec/scene.schema.json is the generated schema") {
+  INFO("regenerate with: build/sdfc schema > spec/scene.schema.json");
+  auto file = nlohmann::json::parse(read_text(source_dir() + "/spec/scene.schema.json"));
+  CHECK(file == scene_json_schema());
+}
+
+TEST_CASE("the schema names every kind and its fields") {
+  auto schema = scene_json_schema();
+  const auto& kinds = schema["$defs"]["node"]["oneOf"];
+  REQUIRE(kinds.size() == kKindCount);
+  for (std::size_t i = 0; i < kKindCount; ++i) {
+    CHECK(kinds[i]["properties"]["op"]["const"] == catalogue()[i].op);
+    for (const auto& f : catalogue()[i].fields) CHECK(kinds[i]["properties"].contains(f.name));
+  }
+}

@@ -1,0 +1,126 @@
+// The command line as users run it: exit codes 0/1/2, outputs, files written.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+namespace fs = std::filesystem;
+
+namespace {
+std::string temp_file(const std::string& name, const std::string& content = "") {
+  fs::path dir = fs::temp_directory_path() / ("sdfc-cli-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::path p = dir / name;
+  if (!content.empty()) std::ofstream(p, std::ios::binary) << content;
+  return p.string();
+}
+std::string example(const std::string& name) { return source_dir() + "/examples/" + name; }
+}  // namespace
+
+TEST_CASE("compile prints GLSL and exits 0") {
+  auto r = run_sdfc("compile " + example("fractal.json"));
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("float sceneSDF(vec3 p)") != std::string::npos);
+  CHECK(r.err.empty());
+}
+
+TEST_CASE("bad input exits 1 with file and pointer") {
+  std::string bad = temp_file("bad.json", R"({"version": 1, "root": {"op": "sphere", "radius": -1}})");
+  auto r = run_sdfc("compile " + bad);
+  CHECK(r.exit_code == 1);
+  CHECK(r.err == bad + ":/root/radius: error: radius -1 is out of range (radius must be >= 0)\n");
+  CHECK(r.out.empty());
+  auto missing = run_sdfc("compile /nonexistent/scene.json");
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.err.find("cannot open the file") != std::string::npos);
+  auto dir = run_sdfc("compile " + source_dir());
+  CHECK(dir.exit_code == 1);
+}
+
+TEST_CASE("bad usage exits 2") {
+  CHECK(run_sdfc("").exit_code == 2);
+  CHECK(run_sdfc("compyle x.json").err.find("did you mean 'compile'?") != std::string::npos);
+  CHECK(run_sdfc("compile " + example("fractal.json") + " --target glsl999").exit_code == 2);
+  CHECK(run_sdfc("compile " + example("fractal.json") + " --taget glsl410").err.find("did you mean --target?") != std::string::npos);
+  CHECK(run_sdfc("compile " + example("fractal.json") + " --spirv x.spv").exit_code == 2);  // needs vulkan450
+  CHECK(run_sdfc("compile").exit_code == 2);
+  CHECK(run_sdfc("compile " + example("fractal.json") + " --output").exit_code == 2);
+  CHECK(run_sdfc("eval " + example("fractal.json") + " 1 2").exit_code == 2);
+  CHECK(run_sdfc("eval " + example("fractal.json") + " 1 2 nan").exit_code == 2);
+}
+
+TEST_CASE("help documents every command, option and exit code") {
+  auto r = run_sdfc("--help");
+  CHECK(r.exit_code == 0);
+  for (const char* s : {"compile", "eval", "catalogue", "schema", "--target", "glsl410", "glsl300es", "vulkan450",
+                        "--output", "--full-shader", "--uniforms", "--spirv", "--no-opt", "--stats", "--dump-ir",
+                        "--double", "0  success", "1  bad input", "2  bad usage", "3  internal error"})
+    CHECK(r.out.find(s) != std::string::npos);
+}
+
+TEST_CASE("output, uniforms and SPIR-V files are written") {
+  std::string glsl = temp_file("out.glsl"), uniforms = temp_file("u.json"), spv = temp_file("out.spv");
+  auto r = run_sdfc("compile " + example("bouncy_balls.json") + " --target vulkan450 -o " + glsl + " --uniforms " + uniforms +
+                    " --spirv " + spv);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.empty());
+  CHECK(read_text(glsl).find("uniform SdfcParams") != std::string::npos);
+  auto u = nlohmann::json::parse(read_text(uniforms));
+  CHECK(u["target"] == "vulkan450");
+  CHECK(u["block"]["binding"] == 0);
+  bool found_balls = false;
+  for (const auto& e : u["uniforms"])
+    if (e["name"] == "u_balls") {
+      found_balls = true;
+      CHECK(e["array_size"] == 64);
+      CHECK(e["default"].size() == 40);
+    }
+  CHECK(found_balls);
+  CHECK(fs::file_size(spv) > 100);
+  CHECK(fs::file_size(spv) % 4 == 0);
+}
+
+TEST_CASE("a full shader's uniform list has the camera uniforms with defaults") {
+  std::string uniforms = temp_file("full.json");
+  auto r = run_sdfc("compile " + example("primitives.json") + " --full-shader --uniforms " + uniforms);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.rfind("#version 410 core", 0) == 0);
+  auto u = nlohmann::json::parse(read_text(uniforms));
+  std::set<std::string> names;
+  for (const auto& e : u["uniforms"]) names.insert(e["name"].get<std::string>());
+  CHECK(names.count("u_resolution"));
+  CHECK(names.count("u_camera_position"));
+}
+
+TEST_CASE("stats and the IR dump show the passes and the IR") {
+  auto r = run_sdfc("compile " + example("fractal.json") + " --stats --dump-ir");
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("constant-fold") != std::string::npos);
+  CHECK(r.err.find("dead-nodes") != std::string::npos);
+  CHECK(r.out.find("root = %") != std::string::npos);
+  CHECK(r.out.find("sceneSDF") == std::string::npos);
+  auto noopt = run_sdfc("compile " + example("fractal.json") + " --no-opt --stats");
+  CHECK(noopt.err.find("constant-fold") == std::string::npos);
+  CHECK(noopt.out.find("p / 1.0") != std::string::npos);  // the unsimplified scale(1) of iteration 0
+}
+
+TEST_CASE("eval prints the distance in float or double") {
+  auto f = run_sdfc("eval " + example("primitives.json") + " 0 0 0");
+  CHECK(f.exit_code == 0);
+  CHECK(f.out == "-1\n");
+  auto d = run_sdfc("eval " + example("primitives.json") + " 0 3 0 --double");
+  CHECK(d.out == "2\n");
+  auto neg = run_sdfc("eval " + example("primitives.json") + " 0 -3 0");
+  CHECK(neg.out == "-2\n");  // below the floor plane at y = -1
+  auto piped = run_sdfc("eval - 0 0 0", example("primitives.json"));
+  CHECK(piped.out == "-1\n");
+}
+
+TEST_CASE("catalogue and schema print") {
+  CHECK(run_sdfc("catalogue").out.find("smooth_union (smooth blend)") != std::string::npos);
+  CHECK(run_sdfc("catalogue --markdown").out.find("| `sphere` |") != std::string::npos);
+  CHECK(nlohmann::json::parse(run_sdfc("schema").out)["title"] == "sdfc scene, version 1");
+}

@@ -1,0 +1,240 @@
+// One test per kind of bad input (spec/diagnostics.md): each must be rejected with a JSON pointer
+// (or line:column), a message and what is allowed — never a crash, a hang or a silent acceptance.
+#include <catch2/catch.hpp>
+
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+
+namespace {
+std::string scene_with_root(const std::string& root) { return R"({"version": 1, "root": )" + root + "}"; }
+}  // namespace
+
+TEST_CASE("malformed JSON reports line and column") {
+  auto e = errors_of("{\n  \"version\": 1,\n  \"root\": {\"op\": \"sphere\" \"radius\": 1}\n}");
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].location == "3:34");  // where the parser gave up: the end of the unexpected token
+  CHECK(e[0].message.find("invalid JSON") != std::string::npos);
+}
+
+TEST_CASE("truncated JSON is a syntax error at the end") {
+  auto e = errors_of("{\"version\": 1, \"root\": {");
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].location.find("1:") == 0);
+}
+
+TEST_CASE("an empty file is rejected") {
+  CHECK(has_error(errors_of(""), "", "the file is empty"));
+  CHECK(has_error(errors_of("  \n\t "), "", "the file is empty"));
+}
+
+TEST_CASE("a scene that is not an object is rejected") {
+  CHECK(has_error(errors_of("[1, 2]"), "", "the scene is an array"));
+  CHECK(has_error(errors_of("42"), "", "the scene is a number"));
+}
+
+TEST_CASE("a missing or wrong version is rejected") {
+  CHECK(has_error(errors_of(R"({"root": {"op": "sphere", "radius": 1}})"), "", "missing \"version\""));
+  CHECK(has_error(errors_of(R"({"version": 2, "root": {"op": "sphere", "radius": 1}})"), "/version", "unsupported version 2"));
+}
+
+TEST_CASE("a missing root is rejected") {
+  CHECK(has_error(errors_of(R"({"version": 1})"), "", "missing \"root\""));
+}
+
+TEST_CASE("wrong types name the field and the expected type") {
+  auto e = errors_of(scene_with_root(R"({"op": "sphere", "radius": "big"})"));
+  CHECK(has_error(e, "/root/radius", "radius is a string (a number)"));
+  e = errors_of(scene_with_root(R"({"op": "box", "half_size": [1, 2]})"));
+  CHECK(has_error(e, "/root/half_size", "has 2 components"));
+  e = errors_of(scene_with_root(R"({"op": "union", "children": {"op": "sphere"}})"));
+  CHECK(has_error(e, "/root/children", "children is an object (an array of nodes)"));
+  e = errors_of(scene_with_root(R"({"op": "mirror", "axes": "xw", "child": {"op": "sphere", "radius": 1}})"));
+  CHECK(has_error(e, "/root/axes", "not a set of axes"));
+  e = errors_of(scene_with_root("true"));
+  CHECK(has_error(e, "/root", "a child is a boolean"));
+}
+
+TEST_CASE("unknown ops suggest the closest kind") {
+  auto e = errors_of(scene_with_root(R"({"op": "sphear", "radius": 1})"));
+  CHECK(has_error(e, "/root/op", "unknown op \"sphear\"; did you mean \"sphere\"?"));
+}
+
+TEST_CASE("unknown fields suggest the closest field and list the allowed ones") {
+  auto e = errors_of(scene_with_root(R"({"op": "sphere", "radius": 1, "raduis": 2})"));
+  CHECK(has_error(e, "/root/raduis", "did you mean \"radius\"?"));
+  CHECK(has_error(e, "/root/raduis", "allowed: op, description, radius"));
+  e = errors_of(R"({"version": 1, "rot": {}, "root": {"op": "sphere", "radius": 1}})");
+  CHECK(has_error(e, "/rot", "did you mean \"root\"?"));
+}
+
+TEST_CASE("unknown enum values suggest the closest choice") {
+  auto e = errors_of(scene_with_root(
+      R"({"op": "smooth_union", "k": 0.2, "kernel": "cubix", "children": [{"op": "sphere", "radius": 1}]})"));
+  CHECK(has_error(e, "/root/kernel", "did you mean \"cubic\"?"));
+}
+
+TEST_CASE("missing fields name the field") {
+  auto e = errors_of(scene_with_root(R"({"op": "torus", "major_radius": 1})"));
+  CHECK(has_error(e, "/root", "torus needs \"minor_radius\""));
+  e = errors_of(scene_with_root(R"({"radius": 1})"));
+  CHECK(has_error(e, "/root", "node has no \"op\""));
+}
+
+TEST_CASE("references to missing nodes and params are reported with suggestions") {
+  auto e = errors_of(R"({"version": 1, "nodes": {"ball": {"op": "sphere", "radius": 1}}, "root": "bal"})");
+  CHECK(has_error(e, "/root", "no node named \"bal\"; did you mean \"ball\"?"));
+  e = errors_of(R"({"version": 1, "params": {"size": {"type": "float", "default": 1, "min": 0, "max": 2}},
+                   "root": {"op": "sphere", "radius": {"param": "sise"}}})");
+  CHECK(has_error(e, "/root/radius/param", "no param named \"sise\"; did you mean \"size\"?"));
+  e = errors_of(R"({"version": 1, "root": {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": 1}}})");
+  CHECK(has_error(e, "/root/positions", "no param named \"pts\""));
+}
+
+TEST_CASE("param references of the wrong type are rejected") {
+  auto e = errors_of(R"({"version": 1, "params": {"c": {"type": "vec3", "default": [1, 1, 1]}},
+                        "root": {"op": "sphere", "radius": {"param": "c"}}})");
+  CHECK(has_error(e, "/root/radius", "param \"c\" is a vec3, radius needs a float"));
+}
+
+TEST_CASE("cycles through named nodes are named") {
+  auto e = errors_of(R"({"version": 1, "nodes": {
+      "a": {"op": "translate", "offset": [1, 0, 0], "child": "b"},
+      "b": {"op": "union", "children": ["a", {"op": "sphere", "radius": 1}]}},
+      "root": "a"})");
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].message.find("cycle: a -> b -> a") != std::string::npos);
+  auto self = errors_of(R"({"version": 1, "nodes": {"a": {"op": "round", "radius": 1, "child": "a"}}, "root": "a"})");
+  CHECK(self[0].message.find("cycle: a -> a") != std::string::npos);
+}
+
+TEST_CASE("values out of range say what is allowed") {
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": -1})")), "/root/radius", "radius must be >= 0"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "scale", "factor": 0, "child": {"op": "sphere", "radius": 1}})")),
+                  "/root/factor", "factor must be > 0"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "box", "half_size": [1, -2, 1]})")), "/root/half_size/1",
+                  "half_size must be >= 0"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "ellipsoid", "radii": [1, 0, 1]})")), "/root/radii/1", "radii must be > 0"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "round_box", "half_size": [1, 0.2, 1], "radius": 0.5})")),
+                  "/root/radius", "radius <= min(half_size)"));
+  CHECK(has_error(errors_of(scene_with_root(
+                      R"({"op": "repeat_finite", "period": 2, "count": [0, 1, 1], "child": {"op": "sphere", "radius": 1}})")),
+                  "/root/count/0", "count must be >= 1"));
+  CHECK(has_error(errors_of(scene_with_root(
+                      R"({"op": "repeat_finite", "period": 2, "count": [1.5, 1, 1], "child": {"op": "sphere", "radius": 1}})")),
+                  "/root/count/0", "not a whole number"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "plane", "normal": [0, 0, 0]})")), "/root/normal", "plane normal is zero"));
+}
+
+TEST_CASE("a param whose range reaches invalid values is rejected where it is used") {
+  auto e = errors_of(R"({"version": 1, "params": {"r": {"type": "float", "default": 1, "min": -1, "max": 2}},
+                        "root": {"op": "sphere", "radius": {"param": "r"}}})");
+  CHECK(has_error(e, "/root/radius", "param \"r\" can take values outside the range of radius: its range [-1, 2]"));
+  e = errors_of(R"({"version": 1, "params": {"r": {"type": "float", "default": 1}},
+                   "root": {"op": "sphere", "radius": {"param": "r"}}})");
+  CHECK(has_error(e, "/root/radius", "its range [-inf, inf]"));
+}
+
+TEST_CASE("bad params are reported") {
+  auto e = errors_of(R"({"version": 1, "params": {"r": {"type": "float", "default": 5, "min": 0, "max": 2}},
+                        "root": {"op": "sphere", "radius": 1}})");
+  CHECK(has_error(e, "/params/r/default", "outside [0, 2]"));
+  e = errors_of(R"({"version": 1, "params": {"r": {"type": "flaot", "default": 1}}, "root": {"op": "sphere", "radius": 1}})");
+  CHECK(has_error(e, "/params/r/type", "did you mean \"float\"?"));
+  e = errors_of(R"({"version": 1, "params": {"9r": {"type": "float", "default": 1}}, "root": {"op": "sphere", "radius": 1}})");
+  CHECK(has_error(e, "/params/9r", "is not an identifier"));
+  e = errors_of(R"({"version": 1, "params": {"n": {"type": "float", "default": 2}},
+                   "root": {"op": "iterate", "count": {"param": "n"}, "base": {"op": "sphere", "radius": 1},
+                            "body": {"op": "sphere", "radius": 1}}})");
+  CHECK(has_error(e, "/root/count", "not a static whole number"));
+}
+
+TEST_CASE("numbers that are not finite floats are rejected") {
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": 1e39})")), "/root/radius", "is not a finite float"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": 1e-300})")), "/root/radius", "underflows a float"));
+  // JSON has no NaN or Infinity literals: they are syntax errors.
+  CHECK(errors_of(scene_with_root(R"({"op": "sphere", "radius": NaN})"))[0].message.find("invalid JSON") != std::string::npos);
+}
+
+TEST_CASE("nesting 100,000 levels deep is rejected cleanly") {
+  std::string deep;
+  const int levels = 100000;
+  for (int i = 0; i < levels; ++i) deep += R"({"op": "round", "radius": 0, "child": )";
+  deep += R"({"op": "sphere", "radius": 1})";
+  for (int i = 0; i < levels; ++i) deep += "}";
+  auto e = errors_of(scene_with_root(deep));
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].message.find("nests deeper than 512 levels") != std::string::npos);
+  // Plain arrays nested deeply too.
+  auto arrays = errors_of(std::string(100000, '[') + std::string(100000, ']'));
+  CHECK(arrays[0].message.find("nests deeper") != std::string::npos);
+}
+
+TEST_CASE("a chain of named nodes deeper than the graph limit is rejected without recursion") {
+  std::string nodes;
+  const int chain = 5000;
+  for (int i = 0; i < chain; ++i)
+    nodes += "\"n" + std::to_string(i) + "\": {\"op\": \"round\", \"radius\": 0, \"child\": \"n" + std::to_string(i + 1) + "\"},";
+  nodes += "\"n" + std::to_string(chain) + "\": {\"op\": \"sphere\", \"radius\": 1}";
+  auto e = errors_of(R"({"version": 1, "nodes": {)" + nodes + R"(}, "root": "n0"})");
+  CHECK(has_error(e, "/root", "nodes deep"));
+}
+
+TEST_CASE("more nodes than the documented limit are rejected") {
+  std::string children;
+  for (std::size_t i = 0; i < kMaxSceneNodes + 5; ++i) children += std::string(i ? "," : "") + R"({"op":"sphere","radius":1})";
+  auto e = errors_of(scene_with_root(R"({"op": "union", "children": [)" + children + "]}"));
+  CHECK(e.back().message.find("more than 200000 nodes") != std::string::npos);
+}
+
+TEST_CASE("files that are not UTF-8 are rejected with a location") {
+  std::string bad = "{\"version\": 1, \"root\": {\"op\": \"sph\xff\xfe\", \"radius\": 1}}";
+  auto e = errors_of(bad);
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].message.find("not valid UTF-8 (byte offset 34)") != std::string::npos);
+  CHECK(e[0].location == "1:35");
+  // An overlong encoding of '/' is not UTF-8 either.
+  CHECK(errors_of("{\"a\xc0\xaf\": 1}")[0].message.find("not valid UTF-8") != std::string::npos);
+}
+
+TEST_CASE("duplicate keys are rejected instead of silently keeping the last") {
+  auto e = errors_of(scene_with_root(R"({"op": "sphere", "radius": 1, "radius": 2})"));
+  CHECK(has_error(e, "/root/radius", "duplicate key"));
+  auto nested = errors_of(scene_with_root(R"({"op": "union", "children": [{"op": "sphere", "radius": 1},
+                                                                         {"op": "box", "op": "box", "half_size": 1}]})"));
+  CHECK(has_error(nested, "/root/children/1/op", "duplicate key"));
+}
+
+TEST_CASE("all errors in a file are reported, up to the limit") {
+  auto e = errors_of(scene_with_root(R"({"op": "union", "children": [
+      {"op": "sphere", "radius": -1}, {"op": "box"}, {"op": "nope"}, {"op": "torus", "major_radius": "x", "minor_radius": 1}]})"));
+  CHECK(e.size() == 4);
+  CHECK(has_error(e, "/root/children/0/radius", "must be >= 0"));
+  CHECK(has_error(e, "/root/children/1", "box needs \"half_size\""));
+  CHECK(has_error(e, "/root/children/2/op", "unknown op"));
+  CHECK(has_error(e, "/root/children/3/major_radius", "is a string"));
+  std::string many;
+  for (int i = 0; i < 200; ++i) many += std::string(i ? "," : "") + R"({"op":"sphere","radius":-1})";
+  DiagnosticSink sink("many.json");
+  Scene s;
+  REQUIRE_FALSE(load_scene_text(scene_with_root(R"({"op": "union", "children": [)" + many + "]}"), sink, s));
+  CHECK(sink.error_count() == DiagnosticSink::kMaxErrors);
+  CHECK(sink.format_all().find("stopped after 50 errors") != std::string::npos);
+}
+
+TEST_CASE("rotate takes exactly one of its two forms") {
+  const std::string child = R"("child": {"op": "sphere", "radius": 1})";
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "rotate", )" + child + "}")), "/root", "either \"axis\" and \"angle\", or \"euler\""));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "rotate", "axis": [0, 1, 0], )" + child + "}")), "/root",
+                  "\"axis\" without \"angle\""));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "rotate", "axis": [0, 1, 0], "angle": 1, "euler": [0, 0, 0], )" + child + "}")),
+                  "/root", "not both"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "rotate", "axis": [0, 0, 0], "angle": 1, )" + child + "}")),
+                  "/root/axis", "rotation axis is zero"));
+}
+
+TEST_CASE("JSON pointer tokens are escaped") {
+  auto e = errors_of(R"({"version": 1, "params": {"a/b": {"type": "float", "default": 1}}, "root": {"op": "sphere", "radius": 1}})");
+  CHECK(has_error(e, "/params/a~1b", "is not an identifier"));
+}

@@ -1,0 +1,151 @@
+// The emitter: only used helpers, determinism, uniforms per target, and glslang rejections mapped
+// back to scene nodes.
+#include <catch2/catch.hpp>
+
+#include "glsl/validate_glslang.h"
+#include "support/scene_samples.h"
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+
+namespace {
+std::string compile_text(const std::string& json, Target t = Target::Glsl410, bool full = false) {
+  CompileOptions o;
+  o.target = t;
+  o.full_shader = full;
+  return compile_scene(scene_from(json), o, "test.json").glsl;
+}
+const char* kSphere = R"({"version": 1, "root": {"op": "sphere", "radius": 1}})";
+}  // namespace
+
+TEST_CASE("the snippet contains only the helpers the scene uses") {
+  std::string s = compile_text(kSphere);
+  CHECK(s.find("float sdfc_sphere(") != std::string::npos);
+  for (const auto& h : helper_sources())
+    if (h.name != "sdfc_sphere") CHECK(s.find(h.name + "(") == std::string::npos);
+  CHECK(s.find("#version") == std::string::npos);
+  CHECK(s.find("uniform") == std::string::npos);
+}
+
+TEST_CASE("helpers pull in the helpers they call") {
+  std::string s = compile_text(R"({"version": 1, "params": {"e": {"type": "vec3", "default": [10, 20, 30]}},
+      "root": {"op": "rotate", "euler": {"param": "e"}, "child": {"op": "box", "half_size": 1}}})");
+  auto euler = s.find("mat3 sdfc_rotation_euler(");
+  auto axis = s.find("mat3 sdfc_rotation_axis_angle(");
+  REQUIRE(euler != std::string::npos);
+  REQUIRE(axis != std::string::npos);
+  CHECK(axis < euler);
+}
+
+TEST_CASE("every sample of every node kind compiles for every target") {
+  for (const auto& kind : catalogue()) {
+    for (int v = 0; v < variant_count(kind); ++v) {
+      for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450}) {
+        INFO(kind.op << " variant " << v << " " << target_name(t));
+        CHECK_NOTHROW(compile_text(sample_scene(kind, v).dump(), t));
+      }
+    }
+  }
+}
+
+TEST_CASE("output is deterministic") {
+  for (const auto& path : example_paths()) {
+    std::string text = read_text(path);
+    CHECK(compile_text(text) == compile_text(text));
+    CHECK(compile_text(text, Target::Vulkan450, true) == compile_text(text, Target::Vulkan450, true));
+  }
+}
+
+TEST_CASE("float literals round-trip exactly") {
+  std::string s = compile_text(R"({"version": 1, "root": {"op": "sphere", "radius": 0.1}})");
+  CHECK(s.find("sdfc_sphere(p, 0.1)") != std::string::npos);
+  s = compile_text(R"({"version": 1, "root": {"op": "sphere", "radius": 3.4028234e38}})");
+  CHECK(s.find("3.4028235e+38") != std::string::npos);  // FLT_MAX, shortest round-trip spelling
+  s = compile_text(R"({"version": 1, "root": {"op": "translate", "offset": [-0.30000001, 2, 1e-7], "child": {"op": "sphere", "radius": 1}}})");
+  CHECK(s.find("vec3(-0.3, 2.0, 1e-07)") != std::string::npos);
+}
+
+TEST_CASE("uniforms are declared per target") {
+  const char* scene = R"({"version": 1, "params": {"r": {"type": "float", "default": 1.5, "min": 0, "max": 3},
+      "pts": {"type": "vec3_array", "default": [[0, 0, 0], [1, 0, 0]], "max_count": 8}},
+      "root": {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": {"param": "r"}}}})";
+  std::string gl = compile_text(scene, Target::Glsl410);
+  CHECK(gl.find("uniform float u_r = 1.5;") != std::string::npos);
+  CHECK(gl.find("uniform vec3 u_pts[8];") != std::string::npos);
+  CHECK(gl.find("uniform int u_pts_count = 2;") != std::string::npos);
+  CHECK(gl.find("i0 < min(u_pts_count, 8)") != std::string::npos);
+  std::string es = compile_text(scene, Target::Glsl300es);
+  CHECK(es.find("uniform float u_r;") != std::string::npos);  // ES has no uniform initializers
+  std::string vk = compile_text(scene, Target::Vulkan450);
+  CHECK(vk.find("layout(std140, set = 0, binding = 0) uniform SdfcParams {") != std::string::npos);
+  CHECK(vk.find("  float u_r;") != std::string::npos);
+}
+
+TEST_CASE("a static array becomes a const array and a fixed loop") {
+  std::string s = compile_text(R"({"version": 1, "params": {"pts": {"type": "vec3_array", "static": true,
+      "default": [[0, 0, 0], [1, 0, 0], [0, 2, 0]]}},
+      "root": {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": 0.5}}})");
+  CHECK(s.find("const vec3 sdfc_points0[3] = vec3[3](vec3(0.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 2.0, 0.0));") != std::string::npos);
+  CHECK(s.find("i0 < 3;") != std::string::npos);
+  CHECK(s.find("uniform") == std::string::npos);
+}
+
+TEST_CASE("shared subtrees at the same point are computed once") {
+  std::string s = compile_text(R"({"version": 1, "nodes": {"b": {"op": "box", "half_size": 1}},
+      "root": {"op": "union", "children": [{"op": "round", "radius": 0.1, "child": "b"}, {"op": "onion", "thickness": 0.1, "child": "b"}]}})");
+  std::size_t calls = 0;
+  for (std::size_t at = s.find("sdfc_box(p"); at != std::string::npos; at = s.find("sdfc_box(p", at + 1)) ++calls;
+  CHECK(calls == 1);
+}
+
+TEST_CASE("full shaders validate and carry camera uniforms") {
+  for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450}) {
+    std::string s = compile_text(kSphere, t, true);
+    CHECK(s.rfind("#version", 0) == 0);
+    CHECK(s.find("u_camera_position") != std::string::npos);
+    CHECK(s.find("void main()") != std::string::npos);
+    CHECK(glslang_check(s, t).ok);
+  }
+}
+
+TEST_CASE("SPIR-V comes out for vulkan450 with the SPIR-V magic number") {
+  CompileOptions o;
+  o.target = Target::Vulkan450;
+  o.spirv = true;
+  auto out = compile_scene(scene_from(kSphere), o, "test.json");
+  REQUIRE(out.spirv.size() > 5);
+  CHECK(out.spirv[0] == 0x07230203u);
+}
+
+TEST_CASE("a glslang rejection is an internal error naming the GLSL line and the scene node") {
+  Scene s = scene_from(R"({"version": 1, "root": {"op": "union", "children": [{"op": "sphere", "radius": 1},
+      {"op": "translate", "offset": [1, 0, 0], "child": {"op": "box", "half_size": 1}}]}})");
+  Module m = optimize(lower_scene(s));
+  m.file = "test.json";
+  SceneGlsl parts = emit_scene(m, Target::Glsl410);
+  GlslCode code = assemble_full_shader(parts, Target::Glsl410, "test.json");
+  // Break the line generated for the box, as a buggy emitter would.
+  bool broken = false;
+  for (std::size_t i = 0; i < code.lines.size(); ++i) {
+    if (code.lines[i].find("sdfc_box(p") != std::string::npos && code.lines[i].find("float d") != std::string::npos) {
+      code.lines[i] = "  float d1 = sdfc_box(p0, undeclared_name);";
+      broken = true;
+    }
+  }
+  REQUIRE(broken);
+  CHECK_THROWS_WITH(validate_generated(code, Target::Glsl410, m, nullptr),
+                    Catch::Contains("internal error: glslang rejected the generated glsl410 code at line") &&
+                        Catch::Contains("generated for scene node test.json:/root/children/1/child") &&
+                        Catch::Contains("undeclared_name"));
+}
+
+TEST_CASE("glslang validation reports errors with line numbers") {
+  auto r = glslang_check("#version 410 core\nout vec4 c;\nvoid main() { c = vec4(nope); }\n", Target::Glsl410);
+  REQUIRE_FALSE(r.ok);
+  REQUIRE_FALSE(r.errors.empty());
+  CHECK(r.errors[0].line == 3);
+  // The snippet alone parses but has no entry point: linking catches it.
+  auto nomain = glslang_check("#version 410 core\nfloat f() { return 1.0; }\n", Target::Glsl410);
+  CHECK_FALSE(nomain.ok);
+}
