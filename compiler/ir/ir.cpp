@@ -33,8 +33,13 @@ bool Node::operator==(const Node& o) const {
 
 std::size_t NodeHash::operator()(const Node& n) const {
   std::uint64_t h = 1469598103934665603ull;
+  // splitmix64's finalizer per word: constants that differ only in low mantissa bits must still
+  // land in different buckets.
   auto mix = [&h](std::uint64_t v) {
-    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    std::uint64_t z = h ^ (v + 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    h = z ^ (z >> 31);
   };
   mix(n.is_shape);
   mix(n.op);

@@ -53,14 +53,111 @@ std::size_t first_invalid_utf8(const std::string& s) {
   return std::string::npos;
 }
 
-struct TooDeep {};
-
 // Tracks where the parser is, as a JSON pointer, so duplicate keys can be reported by location.
 struct Frame {
   bool is_object;
   std::set<std::string> keys;
   std::string key;
   std::size_t index = 0;
+};
+
+// Builds the DOM through nlohmann's SAX interface. (Its callback parser rescans a parent array at
+// the end of every child object, which is quadratic in array length: 200,000 children took seconds.)
+// On the way it enforces the nesting limit before anything deep is built, and rejects duplicate keys.
+class SceneSax : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  using json = nlohmann::json;
+  explicit SceneSax(json& root) : root_(root) {}
+
+  enum class Stop { None, TooDeep, Duplicate, Syntax };
+  Stop stop = Stop::None;
+  std::string duplicate_at;
+  std::size_t error_byte = 0;
+  std::string syntax_message;
+
+  bool null() override { return scalar(nullptr); }
+  bool boolean(bool v) override { return scalar(v); }
+  bool number_integer(number_integer_t v) override { return scalar(v); }
+  bool number_unsigned(number_unsigned_t v) override { return scalar(v); }
+  bool number_float(number_float_t v, const string_t&) override { return scalar(v); }
+  bool string(string_t& v) override { return scalar(std::move(v)); }
+  bool binary(binary_t& v) override { return scalar(json::binary(std::move(v))); }
+
+  bool start_object(std::size_t) override { return open(json::object(), true); }
+  bool start_array(std::size_t) override { return open(json::array(), false); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+
+  bool key(string_t& k) override {
+    Frame& f = frames_.back();
+    f.key = k;
+    if (!f.keys.insert(k).second) {
+      duplicate_at = here();
+      stop = Stop::Duplicate;
+      return false;
+    }
+    slot_ = &(*stack_.back())[k];
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+    stop = Stop::Syntax;
+    error_byte = position;
+    syntax_message = ex.what();
+    return false;
+  }
+
+ private:
+  json& root_;
+  std::vector<json*> stack_;
+  std::vector<Frame> frames_;
+  json* slot_ = nullptr;
+
+  std::string here() const {
+    std::string ptr;
+    for (const auto& f : frames_) ptr = f.is_object ? pointer_join(ptr, f.key) : pointer_join(ptr, f.index);
+    return ptr;
+  }
+
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    if (stack_.back()->is_array()) {
+      stack_.back()->push_back(std::move(v));
+      return &stack_.back()->back();
+    }
+    *slot_ = std::move(v);
+    return slot_;
+  }
+
+  void finished_value() {
+    if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().index;
+  }
+
+  bool scalar(json&& v) {
+    place(std::move(v));
+    finished_value();
+    return true;
+  }
+
+  bool open(json&& v, bool is_object) {
+    if (frames_.size() >= kMaxJsonDepth) {
+      stop = Stop::TooDeep;
+      return false;
+    }
+    stack_.push_back(place(std::move(v)));
+    frames_.push_back({is_object, {}, {}, 0});
+    return true;
+  }
+
+  bool close() {
+    stack_.pop_back();
+    frames_.pop_back();
+    finished_value();
+    return true;
+  }
 };
 
 }  // namespace
@@ -110,56 +207,28 @@ bool read_scene_json(const std::string& bytes, DiagnosticSink& sink, nlohmann::j
                "scene files are UTF-8 text");
     return false;
   }
-  std::vector<Frame> frames;
-  std::string duplicate_at;
-  auto here = [&frames]() {
-    std::string ptr;
-    for (const auto& f : frames) ptr = f.is_object ? pointer_join(ptr, f.key) : pointer_join(ptr, f.index);
-    return ptr;
-  };
-  auto finish_value = [&frames]() {
-    if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-  };
-  using E = nlohmann::json::parse_event_t;
-  nlohmann::json::parser_callback_t cb = [&](int depth, E event, nlohmann::json& parsed) -> bool {
-    if (static_cast<std::size_t>(depth) > kMaxJsonDepth) throw TooDeep{};
-    switch (event) {
-      case E::object_start: frames.push_back({true, {}, {}, 0}); break;
-      case E::array_start: frames.push_back({false, {}, {}, 0}); break;
-      case E::key: {
-        std::string k = parsed.get<std::string>();
-        frames.back().key = k;
-        if (!frames.back().keys.insert(k).second && duplicate_at.empty()) duplicate_at = here();
-        break;
+  SceneSax sax(out);
+  nlohmann::json::sax_parse(bytes, &sax, nlohmann::json::input_format_t::json, /*strict=*/true,
+                            /*ignore_comments=*/false);
+  switch (sax.stop) {
+    case SceneSax::Stop::None: return true;
+    case SceneSax::Stop::TooDeep:
+      sink.error("", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
+                 "nesting is limited to " + std::to_string(kMaxJsonDepth) + " levels; use named nodes to share structure");
+      return false;
+    case SceneSax::Stop::Duplicate:
+      sink.error(sax.duplicate_at, "duplicate key", "each key may appear once in an object");
+      return false;
+    case SceneSax::Stop::Syntax: {
+      std::string msg = sax.syntax_message;
+      // nlohmann writes "[json.exception.parse_error.101] parse error at line L, column C: WHAT".
+      if (auto col = msg.find("column "); col != std::string::npos) {
+        if (auto colon = msg.find(": ", col); colon != std::string::npos) msg = msg.substr(colon + 2);
       }
-      case E::object_end:
-      case E::array_end:
-        frames.pop_back();
-        finish_value();
-        break;
-      case E::value: finish_value(); break;
+      std::size_t offset = sax.error_byte > 0 ? sax.error_byte - 1 : 0;
+      sink.error(line_col(bytes, offset), "invalid JSON: " + msg, "a scene is one JSON object (RFC 8259)");
+      return false;
     }
-    return true;
-  };
-  try {
-    out = nlohmann::json::parse(bytes, cb, /*allow_exceptions=*/true, /*ignore_comments=*/false);
-  } catch (const TooDeep&) {
-    sink.error("", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
-               "nesting is limited to " + std::to_string(kMaxJsonDepth) + " levels; use named nodes to share structure");
-    return false;
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string msg = e.what();
-    // nlohmann writes "[json.exception.parse_error.101] parse error at line L, column C: WHAT".
-    if (auto col = msg.find("column "); col != std::string::npos) {
-      if (auto colon = msg.find(": ", col); colon != std::string::npos) msg = msg.substr(colon + 2);
-    }
-    std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    sink.error(line_col(bytes, offset), "invalid JSON: " + msg, "a scene is one JSON object (RFC 8259)");
-    return false;
-  }
-  if (!duplicate_at.empty()) {
-    sink.error(duplicate_at, "duplicate key", "each key may appear once in an object");
-    return false;
   }
   return true;
 }
