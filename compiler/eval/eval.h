@@ -1,10 +1,19 @@
 #pragma once
 // The CPU reference evaluator: the oracle the generated GLSL is tested against. It mirrors GLSL
-// semantics (floor-based mod, GLSL clamp/mix definitions) in float, and runs in double as the
-// reference. Built with -ffp-contract=off and without fast-math (see compiler/CMakeLists.txt).
+// semantics (floor-based mod, GLSL min/max/clamp definitions) in float, runs in double as the
+// reference, and on Dual<double> for exact gradients. Built with -ffp-contract=off and without
+// fast-math (see compiler/CMakeLists.txt).
+//
+// Evaluation is batched: one walk over the IR per batch of points, each node looping over the whole
+// batch, so the per-node dispatch cost is paid once per batch rather than once per point. Shared
+// nodes (more than one user) reached again with the same points are computed once per batch.
+#include <cstdint>
 #include <glm/glm.hpp>
+#include <map>
 #include <vector>
 
+#include "eval/dual.h"
+#include "eval/kinds_cpu.h"
 #include "ir/ir.h"
 
 namespace sdfc {
@@ -12,24 +21,62 @@ namespace sdfc {
 // Distances past everything: the value of an empty instances node.
 constexpr double kFarDistance = 1e30;
 
+template <typename T> struct ScalarOf { using type = T; };
+template <typename S> struct ScalarOf<Dual<S>> { using type = S; };
+
 template <typename T>
 class Evaluator {
  public:
-  using vec3 = glm::vec<3, T, glm::defaultp>;
+  using S = typename ScalarOf<T>::type;  // the type values (params, constants) are computed in
+  using vec3 = cpu::V3<T>;
+  static constexpr std::size_t kBatch = 256;
+
   // Params take their defaults; `overrides[i]`, when non-empty, replaces param i's value.
   explicit Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides = {});
-  T distance(const vec3& p) const { return shape(module_.root, p); }
-  T distance_of(NodeId shape_node, const vec3& p) const { return shape(shape_node, p); }
+
+  T distance(const vec3& p) const;
+  // Distances of n points into out[0..n), in batches of kBatch.
+  void distances(const vec3* points, std::size_t n, T* out) const;
+  // The same, split over `threads` threads (0: one per hardware thread).
+  void distances_parallel(const vec3* points, std::size_t n, T* out, unsigned threads = 0) const;
 
  private:
+  struct Points {
+    int id;
+    std::vector<vec3> p;
+  };
+  struct Run {
+    int next_id = 1;
+    std::map<std::pair<NodeId, int>, std::vector<T>> memo;
+  };
+
   const Module& module_;
-  std::vector<std::vector<T>> values_;  // per value node, flattened components
-  T shape(NodeId id, const vec3& p) const;
-  vec3 v3(NodeId value) const;
-  T f1(NodeId value) const { return values_[value][0]; }
+  std::vector<std::vector<S>> values_;  // per value node, flattened components
+  std::vector<std::uint32_t> users_;    // per shape node: how many shape nodes use it
+
+  void shape(Run& run, NodeId id, const Points& pts, T* out) const;
+  void compute(Run& run, NodeId id, const Points& pts, T* out) const;
+  Points derive(Run& run, std::size_t n) const { return Points{run.next_id++, std::vector<vec3>(n)}; }
+  cpu::V3<S> v3(NodeId value) const {
+    const auto& v = values_[value];
+    return {v[0], v[1], v[2]};
+  }
+  S f1(NodeId value) const { return values_[value][0]; }
 };
 
 extern template class Evaluator<float>;
 extern template class Evaluator<double>;
+extern template class Evaluator<Dual<double>>;
+extern template class Evaluator<Dual<float>>;
+
+// The distance and its gradient at p, exact (dual numbers) in double. The gradient is zero where the
+// field has none (a sphere's centre); callers normalize with a fallback.
+struct DistanceGradient {
+  double distance;
+  glm::dvec3 gradient;
+};
+DistanceGradient gradient_at(const Evaluator<Dual<double>>& e, const glm::dvec3& p);
+// Central differences with step h, in double: the cross-check for the dual-number gradient.
+glm::dvec3 finite_difference_gradient(const Evaluator<double>& e, const glm::dvec3& p, double h);
 
 }  // namespace sdfc

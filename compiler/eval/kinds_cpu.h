@@ -2,25 +2,43 @@
 // CPU implementations of each node kind, one function per kind, spelled to match the GLSL helpers in
 // glsl/kinds_glsl.cpp operation for operation (same order of float operations, GLSL built-in
 // semantics), so float results agree to rounding of the built-ins (length, exp2, log2...).
-#include <algorithm>
-#include <cmath>
-#include <glm/glm.hpp>
+#include "eval/math.h"
 
 namespace sdfc::cpu {
 
-template <typename T> using V3 = glm::vec<3, T, glm::defaultp>;
-template <typename T> using V2 = glm::vec<2, T, glm::defaultp>;
+// Minimal GLSL-like vectors, generic over float, double and Dual (glm wants arithmetic types).
+template <typename T> struct V2 {
+  T x, y;
+  V2() : x(0), y(0) {}
+  V2(T a, T b) : x(a), y(b) {}
+};
+template <typename T> struct V3 {
+  T x, y, z;
+  V3() : x(0), y(0), z(0) {}
+  explicit V3(T a) : x(a), y(a), z(a) {}
+  V3(T a, T b, T c) : x(a), y(b), z(c) {}
+  T& operator[](int i) { return i == 0 ? x : i == 1 ? y : z; }
+  T operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
+};
+template <typename T> V3<T> operator+(V3<T> a, V3<T> b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <typename T> V3<T> operator-(V3<T> a, V3<T> b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <typename T> V3<T> operator*(V3<T> a, V3<T> b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+template <typename T> V3<T> operator/(V3<T> a, V3<T> b) { return {a.x / b.x, a.y / b.y, a.z / b.z}; }
+template <typename T> V3<T> operator*(V3<T> a, T s) { return {a.x * s, a.y * s, a.z * s}; }
+template <typename T> V3<T> operator/(V3<T> a, T s) { return {a.x / s, a.y / s, a.z / s}; }
+template <typename T> V2<T> operator+(V2<T> a, V2<T> b) { return {a.x + b.x, a.y + b.y}; }
+template <typename T> V2<T> operator-(V2<T> a, V2<T> b) { return {a.x - b.x, a.y - b.y}; }
+template <typename T> V2<T> operator*(V2<T> a, T s) { return {a.x * s, a.y * s}; }
 
-// GLSL built-ins with GLSL definitions (not C's): mod is floor-based, clamp is min(max()).
-template <typename T> T mod(T x, T y) { return x - y * std::floor(x / y); }
-template <typename T> T clamp(T x, T lo, T hi) { return std::min(std::max(x, lo), hi); }
-template <typename T> T length(V3<T> v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
-template <typename T> T length(V2<T> v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+template <typename T> T mod(T x, T y) { return mod_(x, y); }
+template <typename T> T clamp(T x, T lo, T hi) { return clamp_(x, lo, hi); }
+template <typename T> T length(V3<T> v) { return sqrt_(v.x * v.x + v.y * v.y + v.z * v.z); }
+template <typename T> T length(V2<T> v) { return sqrt_(v.x * v.x + v.y * v.y); }
 template <typename T> T dot(V3<T> a, V3<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 template <typename T> T dot(V2<T> a, V2<T> b) { return a.x * b.x + a.y * b.y; }
-template <typename T> V3<T> vmax(V3<T> v, T m) { return {std::max(v.x, m), std::max(v.y, m), std::max(v.z, m)}; }
-template <typename T> V2<T> vmax(V2<T> v, T m) { return {std::max(v.x, m), std::max(v.y, m)}; }
-template <typename T> V3<T> vabs(V3<T> v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
+template <typename T> V3<T> vmax(V3<T> v, T m) { return {max_(v.x, m), max_(v.y, m), max_(v.z, m)}; }
+template <typename T> V2<T> vmax(V2<T> v, T m) { return {max_(v.x, m), max_(v.y, m)}; }
+template <typename T> V3<T> vabs(V3<T> v) { return {abs_(v.x), abs_(v.y), abs_(v.z)}; }
 
 constexpr double kMinBlend = 1.17549435e-38;  // below this a blend is hard (catalogue.h)
 
@@ -28,12 +46,12 @@ template <typename T> T sphere(V3<T> p, T r) { return length(p) - r; }
 
 template <typename T> T box(V3<T> p, V3<T> b) {
   V3<T> q = vabs(p) - b;
-  return length(vmax(q, T(0))) + std::min(std::max(q.x, std::max(q.y, q.z)), T(0));
+  return length(vmax(q, T(0))) + min_(max_(q.x, max_(q.y, q.z)), T(0));
 }
 
 template <typename T> T round_box(V3<T> p, V3<T> b, T r) {
   V3<T> q = vabs(p) - b + V3<T>(r);
-  return length(vmax(q, T(0))) + std::min(std::max(q.x, std::max(q.y, q.z)), T(0)) - r;
+  return length(vmax(q, T(0))) + min_(max_(q.x, max_(q.y, q.z)), T(0)) - r;
 }
 
 template <typename T> T torus(V3<T> p, T major, T minor) {
@@ -49,18 +67,18 @@ template <typename T> T capsule(V3<T> p, V3<T> a, V3<T> b, T r) {
 }
 
 template <typename T> T capped_cylinder(V3<T> p, T h, T r) {
-  V2<T> d = V2<T>(std::fabs(length(V2<T>(p.x, p.z))), std::fabs(p.y)) - V2<T>(r, h);
-  return std::min(std::max(d.x, d.y), T(0)) + length(vmax(d, T(0)));
+  V2<T> d = V2<T>(length(V2<T>(p.x, p.z)), abs_(p.y)) - V2<T>(r, h);
+  return min_(max_(d.x, d.y), T(0)) + length(vmax(d, T(0)));
 }
 
 template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
   V2<T> q(length(V2<T>(p.x, p.z)), p.y);
   V2<T> k1(r2, h);
   V2<T> k2(r2 - r1, T(2) * h);
-  V2<T> ca(q.x - std::min(q.x, q.y < T(0) ? r1 : r2), std::fabs(q.y) - h);
+  V2<T> ca(q.x - min_(q.x, q.y < T(0) ? r1 : r2), abs_(q.y) - h);
   V2<T> cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / dot(k2, k2), T(0), T(1));
   T s = (cb.x < T(0) && ca.y < T(0)) ? T(-1) : T(1);
-  return s * std::sqrt(std::min(dot(ca, ca), dot(cb, cb)));
+  return s * sqrt_(min_(dot(ca, ca), dot(cb, cb)));
 }
 
 template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - offset; }
@@ -69,7 +87,7 @@ template <typename T> T ellipsoid(V3<T> p, V3<T> r) {
   T k0 = length(p / r);
   T k1 = length(p / (r * r));
   // At the centre both are 0; the distance there is the smallest semi-axis, inside.
-  return k1 > T(0) ? k0 * (k0 - T(1)) / k1 : -std::min(r.x, std::min(r.y, r.z));
+  return k1 > T(0) ? k0 * (k0 - T(1)) / k1 : -min_(r.x, min_(r.y, r.z));
 }
 
 template <typename T> T octahedron(V3<T> p, T s) {
@@ -85,22 +103,22 @@ template <typename T> T octahedron(V3<T> p, T s) {
 }
 
 template <typename T> T smin_quadratic(T a, T b, T k) {
-  if (k < T(kMinBlend)) return std::min(a, b);
-  T h = std::max(k - std::fabs(a - b), T(0)) / k;
-  return std::min(a, b) - h * h * k * T(0.25);
+  if (k < T(kMinBlend)) return min_(a, b);
+  T h = max_(k - abs_(a - b), T(0)) / k;
+  return min_(a, b) - h * h * k * T(0.25);
 }
 
 template <typename T> T smin_cubic(T a, T b, T k) {
-  if (k < T(kMinBlend)) return std::min(a, b);
-  T h = std::max(k - std::fabs(a - b), T(0)) / k;
-  return std::min(a, b) - h * h * h * k * T(0.16666666666666666);
+  if (k < T(kMinBlend)) return min_(a, b);
+  T h = max_(k - abs_(a - b), T(0)) / k;
+  return min_(a, b) - h * h * h * k * T(0.16666666666666666);
 }
 
 // Shifted by the minimum so one exponent is exactly 0: no underflow to log2(0) for distant points.
 template <typename T> T smin_exponential(T a, T b, T k) {
-  if (k < T(kMinBlend)) return std::min(a, b);
-  T m = std::min(a, b);
-  return m - k * std::log2(std::exp2((m - a) / k) + std::exp2((m - b) / k));
+  if (k < T(kMinBlend)) return min_(a, b);
+  T m = min_(a, b);
+  return m - k * log2_(exp2_((m - a) / k) + exp2_((m - b) / k));
 }
 
 template <typename T> T smin(int kernel, T a, T b, T k) {
@@ -119,7 +137,7 @@ template <typename T> T repeat_axis(T x, T c) {
 template <typename T> T repeat_finite_axis(T x, T s, T n) {
   if (!(s > T(0))) return x;
   T shifted = x + s * ((n - T(1)) * T(0.5));
-  T index = clamp(std::floor(shifted / s + T(0.5)), T(0), n - T(1));
+  T index = clamp(floor_(shifted / s + T(0.5)), T(0), n - T(1));
   return shifted - s * index;
 }
 

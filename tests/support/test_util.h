@@ -38,7 +38,7 @@ double max_field_difference(const Module& a, const Module& b, const std::vector<
   Evaluator<T> ea(a), eb(b);
   double worst = 0;
   for (const auto& p : points) {
-    glm::vec<3, T> q(static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z));
+    typename Evaluator<T>::vec3 q(static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z));
     double da = static_cast<double>(ea.distance(q)), db = static_cast<double>(eb.distance(q));
     double diff = std::fabs(da - db) / std::max(1.0, std::fabs(da));
     if (!(diff <= worst)) worst = diff;  // NaN counts as the worst

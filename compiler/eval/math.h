@@ -1,0 +1,41 @@
+#pragma once
+// The scalar functions the CPU kinds use, for float, double and Dual. GLSL's definitions where C's
+// differ: min(x, y) = y < x ? y : x, max(x, y) = x < y ? y : x, mod(x, y) = x - y*floor(x/y).
+#include <cmath>
+
+#include "eval/dual.h"
+
+namespace sdfc::cpu {
+
+template <typename T> T min_(T a, T b) { return b < a ? b : a; }
+template <typename T> T max_(T a, T b) { return a < b ? b : a; }
+template <typename T> T clamp_(T x, T lo, T hi) { return min_(max_(x, lo), hi); }
+
+inline float sqrt_(float x) { return std::sqrt(x); }
+inline double sqrt_(double x) { return std::sqrt(x); }
+inline float abs_(float x) { return std::fabs(x); }
+inline double abs_(double x) { return std::fabs(x); }
+inline float floor_(float x) { return std::floor(x); }
+inline double floor_(double x) { return std::floor(x); }
+inline float exp2_(float x) { return std::exp2(x); }
+inline double exp2_(double x) { return std::exp2(x); }
+inline float log2_(float x) { return std::log2(x); }
+inline double log2_(double x) { return std::log2(x); }
+
+// At 0 the derivative of sqrt is infinite; 0 is taken instead (the subgradient of length() at the
+// origin), so a gradient at a primitive's centre is zero rather than NaN.
+template <typename S> Dual<S> sqrt_(Dual<S> a) {
+  S r = std::sqrt(a.v);
+  return scale_d(a, r, r > S(0) ? S(0.5) / r : S(0));
+}
+template <typename S> Dual<S> abs_(Dual<S> a) { return a.v < S(0) ? -a : a; }
+template <typename S> Dual<S> floor_(Dual<S> a) { return Dual<S>(std::floor(a.v)); }
+template <typename S> Dual<S> exp2_(Dual<S> a) {
+  S e = std::exp2(a.v);
+  return scale_d(a, e, e * S(0.69314718055994531));
+}
+template <typename S> Dual<S> log2_(Dual<S> a) { return scale_d(a, std::log2(a.v), S(1.4426950408889634) / a.v); }
+
+template <typename T> T mod_(T x, T y) { return x - y * floor_(x / y); }
+
+}  // namespace sdfc::cpu
