@@ -13,6 +13,7 @@ add_library(sdfc_compiler STATIC
   passes/constant_fold.cpp
   passes/simplify.cpp
   passes/dead_nodes.cpp
+  passes/lipschitz.cpp
   passes/pipeline.cpp
   eval/eval.cpp
   glsl/emit.cpp

@@ -66,7 +66,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   return out;
 }
 
-nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target) {
+nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz) {
   using nlohmann::json;
   json list = json::array();
   auto numbers = [](const std::vector<double>& v) {
@@ -95,7 +95,7 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
     if (!u.max.empty()) e["max"] = u.max.size() == 1 ? json(numbers(u.max)[0]) : numbers(u.max);
     list.push_back(e);
   }
-  json doc = {{"target", target_name(target)}, {"uniforms", list}};
+  json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"uniforms", list}};
   if (target == Target::Vulkan450) doc["block"] = {{"name", "SdfcParams"}, {"layout", "std140"}, {"set", 0}, {"binding", 0}};
   return doc;
 }

@@ -41,7 +41,8 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
 void validate_generated(const GlslCode& code, Target target, const Module& m, std::vector<std::uint32_t>* spirv);
 
 // The uniform list for engine integration (--uniforms FILE).
-nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target);
+// `lipschitz` is the scene's bound: an engine's own raymarcher should step distance / lipschitz.
+nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz);
 
 std::string base_name(const std::string& path);
 

@@ -36,7 +36,7 @@ TEST_CASE("every kind has a CPU implementation with finite results") {
       // float and double may pick different cells there (spec/tolerance.md).
       for (const auto& p : random_points(3, 300, 3.0)) {
         float f = ef.distance({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
-        double d = ed.distance(p);
+        double d = ed.distance_at(p);
         REQUIRE(std::isfinite(f));
         REQUIRE(std::isfinite(d));
         // Float vs double of the same graph: relative 1e-4 of max(1, |d|) covers float rounding of

@@ -137,8 +137,8 @@ std::vector<NodeKind> build() {
                {vec_opt("normal", {0, 1, 0}, kAny, "outward normal, any non-zero length"),
                 flt_opt("offset", 0.0, kAny, "signed distance of the plane from the origin along the normal")}});
   v.push_back({KindId::Ellipsoid, "ellipsoid", Category::Primitive, "an axis-aligned ellipsoid",
-               "k0 = length(p/radii); k1 = length(p/(radii*radii)); k0*(k0-1)/k1 (-min(radii) at the centre)",
-               Exactness::Bound, "a bound everywhere except on spheres (equal radii)",
+               "(length(p/radii) - 1) * min(radii)",
+               Exactness::Bound, "a bound with Lipschitz constant 1; exact for spheres (equal radii)",
                {vec("radii", kPositive, "semi-axes")}});
   v.push_back({KindId::Octahedron, "octahedron", Category::Primitive,
                "a regular octahedron with vertices at distance size on each axis",

@@ -32,12 +32,15 @@ compile options:
   --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON
   --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)
   --no-opt           skip the optimization passes
-  --stats            print node counts before and after each pass (to standard error)
+  --stats            print node counts before and after each pass, and the scene's Lipschitz
+                     bound (to standard error)
   --dump-ir          print the IR as text to standard output instead of the GLSL
                      (the optimized IR; with --no-opt the lowered one)
 
 eval options:
   --double           evaluate in double precision (the reference) instead of float (as GLSL)
+  --gradient         also print the gradient (exact, by dual numbers in double) and central
+                     differences beside it as a cross-check
   --no-opt           evaluate the unoptimized IR
 
 Exit codes:
@@ -133,9 +136,10 @@ int cmd_compile(int argc, char** argv) {
     std::fprintf(stderr, "%-14s %8zu %8s %8zu %8s\n", "lowered", out.lowered.size(), "", out.lowered.shape_count(), "");
     for (const auto& s : out.stats)
       std::fprintf(stderr, "%-14s %8zu %8zu %8zu %8zu\n", s.pass.c_str(), s.nodes_before, s.nodes_after, s.shapes_before, s.shapes_after);
+    std::fprintf(stderr, "Lipschitz bound of the scene: %s\n", shortest_double(scene_lipschitz(out.module)).c_str());
   }
   if (a.has("--uniforms")) {
-    std::string text = uniforms_json(out.uniforms, opt.target).dump(2) + "\n";
+    std::string text = uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module)).dump(2) + "\n";
     if (!write_file(a.get("--uniforms"), text.data(), text.size()))
       throw UsageError{"cannot write " + a.get("--uniforms")};
   }
@@ -150,7 +154,7 @@ int cmd_compile(int argc, char** argv) {
 }
 
 int cmd_eval(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt"}, {});
+  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt", "--gradient"}, {});
   if (a.positional.size() != 4) throw UsageError{"eval takes a scene file and three coordinates"};
   double xyz[3];
   for (int i = 0; i < 3; ++i) {
@@ -164,6 +168,18 @@ int cmd_eval(int argc, char** argv) {
   if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
   Module m = lower_scene(scene);
   if (!a.has("--no-opt")) m = optimize(m);
+  if (a.has("--gradient")) {
+    // Exact gradient by dual numbers (double), with central differences beside it as a cross-check.
+    Evaluator<Dual<double>> dual(m);
+    Evaluator<double> plain(m);
+    glm::dvec3 p(xyz[0], xyz[1], xyz[2]);
+    DistanceGradient g = gradient_at(dual, p);
+    glm::dvec3 fd = finite_difference_gradient(plain, p, 1e-6);
+    std::printf("distance %s\ngradient %s %s %s\nfinite differences (h = 1e-6) %.9g %.9g %.9g\n",
+                shortest_double(g.distance).c_str(), shortest_double(g.gradient.x).c_str(),
+                shortest_double(g.gradient.y).c_str(), shortest_double(g.gradient.z).c_str(), fd.x, fd.y, fd.z);
+    return kExitOk;
+  }
   if (a.has("--double")) {
     Evaluator<double> e(m);
     std::printf("%s\n", shortest_double(e.distance({xyz[0], xyz[1], xyz[2]})).c_str());

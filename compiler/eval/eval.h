@@ -35,6 +35,10 @@ class Evaluator {
   explicit Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides = {});
 
   T distance(const vec3& p) const;
+  // The same at a double-precision point, rounded to the evaluator's precision first.
+  T distance_at(const glm::dvec3& p) const {
+    return distance(vec3(T(static_cast<S>(p.x)), T(static_cast<S>(p.y)), T(static_cast<S>(p.z))));
+  }
   // Distances of n points into out[0..n), in batches of kBatch.
   void distances(const vec3* points, std::size_t n, T* out) const;
   // The same, split over `threads` threads (0: one per hardware thread).

@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "eval/eval.h"
+#include "passes/pass.h"
 #include "support/float_format.h"
 
 namespace sdfc {
@@ -182,7 +183,9 @@ SceneGlsl GlslWriter::finish(NodeId root) {
 
 SceneGlsl emit_scene(const Module& m, Target target) {
   GlslWriter w(m, target);
-  return w.finish(m.root);
+  SceneGlsl out = w.finish(m.root);
+  out.lipschitz = scene_lipschitz(m);
+  return out;
 }
 
 GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target target) {

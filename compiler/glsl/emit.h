@@ -34,6 +34,7 @@ struct GlslCode {
 };
 
 struct SceneGlsl {
+  double lipschitz = 1.0;  // the scene's Lipschitz bound; the full shader's march steps d / lipschitz
   std::vector<UniformInfo> uniforms;
   GlslCode globals;   // const arrays
   GlslCode helpers;   // only the helpers used

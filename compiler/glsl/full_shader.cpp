@@ -1,6 +1,7 @@
 // A complete fragment shader around sceneSDF: camera uniforms, a plain sphere-tracing loop,
 // tetrahedral normals and simple shading, so the output can be dropped into another engine as is.
 #include "glsl/emit.h"
+#include "support/float_format.h"
 
 namespace sdfc {
 
@@ -57,7 +58,7 @@ void main() {
       hit = true;
       break;
     }
-    t += d;
+    t += @STEP@;
     if (t > SDFC_MAX_DISTANCE) break;
   }
   vec3 background = mix(vec3(0.08, 0.09, 0.11), vec3(0.35, 0.42, 0.52), 0.5 + 0.5 * rd.y);
@@ -71,6 +72,9 @@ void main() {
   }
   sdfc_frag_color = vec4(pow(color, vec3(0.4545)), 1.0);
 })";
+  // Step by d / L for a scene whose Lipschitz bound L exceeds 1; a 1-Lipschitz scene pays nothing.
+  std::string step = s.lipschitz > 1.0 ? "d * " + glsl_float(static_cast<float>(1.0 / s.lipschitz)) + "" : "d";
+  text.replace(text.find("@STEP@"), 6, step);
   std::size_t start = 0;
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);

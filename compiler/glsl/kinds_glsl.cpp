@@ -63,10 +63,9 @@ mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
   return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
 })"},
-      {"sdfc_ellipsoid", {}, R"(float sdfc_ellipsoid(vec3 p, vec3 r) {
-  float k0 = length(p / r);
-  float k1 = length(p / (r * r));
-  return k1 > 0.0 ? k0 * (k0 - 1.0) / k1 : -min(r.x, min(r.y, r.z));
+      {"sdfc_ellipsoid", {}, R"(// A bound with Lipschitz constant 1 (exact for spheres): safe to sphere-trace.
+float sdfc_ellipsoid(vec3 p, vec3 r) {
+  return (length(p / r) - 1.0) * min(r.x, min(r.y, r.z));
 })"},
       {"sdfc_octahedron", {}, R"(float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);

@@ -14,6 +14,10 @@ Module constant_fold(const Module& m);
 Module simplify(const Module& m);
 Module eliminate_dead_nodes(const Module& m);
 
+// Analysis: per node, an upper bound on the gradient norm of its field (0 for value nodes).
+std::vector<double> lipschitz_bounds(const Module& m);
+double scene_lipschitz(const Module& m);
+
 struct PassStats {
   std::string pass;
   std::size_t nodes_before, nodes_after;

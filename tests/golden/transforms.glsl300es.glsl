@@ -40,10 +40,9 @@ float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
   return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
 }
+// A bound with Lipschitz constant 1 (exact for spheres): safe to sphere-trace.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
-  float k0 = length(p / r);
-  float k1 = length(p / (r * r));
-  return k1 > 0.0 ? k0 * (k0 - 1.0) / k1 : -min(r.x, min(r.y, r.z));
+  return (length(p / r) - 1.0) * min(r.x, min(r.y, r.z));
 }
 float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);

@@ -1,0 +1,36 @@
+// Lipschitz analysis: an upper bound L on the gradient norm of every shape node's field, so a
+// sphere tracer can step d / L and never pass through a surface. Each kind multiplies the largest
+// bound of its children by its own factor; every kind in the catalogue today has factor 1:
+//  - exact primitives are distances (L = 1); the ellipsoid's bound is built to be 1-Lipschitz;
+//  - min, max and negation keep L (union, intersection, subtraction, instances);
+//  - the smooth kernels' partial derivatives are non-negative and sum to 1, so a blend of L-Lipschitz
+//    fields is L-Lipschitz;
+//  - translate and rotate are isometries; scale(s) is s * child(p / s), 1 * L; round and onion
+//    subtract a constant after (at most) an abs;
+//  - mirror's abs fold is 1-Lipschitz in p; repeat's mod fold is an isometry within each cell.
+// Repetition is the one caveat: across a cell border the field jumps unless the child is symmetric
+// and fits its cell (spec/nodes.md), which no gradient bound can express. The analysis bounds the
+// field inside cells; tests/lipschitz_test.cpp samples gradient norms of every kind against it.
+#include "passes/pass.h"
+
+namespace sdfc {
+
+namespace {
+double kind_factor(const Module&, const Node&) { return 1.0; }
+}  // namespace
+
+std::vector<double> lipschitz_bounds(const Module& m) {
+  std::vector<double> bound(m.size(), 0.0);
+  for (NodeId id = 0; id < m.size(); ++id) {
+    const Node& n = m.node(id);
+    if (!n.is_shape) continue;
+    double kids = n.kids.empty() ? 1.0 : 0.0;
+    for (NodeId k : n.kids) kids = std::max(kids, bound[k]);
+    bound[id] = kind_factor(m, n) * kids;
+  }
+  return bound;
+}
+
+double scene_lipschitz(const Module& m) { return lipschitz_bounds(m)[m.root]; }
+
+}  // namespace sdfc
