@@ -37,6 +37,9 @@ template <typename S> bool operator<=(Dual<S> a, Dual<S> b) { return a.v <= b.v;
 template <typename S> bool operator>=(Dual<S> a, Dual<S> b) { return a.v >= b.v; }
 template <typename S> bool operator==(Dual<S> a, Dual<S> b) { return a.v == b.v; }
 
+template <typename T> struct ScalarOf { using type = T; };
+template <typename S> struct ScalarOf<Dual<S>> { using type = S; };
+
 template <typename S> Dual<S> scale_d(Dual<S> a, S value, S factor) {
   return {value, a.d[0] * factor, a.d[1] * factor, a.d[2] * factor};
 }

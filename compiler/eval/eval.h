@@ -21,9 +21,6 @@ namespace sdfc {
 // Distances past everything: the value of an empty instances node.
 constexpr double kFarDistance = 1e30;
 
-template <typename T> struct ScalarOf { using type = T; };
-template <typename S> struct ScalarOf<Dual<S>> { using type = S; };
-
 template <typename T>
 class Evaluator {
  public:

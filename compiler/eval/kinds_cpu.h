@@ -97,26 +97,26 @@ template <typename T> T octahedron(V3<T> p, T s) {
   if (T(3) * p.x < m) q = p;
   else if (T(3) * p.y < m) q = V3<T>(p.y, p.z, p.x);
   else if (T(3) * p.z < m) q = V3<T>(p.z, p.x, p.y);
-  else return m * T(0.57735027);
-  T k = clamp(T(0.5) * (q.z - q.y + s), T(0), s);
+  else return m * lit<T>(0.57735027);
+  T k = clamp(lit<T>(0.5) * (q.z - q.y + s), T(0), s);
   return length(V3<T>(q.x, q.y - s + k, q.z - k));
 }
 
 template <typename T> T smin_quadratic(T a, T b, T k) {
-  if (k < T(kMinBlend)) return min_(a, b);
+  if (k < lit<T>(kMinBlend)) return min_(a, b);
   T h = max_(k - abs_(a - b), T(0)) / k;
-  return min_(a, b) - h * h * k * T(0.25);
+  return min_(a, b) - h * h * k * lit<T>(0.25);
 }
 
 template <typename T> T smin_cubic(T a, T b, T k) {
-  if (k < T(kMinBlend)) return min_(a, b);
+  if (k < lit<T>(kMinBlend)) return min_(a, b);
   T h = max_(k - abs_(a - b), T(0)) / k;
-  return min_(a, b) - h * h * h * k * T(0.16666666666666666);
+  return min_(a, b) - h * h * h * k * lit<T>(0.16666666666666666);
 }
 
 // Shifted by the minimum so one exponent is exactly 0: no underflow to log2(0) for distant points.
 template <typename T> T smin_exponential(T a, T b, T k) {
-  if (k < T(kMinBlend)) return min_(a, b);
+  if (k < lit<T>(kMinBlend)) return min_(a, b);
   T m = min_(a, b);
   return m - k * log2_(exp2_((m - a) / k) + exp2_((m - b) / k));
 }
@@ -131,13 +131,13 @@ template <typename T> T smin(int kernel, T a, T b, T k) {
 
 template <typename T> T repeat_axis(T x, T c) {
   if (!(c > T(0))) return x;
-  return mod(x + T(0.5) * c, c) - T(0.5) * c;
+  return mod(x + lit<T>(0.5) * c, c) - lit<T>(0.5) * c;
 }
 
 template <typename T> T repeat_finite_axis(T x, T s, T n) {
   if (!(s > T(0))) return x;
-  T shifted = x + s * ((n - T(1)) * T(0.5));
-  T index = clamp(floor_(shifted / s + T(0.5)), T(0), n - T(1));
+  T shifted = x + s * ((n - T(1)) * lit<T>(0.5));
+  T index = clamp(floor_(shifted / s + lit<T>(0.5)), T(0), n - T(1));
   return shifted - s * index;
 }
 

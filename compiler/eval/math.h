@@ -7,6 +7,9 @@
 
 namespace sdfc::cpu {
 
+// A literal in the evaluator's precision: T(lit<T>(0.25)) rounds once, to float for float and Dual<float>.
+template <typename T> T lit(double v) { return T(static_cast<typename ScalarOf<T>::type>(v)); }
+
 template <typename T> T min_(T a, T b) { return b < a ? b : a; }
 template <typename T> T max_(T a, T b) { return a < b ? b : a; }
 template <typename T> T clamp_(T x, T lo, T hi) { return min_(max_(x, lo), hi); }
