@@ -20,6 +20,10 @@ find_package(glm CONFIG REQUIRED)
 add_subdirectory(compiler)
 add_subdirectory(runtime)
 
+# The CLI fronts both layers: it compiles (compiler/) and runs shaders headless (runtime/).
+add_executable(sdfc compiler/cli/main.cpp)
+target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_gl)
+
 option(SDFC_BUILD_TESTS "Build the Catch2 test suite" ON)
 if(SDFC_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,9 @@ add_library(sdfc_compiler STATIC
   passes/lipschitz.cpp
   passes/pipeline.cpp
   eval/eval.cpp
+  check/tolerance.cpp
+  check/sample_points.cpp
+  check/differential.cpp
   glsl/emit.cpp
   glsl/kinds_glsl.cpp
   glsl/full_shader.cpp
@@ -31,6 +34,3 @@ target_link_libraries(sdfc_compiler PUBLIC nlohmann_json::nlohmann_json glm::glm
 # multiply-add contraction, so it computes exactly the float operations it spells out.
 set_source_files_properties(eval/eval.cpp passes/constant_fold.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-fast-math")
-
-add_executable(sdfc cli/main.cpp)
-target_link_libraries(sdfc PRIVATE sdfc_compiler)

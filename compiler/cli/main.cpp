@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "catalogue/docs.h"
+#include "check/sample_points.h"
+#include "gl/shader_check.h"
 #include "driver.h"
 #include "eval/eval.h"
 #include "support/float_format.h"
@@ -19,6 +21,11 @@ Usage:
   sdfc compile SCENE [options]   compile a scene to GLSL (validated by glslang)
   sdfc eval SCENE X Y Z [options]
                                  evaluate the scene's distance at a point on the CPU
+  sdfc check SCENE [--points N] [--seed S]
+                                 run the generated GLSL on headless OpenGL (EGL) and hold it, the
+                                 float interpreter and the unoptimized IR against the double-precision
+                                 interpreter on N points (default 200000); exit 0 within the tolerance
+                                 policy (spec/tolerance.md), 1 outside it
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -45,9 +52,11 @@ eval options:
 
 Exit codes:
   0  success
-  1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...)
+  1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...);
+     for check and fuzz: a comparison outside the tolerance policy
   2  bad usage: unknown command or option, missing argument
   3  internal error: a bug in sdfc (please report it with the scene)
+  4  no OpenGL: check and fuzz could not create a headless OpenGL context
 
 The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.
 )";
@@ -191,6 +200,46 @@ int cmd_eval(int argc, char** argv) {
   return kExitOk;
 }
 
+std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallback, std::size_t lo, std::size_t hi) {
+  if (!a.has(name)) return fallback;
+  const std::string v = a.get(name);
+  char* end = nullptr;
+  unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || v[0] == '-' || n < lo || n > hi)
+    throw UsageError{name + " takes a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'"};
+  return static_cast<std::size_t>(n);
+}
+
+std::unique_ptr<gl::HeadlessContext> open_gl() {
+  std::string why;
+  auto ctx = gl::HeadlessContext::create(&why);
+  if (!ctx) std::fprintf(stderr, "sdfc: cannot create a headless OpenGL context: %s\n", why.c_str());
+  return ctx;
+}
+
+int cmd_check(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {}, {"--points", "--seed"});
+  if (a.positional.size() != 1) throw UsageError{"check takes one scene file"};
+  std::size_t n = count_arg(a, "--points", 200000, 64, 50000000);
+  std::uint64_t seed = count_arg(a, "--seed", 1, 0, ~0ull >> 1);
+  DiagnosticSink sink(a.positional[0]);
+  Scene scene;
+  if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
+  auto ctx = open_gl();
+  if (!ctx) return 4;
+  Module m = optimize(lower_scene(scene));
+  PointSet pts = check_points(m, n, seed);
+  std::printf("check %s: %zu points (seed %llu): %zu at the origin and axes, %zu random, %zu on fold planes, "
+              "%zu on repeat cell borders, %zu near the surface, %zu far\n",
+              a.positional[0].c_str(), pts.points.size(), static_cast<unsigned long long>(seed), pts.origin_and_axes,
+              pts.random, pts.planes, pts.cell_borders, pts.near_surface, pts.far);
+  gl::ShaderCheck r = gl::check_scene(*ctx, scene, pts.points);
+  for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
+    std::printf("%s\n  %s\n", d->summary().c_str(), d->ok() ? "PASS" : "FAIL");
+  std::printf("%s\n", r.ok() ? "check passed" : "check FAILED: differences outside the tolerance policy");
+  return r.ok() ? kExitOk : kExitBadInput;
+}
+
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
@@ -204,6 +253,7 @@ int run(int argc, char** argv) {
   }
   if (cmd == "compile") return cmd_compile(argc, argv);
   if (cmd == "eval") return cmd_eval(argc, argv);
+  if (cmd == "check") return cmd_check(argc, argv);
   if (cmd == "catalogue") {
     Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
     if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
@@ -216,7 +266,7 @@ int run(int argc, char** argv) {
     std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "catalogue", "schema"});
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "catalogue", "schema"});
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

@@ -1,0 +1,82 @@
+#include "check/differential.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "eval/eval.h"
+#include "support/float_format.h"
+
+namespace sdfc {
+
+namespace {
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
+
+std::string DifferentialReport::summary() const {
+  std::string s = tested_name + " vs double reference: " + std::to_string(points) + " points, " +
+                  std::to_string(outside) + " outside the budget";
+  if (non_finite) s += " (" + std::to_string(non_finite) + " NaN or Inf)";
+  if (rescued_by_neighbour) s += ", " + std::to_string(rescued_by_neighbour) + " within it only at a neighbour (field jumps)";
+  s += "\n  worst: error " + fmt(worst.error) + " at (" + fmt(worst.point.x) + ", " + fmt(worst.point.y) + ", " +
+       fmt(worst.point.z) + "), reference " + fmt(worst.reference) + ", tested " + fmt(worst.tested) + ", budget " +
+       fmt(worst.budget) + " (" + fmt(worst.budget > 0 ? 100.0 * worst.error / worst.budget : 0.0) + "% of budget)";
+  s += "\n  policy: budget(p) = " + fmt(policy.ulps_per_unit) + " ulp(1) * M";
+  if (policy.uniform_rotations) s += " + " + std::to_string(policy.uniform_rotations) + " * 2^-11 * M";
+  s += ", M = 1 + " + fmt(policy.scene_scale) + " + max|p_i|; longest path " + std::to_string(policy.path_length) + " nodes";
+  return s;
+}
+
+DifferentialReport compare_to_reference(const Module& m, const std::vector<glm::dvec3>& points,
+                                        const std::vector<double>& tested, const std::string& tested_name) {
+  DifferentialReport r;
+  r.tested_name = tested_name;
+  r.policy = tolerance_policy(m);
+  r.points = points.size();
+  Evaluator<double> ref(m);
+  std::vector<cpu::V3<double>> pts;
+  pts.reserve(points.size());
+  for (const auto& p : points) pts.push_back({p.x, p.y, p.z});
+  std::vector<double> expected(points.size());
+  ref.distances_parallel(pts.data(), pts.size(), expected.data());
+  double worst_ratio = -1;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    PointResult pr{points[i], expected[i], tested[i], std::fabs(tested[i] - expected[i]), r.policy.budget(points[i])};
+    bool finite = std::isfinite(pr.reference) && std::isfinite(pr.tested);
+    bool pass = finite && pr.error <= pr.budget;
+    if (finite && !pass) {
+      double m_p = 1.0 + r.policy.scene_scale + std::max({std::fabs(points[i].x), std::fabs(points[i].y), std::fabs(points[i].z)});
+      double delta = 4.0 * std::ldexp(1.0, -23) * m_p;
+      for (int axis = 0; axis < 3 && !pass; ++axis) {
+        for (double sign : {-1.0, 1.0}) {
+          cpu::V3<double> q = pts[i];
+          q[axis] += sign * delta;
+          double at_neighbour = std::fabs(ref.distance(q) - pr.tested);
+          if (at_neighbour <= pr.budget) {
+            pass = true;
+            pr.error = at_neighbour;  // the error that counts: against the answer float rounding allows
+            ++r.rescued_by_neighbour;
+            break;
+          }
+        }
+      }
+    }
+    if (!finite) {
+      ++r.non_finite;
+      pr.error = INFINITY;
+    }
+    if (!pass) ++r.outside;
+    // The worst point is the largest error relative to its budget (failures have ratios above 1).
+    double ratio = pr.budget > 0 ? pr.error / pr.budget : (pr.error > 0 ? INFINITY : 0.0);
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      r.worst = pr;
+    }
+  }
+  return r;
+}
+
+}  // namespace sdfc

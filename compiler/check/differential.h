@@ -1,0 +1,37 @@
+#pragma once
+// Holds a float evaluation of a scene (the shader, or the float interpreter) against the double
+// reference, point by point, under the tolerance policy (spec/tolerance.md).
+#include <string>
+#include <vector>
+
+#include "check/tolerance.h"
+#include "ir/ir.h"
+
+namespace sdfc {
+
+struct PointResult {
+  glm::dvec3 point{0.0};
+  double reference = 0, tested = 0, error = 0, budget = 0;
+};
+
+struct DifferentialReport {
+  std::string tested_name;  // "shader (llvmpipe ...)", "float interpreter"
+  TolerancePolicy policy;
+  std::size_t points = 0;
+  std::size_t outside = 0;          // points outside the budget (non-finite ones included)
+  std::size_t non_finite = 0;       // NaN or Inf on either side
+  std::size_t rescued_by_neighbour = 0;  // within budget only at a neighbour (the field jumps there)
+  PointResult worst;                // the point with the largest error / budget
+  bool ok() const { return outside == 0; }
+  std::string summary() const;
+};
+
+// `reference_module` is evaluated in double at each point; `tested[i]` is the float value at points[i].
+// A point passes when |tested - reference| <= budget(p), or, where the field is discontinuous (a
+// repetition cell border), when tested is within budget of the reference at one of the six
+// neighbours p +- delta e_i, delta = 4 * 2^-23 * M(p): float rounding inside the shader moves a point
+// by that much, so either side of a jump is a correct float answer.
+DifferentialReport compare_to_reference(const Module& reference_module, const std::vector<glm::dvec3>& points,
+                                        const std::vector<double>& tested, const std::string& tested_name);
+
+}  // namespace sdfc

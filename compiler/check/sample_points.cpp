@@ -1,0 +1,117 @@
+#include "check/sample_points.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "check/tolerance.h"
+#include "eval/eval.h"
+
+namespace sdfc {
+
+std::uint64_t Rng::next() {
+  // splitmix64: small, fast, and the same sequence everywhere.
+  std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+namespace {
+
+glm::dvec3 as_float(const glm::dvec3& p) {
+  return {static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
+          static_cast<double>(static_cast<float>(p.z))};
+}
+
+}  // namespace
+
+PointSet check_points(const Module& m, std::size_t count, std::uint64_t seed) {
+  count = std::max<std::size_t>(count, 64);
+  Rng rng(seed);
+  PointSet out;
+  auto& pts = out.points;
+  // The extent to probe: the scene's constants set its size; at least 2, at most 100 units.
+  double extent = std::clamp(2.0 + 1.5 * tolerance_policy(m).scene_scale, 2.0, 100.0);
+  auto random_point = [&](double r) { return glm::dvec3(rng.uniform(-r, r), rng.uniform(-r, r), rng.uniform(-r, r)); };
+
+  for (double a : {0.0, 1.0, -1.0, 0.5 * extent}) {
+    pts.push_back({a, 0, 0});
+    pts.push_back({0, a, 0});
+    pts.push_back({0, 0, a});
+  }
+  out.origin_and_axes = pts.size();
+
+  // Planes where folds act: mirror offsets and the coordinate planes.
+  std::vector<std::pair<int, double>> planes = {{0, 0.0}, {1, 0.0}, {2, 0.0}};
+  std::vector<std::pair<int, double>> borders;
+  // A fold's period or offset may be a uniform: probe where its default puts the planes.
+  auto known = [&](NodeId v) -> const std::vector<double>* {
+    const Node& value = m.node(v);
+    if (value.is_const()) return &value.data;
+    if (!value.is_shape && value.value_op() == ValueOp::Uniform)
+      return &m.params[static_cast<std::size_t>(value.attrs[attr::kParam])].default_value;
+    return nullptr;
+  };
+  for (const Node& n : m.nodes()) {
+    if (!n.is_shape) continue;
+    if (n.kind() == KindId::Mirror && known(n.args[0])) {
+      for (int a = 0; a < 3; ++a)
+        if (n.attrs[attr::kAxes] & (1 << a)) planes.push_back({a, (*known(n.args[0]))[static_cast<std::size_t>(a)]});
+    }
+    if ((n.kind() == KindId::Repeat || n.kind() == KindId::RepeatFinite) && known(n.args[0])) {
+      for (int a = 0; a < 3; ++a) {
+        double c = (*known(n.args[0]))[static_cast<std::size_t>(a)];
+        if (c > 0)
+          for (int k = -3; k <= 3; ++k) borders.push_back({a, (k + 0.5) * c});  // cell borders of a centred repeat
+      }
+    }
+  }
+
+  std::size_t n_random = count * 35 / 100, n_planes = count / 10, n_borders = borders.empty() ? 0 : count / 10;
+  std::size_t n_far = count / 20;
+  for (std::size_t i = 0; i < n_random; ++i) pts.push_back(random_point(extent));
+  out.random = n_random;
+  for (std::size_t i = 0; i < n_planes; ++i) {
+    glm::dvec3 p = random_point(extent);
+    auto [axis, at] = planes[rng.below(planes.size())];
+    p[axis] = at;
+    pts.push_back(p);
+  }
+  out.planes = n_planes;
+  for (std::size_t i = 0; i < n_borders; ++i) {
+    glm::dvec3 p = random_point(extent);
+    auto [axis, at] = borders[rng.below(borders.size())];
+    p[axis] = at;
+    pts.push_back(p);
+  }
+  out.cell_borders = n_borders;
+  for (std::size_t i = 0; i < n_far; ++i) {
+    // Far points, out to 1e4: the documented valid range is |p| <= 1e4 (spec/tolerance.md).
+    glm::dvec3 dir = random_point(1.0);
+    double len = glm::length(dir);
+    if (len < 1e-3) dir = {1, 0, 0}, len = 1;
+    pts.push_back(dir / len * std::pow(10.0, rng.uniform(2.0, 4.0)));
+  }
+  out.far = n_far;
+
+  // Near the surface: Newton steps along the exact gradient from random points, then a nudge of at
+  // most 1e-3 so the points straddle the surface.
+  Evaluator<Dual<double>> grad(m);
+  std::size_t remaining = count > pts.size() ? count - pts.size() : 0;
+  for (std::size_t i = 0; i < remaining; ++i) {
+    glm::dvec3 p = random_point(extent);
+    for (int step = 0; step < 4; ++step) {
+      DistanceGradient g = gradient_at(grad, p);
+      double gg = glm::dot(g.gradient, g.gradient);
+      if (!(gg > 1e-12) || !std::isfinite(g.distance) || std::fabs(g.distance) > 1e6) break;
+      p -= g.gradient * (g.distance / gg);
+    }
+    p += random_point(1e-3);
+    pts.push_back(p);
+  }
+  out.near_surface = remaining;
+  for (auto& p : pts) p = as_float(p);
+  return out;
+}
+
+}  // namespace sdfc

@@ -1,0 +1,24 @@
+#pragma once
+// The differential check end to end: compile a scene, run its sceneSDF on the headless GL evaluator
+// and the float interpreter, and hold both against the double-precision reference.
+#include <string>
+#include <vector>
+
+#include "check/differential.h"
+#include "gl/headless_gl.h"
+#include "scene/scene.h"
+
+namespace sdfc::gl {
+
+struct ShaderCheck {
+  DifferentialReport shader;             // GLSL on the GL driver vs the reference
+  DifferentialReport float_interpreter;  // Evaluator<float> vs the reference
+  DifferentialReport unoptimized;        // the unoptimized IR in float vs the (optimized) reference
+  bool ok() const { return shader.ok() && float_interpreter.ok() && unoptimized.ok(); }
+};
+
+// The reference is the optimized IR in double. Throws InternalError when glslang or the driver
+// rejects the generated code.
+ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points);
+
+}  // namespace sdfc::gl
