@@ -97,7 +97,7 @@ template <typename T> T octahedron(V3<T> p, T s) {
   if (T(3) * p.x < m) q = p;
   else if (T(3) * p.y < m) q = V3<T>(p.y, p.z, p.x);
   else if (T(3) * p.z < m) q = V3<T>(p.z, p.x, p.y);
-  else return m * lit<T>(0.57735027);
+  else return m * lit<T>(0.57735026918962573);  // 1/sqrt(3), rounded down in float: never over 1-Lipschitz
   T k = clamp(lit<T>(0.5) * (q.z - q.y + s), T(0), s);
   return length(V3<T>(q.x, q.y - s + k, q.z - k));
 }

@@ -51,7 +51,7 @@ float sdfc_octahedron(vec3 p, float s) {
   if (3.0 * p.x < m) q = p;
   else if (3.0 * p.y < m) q = p.yzx;
   else if (3.0 * p.z < m) q = p.zxy;
-  else return m * 0.57735027;
+  else return m * 0.577350259;  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz)
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return length(vec3(q.x, q.y - s + k, q.z - k));
 }

@@ -1,0 +1,296 @@
+// Numerically hard cases, each on the interpreter (float and double) and on the shader alike:
+// every result finite and correct. Tolerances are stated per test.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "check/sample_points.h"
+#include "support/gl_fixture.h"
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+
+namespace {
+
+struct Values {
+  std::vector<double> f32, f64, shader;
+};
+
+Values evaluate_all(const std::string& json, const std::vector<glm::dvec3>& pts) {
+  Scene s = scene_from(json);
+  Module m = optimize(lower_scene(s));
+  Values v;
+  Evaluator<double> ed(m);
+  for (const auto& p : pts) v.f64.push_back(ed.distance_at(p));
+  v.f32 = float_distances(m, pts);
+  v.shader = shader_distances(s, pts);
+  return v;
+}
+
+void require_finite(const Values& v) {
+  for (std::size_t i = 0; i < v.f64.size(); ++i) {
+    INFO("point " << i << ": f64 " << v.f64[i] << " f32 " << v.f32[i] << " shader " << v.shader[i]);
+    REQUIRE(std::isfinite(v.f64[i]));
+    REQUIRE(std::isfinite(v.f32[i]));
+    REQUIRE(std::isfinite(v.shader[i]));
+  }
+}
+
+// Every side within `tol` of `expected[i]`.
+void require_near(const Values& v, const std::vector<double>& expected, double tol) {
+  require_finite(v);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    INFO("point " << i << ": expected " << expected[i] << " f64 " << v.f64[i] << " f32 " << v.f32[i] << " shader " << v.shader[i]);
+    CHECK(std::fabs(v.f64[i] - expected[i]) <= tol);
+    CHECK(std::fabs(v.f32[i] - expected[i]) <= tol);
+    CHECK(std::fabs(v.shader[i] - expected[i]) <= tol);
+  }
+}
+
+std::vector<glm::dvec3> line(double from, double to, int n) {
+  std::vector<glm::dvec3> pts;
+  for (int i = 0; i < n; ++i) pts.push_back({from + (to - from) * i / (n - 1), 0.3, -0.2});
+  return pts;
+}
+
+std::string blend(const std::string& op, const std::string& k, const std::string& kernel) {
+  return R"({"version": 1, "root": {"op": ")" + op + R"(", "k": )" + k + R"(, "kernel": ")" + kernel +
+         R"(", "children": [{"op": "sphere", "radius": 1}, {"op": "translate", "offset": [1.5, 0, 0], "child": {"op": "box", "half_size": 0.5}}]}})";
+}
+
+std::string uniform_k_blend(const std::string& op, double k, const std::string& kernel) {
+  // k from a uniform: the shader's own guard decides, not the optimizer.
+  return R"({"version": 1, "params": {"k": {"type": "float", "default": )" + std::to_string(k) +
+         R"(, "min": 0, "max": 100}}, "root": {"op": ")" + op + R"(", "k": {"param": "k"}, "kernel": ")" + kernel +
+         R"(", "children": [{"op": "sphere", "radius": 1}, {"op": "translate", "offset": [1.5, 0, 0], "child": {"op": "box", "half_size": 0.5}}]}})";
+}
+
+const char* kKernels[] = {"quadratic", "cubic", "exponential"};
+
+}  // namespace
+
+TEST_CASE("smooth blends at k = 0 equal the hard operation exactly") {
+  auto pts = line(-3, 4, 71);
+  for (const char* kernel : kKernels) {
+    for (const char* ops : {"union", "intersection", "subtraction"}) {
+      std::string hard = std::string(R"({"version": 1, "root": {"op": ")") + ops +
+                         R"(", "children": [{"op": "sphere", "radius": 1}, {"op": "translate", "offset": [1.5, 0, 0], "child": {"op": "box", "half_size": 0.5}}]}})";
+      Values h = evaluate_all(hard, pts);
+      INFO(ops << " " << kernel);
+      for (double k : {0.0}) {
+        Values u = evaluate_all(uniform_k_blend(std::string("smooth_") + ops, k, kernel), pts);
+        require_finite(u);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          CHECK(u.f32[i] == h.f32[i]);       // exactly: the guard returns min/max itself
+          CHECK(u.shader[i] == h.shader[i]);
+          CHECK(u.f64[i] == h.f64[i]);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("smooth blends at tiny k (1e-30) are finite and equal the hard operation to rounding") {
+  auto pts = line(-3, 4, 71);
+  for (const char* kernel : kKernels) {
+    Values hard = evaluate_all(blend("smooth_union", "0", kernel), pts);
+    Values tiny = evaluate_all(uniform_k_blend("smooth_union", 1e-30, kernel), pts);
+    Values tiny_literal = evaluate_all(blend("smooth_union", "1e-30", kernel), pts);
+    INFO(kernel);
+    // The blend moves the result by at most k (exponential: k*log2(2) = k): 1e-30, far below float
+    // resolution of these O(1) distances; 1e-6 covers float rounding of the inputs themselves.
+    require_near(tiny, hard.f64, 1e-6);
+    require_near(tiny_literal, hard.f64, 1e-6);
+  }
+}
+
+TEST_CASE("exponential blends at large k stay finite far away (no underflow to log2(0))") {
+  // k = 32 with distances beyond 4.7 underflows exp2(-k*d) in the unshifted form (numerics.md).
+  std::vector<glm::dvec3> pts;
+  for (double x : {5.0, 10.0, 50.0, 200.0, 1000.0}) pts.push_back({x, x, 0});
+  for (double k : {0.03125, 32.0}) {
+    // Here k is the blend radius; the article's k = 32 is 1/k = 32, so test both spellings.
+    Values v = evaluate_all(uniform_k_blend("smooth_union", k, "exponential"), pts);
+    require_finite(v);
+    Values hard = evaluate_all(R"({"version": 1, "root": {"op": "union", "children": [{"op": "sphere", "radius": 1},
+        {"op": "translate", "offset": [1.5, 0, 0], "child": {"op": "box", "half_size": 0.5}}]}})", pts);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      INFO("k " << k << " point " << i);
+      // Within [min - k, min]: the exponential kernel lowers the minimum by at most k*log2(2) = k.
+      CHECK(v.f64[i] <= hard.f64[i] + 1e-12);
+      CHECK(v.f64[i] >= hard.f64[i] - k - 1e-12);
+      CHECK(std::fabs(v.shader[i] - v.f64[i]) <= 1e-5 * std::max(1.0, std::fabs(v.f64[i])));
+    }
+  }
+}
+
+TEST_CASE("repetition on negative coordinates uses floor-based mod") {
+  const char* scene = R"({"version": 1, "root": {"op": "repeat", "period": [2, 0, 0],
+      "child": {"op": "translate", "offset": [0.25, 0, 0], "child": {"op": "sphere", "radius": 0.5}}}})";
+  // x = -1.75 is in the cell centred at -2; local x = 0.25: at the sphere centre. C's fmod would
+  // give local x = 0.25 - 2 = ... a different cell, and a distance of 1.5 instead of -0.5.
+  std::vector<glm::dvec3> pts = {{-1.75, 0, 0}, {0.25, 0, 0}, {-5.75, 0, 0}, {-0.25, 0, 0}};
+  Values v = evaluate_all(scene, pts);
+  require_near(v, {-0.5, -0.5, -0.5, 0.0}, 1e-6);  // float rounding of O(1) values
+}
+
+TEST_CASE("repetition on cell borders and at mod(x, x) is finite and agrees with one side") {
+  const char* scene = R"({"version": 1, "root": {"op": "repeat", "period": [2, 2, 2], "child": {"op": "sphere", "radius": 0.5}}})";
+  // Cell borders are at odd coordinates (x = 1: mod(x + 1, 2) = mod(2, 2), the mod(x, x) case);
+  // even coordinates are cell centres.
+  std::vector<glm::dvec3> pts = {{1, 0, 0}, {-1, 0, 0}, {2, 0, 0}, {-2, 0, 0}, {1, 1, 1}, {3, -3, 5}};
+  Values v = evaluate_all(scene, pts);
+  // The sphere is symmetric and fits its cell, so both sides of a border agree: |local| = 1 -> 0.5.
+  require_near(v, {0.5, 0.5, -0.5, -0.5, std::sqrt(3.0) - 0.5, std::sqrt(3.0) - 0.5}, 1e-6);
+}
+
+TEST_CASE("a repeat period of 0 leaves that axis alone") {
+  const char* scene = R"({"version": 1, "root": {"op": "repeat", "period": [0, 3, 0], "child": {"op": "sphere", "radius": 1}}})";
+  std::vector<glm::dvec3> pts = {{5, 0, 0}, {5, 3, 0}, {0, 4.5, 0}, {-7, -6, 2}};
+  Values v = evaluate_all(scene, pts);
+  require_near(v, {4.0, 4.0, 0.5, std::sqrt(49.0 + 4.0) - 1.0}, 1e-5);  // float ulps at |p| ~ 7
+}
+
+TEST_CASE("finite repetition equals the brute-force union of all its instances") {
+  const char* finite = R"({"version": 1, "root": {"op": "repeat_finite", "period": [1.5, 2, 0], "count": [3, 2, 1],
+      "child": {"op": "box", "half_size": [0.4, 0.3, 0.5]}}})";
+  std::string brute = R"({"version": 1, "root": {"op": "union", "children": [)";
+  bool first = true;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 2; ++j) {
+      double x = (i - 1) * 1.5, y = (j - 0.5) * 2;
+      brute += std::string(first ? "" : ",") + R"({"op": "translate", "offset": [)" + std::to_string(x) + "," + std::to_string(y) +
+               R"(, 0], "child": {"op": "box", "half_size": [0.4, 0.3, 0.5]}})";
+      first = false;
+    }
+  brute += "]}}";
+  // Boxes that fit their cells and are symmetric: the nearest copy is the one in the point's cell,
+  // so the fold is exact near the copies; far outside the grid, the clamped fold is a bound only.
+  auto pts = random_points(5, 3000, 2.0);
+  Values f = evaluate_all(finite, pts);
+  Values b = evaluate_all(brute, pts);
+  require_finite(f);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    INFO("point " << i);
+    CHECK(f.f64[i] >= b.f64[i] - 1e-12);  // never more negative than the union: never inside a gap
+    if (b.f64[i] < 0.2) CHECK(std::fabs(f.f64[i] - b.f64[i]) <= 1e-12);  // exact near the surface
+    CHECK(std::fabs(f.shader[i] - f.f64[i]) <= 1e-5);
+  }
+}
+
+TEST_CASE("gradients at a primitive's centre, on symmetry planes and at degenerate rotation axes are finite") {
+  const char* scenes[] = {
+      R"({"version": 1, "root": {"op": "sphere", "radius": 1}})",
+      R"({"version": 1, "root": {"op": "box", "half_size": 1}})",
+      R"({"version": 1, "root": {"op": "mirror", "axes": "xyz", "child": {"op": "translate", "offset": [1, 1, 1], "child": {"op": "sphere", "radius": 0.5}}}})",
+      R"({"version": 1, "params": {"axis": {"type": "vec3", "default": [0, 0, 0]}},
+          "root": {"op": "rotate", "axis": {"param": "axis"}, "angle": 30, "child": {"op": "box", "half_size": [1, 0.5, 0.25]}}})",
+  };
+  std::vector<glm::dvec3> pts = {{0, 0, 0}, {0, 1, 0}, {1, 0, 1}, {0, 0, 2}};
+  for (const char* json : scenes) {
+    INFO(json);
+    Module m = optimize(lower_scene(scene_from(json)));
+    Evaluator<Dual<double>> dual(m);
+    Evaluator<double> plain(m);
+    for (const auto& p : pts) {
+      DistanceGradient g = gradient_at(dual, p);
+      REQUIRE(std::isfinite(g.distance));
+      REQUIRE(std::isfinite(g.gradient.x));
+      REQUIRE(std::isfinite(g.gradient.y));
+      REQUIRE(std::isfinite(g.gradient.z));
+      CHECK(glm::length(g.gradient) <= 1.0 + 1e-12);
+    }
+    // The shader's tetrahedral normal (as the full shader computes it) at the same points.
+    std::vector<glm::dvec3> probe;
+    const double h = 0.0005;
+    for (const auto& p : pts)
+      for (glm::dvec3 k : {glm::dvec3(1, -1, -1), glm::dvec3(-1, -1, 1), glm::dvec3(-1, 1, -1), glm::dvec3(1, 1, 1)}) probe.push_back(p + k * h);
+    auto d = shader_distances(scene_from(json), probe);
+    for (double v : d) REQUIRE(std::isfinite(v));
+  }
+}
+
+TEST_CASE("dual-number gradients agree with central differences") {
+  for (const auto& path : example_paths()) {
+    Module m = optimize(lower_scene(scene_from(read_text(path))));
+    Evaluator<Dual<double>> dual(m);
+    Evaluator<double> plain(m);
+    std::size_t compared = 0;
+    for (const auto& p : random_points(9, 400, 4.0)) {
+      DistanceGradient g = gradient_at(dual, p);
+      glm::dvec3 fd = finite_difference_gradient(plain, p, 1e-6);
+      // Central differences are O(h^2) accurate where the field is smooth; skip kinks (min/max seams,
+      // box edges) where the two one-sided slopes differ: there the FD gradient has a norm below 1.
+      if (std::fabs(glm::length(fd) - glm::length(g.gradient)) > 1e-3) continue;
+      ++compared;
+      INFO(path << " at " << p.x << " " << p.y << " " << p.z);
+      CHECK(glm::length(g.gradient - fd) <= 1e-5);  // h^2 * |third derivative| plus 1e-16 / h rounding
+    }
+    CHECK(compared > 300);
+  }
+}
+
+TEST_CASE("zero-size and degenerate primitives are finite and correct") {
+  struct Case {
+    const char* node;
+    glm::dvec3 p;
+    double expected;
+  };
+  const Case cases[] = {
+      {R"({"op": "sphere", "radius": 0})", {0, 0, 0}, 0.0},
+      {R"({"op": "sphere", "radius": 0})", {3, 4, 0}, 5.0},
+      {R"({"op": "box", "half_size": [1, 0, 1]})", {0, 2, 0}, 2.0},
+      {R"({"op": "box", "half_size": 0})", {0, 0, 0}, 0.0},
+      {R"({"op": "torus", "major_radius": 1, "minor_radius": 0})", {1, 0, 0}, 0.0},
+      {R"({"op": "torus", "major_radius": 0, "minor_radius": 0})", {0, 2, 0}, 2.0},
+      {R"({"op": "capsule", "a": [1, 1, 1], "b": [1, 1, 1], "radius": 0.5})", {1, 1, 3}, 1.5},
+      {R"({"op": "capped_cylinder", "half_height": 0, "radius": 1})", {0, 1, 0}, 1.0},
+      {R"({"op": "capped_cone", "half_height": 1, "bottom_radius": 0, "top_radius": 0})", {0, 0, 0}, 0.0},
+      {R"({"op": "octahedron", "size": 0})", {0, 0, 0}, 0.0},
+      {R"({"op": "round_box", "half_size": 0.5, "radius": 0.5})", {2, 0, 0}, 1.5},
+      {R"({"op": "onion", "thickness": 0, "child": {"op": "sphere", "radius": 1}})", {0, 0, 0}, 1.0},
+      {R"({"op": "ellipsoid", "radii": [1, 1, 1]})", {0, 0, 0}, -1.0},
+  };
+  for (const auto& c : cases) {
+    INFO(c.node);
+    Values v = evaluate_all(std::string(R"({"version": 1, "root": )") + c.node + "}", {c.p});
+    require_near(v, {c.expected}, 1e-6);  // float rounding of O(1) values
+  }
+}
+
+TEST_CASE("coordinates far from the origin: within budget to 1e4, finite beyond") {
+  const char* scene = R"({"version": 1, "root": {"op": "union", "children": [
+      {"op": "repeat", "period": [4, 0, 4], "child": {"op": "sphere", "radius": 1}},
+      {"op": "plane", "normal": [0, 1, 0], "offset": -2}]}})";
+  Scene s = scene_from(scene);
+  Module m = optimize(lower_scene(s));
+  std::vector<glm::dvec3> valid, beyond;
+  for (double r : {1e3, 3e3, 1e4}) valid.push_back({r + 0.3, 0.2, -r - 0.7});
+  for (double r : {1e5, 1e6, 1e7, 1e8}) beyond.push_back({r + 0.3, 0.2, -r - 0.7});
+  DifferentialReport in_range = compare_to_reference(m, valid, shader_distances(s, valid), "shader");
+  INFO(in_range.summary());
+  CHECK(in_range.ok());
+  // Past the documented range the float grid is coarser than the features (ulp(1e7) = 1): results
+  // stay finite but are no longer the distance of the scene the user wrote.
+  auto far = shader_distances(s, beyond);
+  for (double d : far) CHECK(std::isfinite(d));
+  Evaluator<float> ef(m);
+  for (const auto& p : beyond) CHECK(std::isfinite(ef.distance_at(p)));
+}
+
+TEST_CASE("extreme but valid sizes stay finite and within the policy") {
+  for (const char* json : {R"({"version": 1, "root": {"op": "sphere", "radius": 1e-6}})",
+                           R"({"version": 1, "root": {"op": "sphere", "radius": 1e6}})",
+                           R"({"version": 1, "root": {"op": "box", "half_size": [1e-5, 1e5, 1]}})",
+                           R"({"version": 1, "root": {"op": "scale", "factor": 1e-4, "child": {"op": "torus", "major_radius": 1, "minor_radius": 0.1}}})",
+                           R"({"version": 1, "root": {"op": "scale", "factor": 1e4, "child": {"op": "octahedron", "size": 1}}})",
+                           R"({"version": 1, "root": {"op": "smooth_union", "k": 1e4, "kernel": "exponential", "children": [{"op": "sphere", "radius": 1}, {"op": "sphere", "radius": 2}]}})"}) {
+    INFO(json);
+    Scene s = scene_from(json);
+    Module m = optimize(lower_scene(s));
+    PointSet pts = check_points(m, 2000, 4);
+    gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+    INFO(r.shader.summary());
+    CHECK(r.ok());
+  }
+}
