@@ -19,6 +19,8 @@ add_library(sdfc_compiler STATIC
   check/tolerance.cpp
   check/sample_points.cpp
   check/differential.cpp
+  check/random_scene.cpp
+  check/shrink.cpp
   glsl/emit.cpp
   glsl/kinds_glsl.cpp
   glsl/full_shader.cpp

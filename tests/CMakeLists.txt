@@ -8,7 +8,7 @@ target_link_libraries(sdfc_test_support PUBLIC sdfc_compiler Catch2::Catch2)
 target_compile_definitions(sdfc_test_support PUBLIC
   SDFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SDFC_BINARY="$<TARGET_FILE:sdfc>")
 
-foreach(suite diagnostics ir passes glsl golden examples catalogue support cli)
+foreach(suite diagnostics ir passes glsl golden examples catalogue support cli lipschitz random_scene)
   add_executable(test_${suite} ${suite}_test.cpp)
   target_link_libraries(test_${suite} PRIVATE sdfc_test_support)
   # The pass and evaluator tests compare float results: no contraction here either.
@@ -18,7 +18,7 @@ foreach(suite diagnostics ir passes glsl golden examples catalogue support cli)
 endforeach()
 
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
-foreach(suite gl)
+foreach(suite gl differential numerics fuzz)
   add_executable(test_${suite} ${suite}_test.cpp)
   target_link_libraries(test_${suite} PRIVATE sdfc_test_support sdfc_gl)
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)

@@ -112,7 +112,7 @@ TEST_CASE("cycles through named nodes are named") {
 TEST_CASE("values out of range say what is allowed") {
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": -1})")), "/root/radius", "radius must be >= 0"));
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "scale", "factor": 0, "child": {"op": "sphere", "radius": 1}})")),
-                  "/root/factor", "factor must be > 0"));
+                  "/root/factor", "factor must be >= 1e-06 and <= 1e+06"));
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "box", "half_size": [1, -2, 1]})")), "/root/half_size/1",
                   "half_size must be >= 0"));
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "ellipsoid", "radii": [1, 0, 1]})")), "/root/radii/1", "radii must be > 0"));

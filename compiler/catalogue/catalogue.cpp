@@ -52,6 +52,7 @@ std::string Range::describe() const {
   if (lo) s += std::string(min_open ? "> " : ">= ") + shortest_double(min);
   if (lo && hi) s += " and ";
   if (hi) s += "<= " + shortest_double(max);
+  if (zero_or_at_least > 0) s = "0 or >= " + shortest_double(zero_or_at_least) + (hi ? " and <= " + shortest_double(max) : "");
   return s.empty() ? "any finite float" : "must be " + s;
 }
 
@@ -71,6 +72,11 @@ namespace {
 const Range kNonNegative{0.0};
 const Range kPositive{0.0, std::numeric_limits<double>::infinity(), true};
 const Range kAny{};
+// Scale factors: p / factor must stay a float with room to spare over |p| <= 1e4 (a factor of
+// 1.2e-38 overflowed to inf; found by sdfc fuzz, seed 201).
+const Range kScaleFactor{1e-6, 1e6};
+// Periods: 0 (not repeated) or at least 1e-3, so |p| / period stays below 2^24 across |p| <= 1e4.
+const Range kPeriod{0.0, std::numeric_limits<double>::infinity(), false, 1e-3};
 
 FieldSpec flt(std::string name, Range r, std::string doc) {
   return {std::move(name), FieldType::Float, true, {}, r, {}, {}, 0, std::move(doc)};
@@ -178,7 +184,7 @@ std::vector<NodeKind> build() {
                 child()}});
   v.push_back({KindId::Scale, "scale", Category::Transform, "uniform scale, distance corrected",
                "child(p / factor) * factor", Exactness::ExactIfChildrenExact, "",
-               {flt("factor", kPositive, "scale factor"), child()}});
+               {flt("factor", kScaleFactor, "scale factor"), child()}});
   v.push_back({KindId::Round, "round", Category::DistanceOffset, "grows the child by radius, rounding edges",
                "child(p) - radius", Exactness::ExactIfChildrenExact, "exact outside when the child is exact",
                {flt("radius", kNonNegative, "offset"), child()}});
@@ -195,12 +201,12 @@ std::vector<NodeKind> build() {
   v.push_back({KindId::Repeat, "repeat", Category::Fold, "infinite repetition with a period per axis",
                "q.a = mod(p.a + period.a/2, period.a) - period.a/2 where period.a > 0; period 0 leaves the axis alone",
                Exactness::Bound, "exact while the child is symmetric and fits in its cell; a bound otherwise",
-               {vec("period", kNonNegative, "cell size per axis; 0 = not repeated"), child()}});
+               {vec("period", kPeriod, "cell size per axis; 0 = not repeated"), child()}});
   v.push_back({KindId::RepeatFinite, "repeat_finite", Category::Fold,
                "count copies per axis, centred on the origin",
                "s = period; n = count; x = p + s*(n-1)/2; q = x - s*clamp(round(x/s), 0, n-1)", Exactness::Bound,
                "exact while the child is symmetric and fits in its cell; a bound otherwise",
-               {vec("period", kNonNegative, "spacing per axis; 0 = not repeated"),
+               {vec("period", kPeriod, "spacing per axis; 0 = not repeated"),
                 {"count", FieldType::CountVec3, false, {1, 1, 1}, Range{1.0, 100000.0}, {}, {}, 0, "copies per axis"},
                 child()}});
   // ---- instances
@@ -223,7 +229,7 @@ std::vector<NodeKind> build() {
                 {"combine", FieldType::Enum, false, {}, {},
                  {"union", "intersection", "subtraction", "smooth_union", "smooth_intersection", "smooth_subtraction"},
                  "subtraction", 0, "how each iteration's body combines with the result so far"},
-                flt_opt("scale", 1.0, kPositive, "uniform scale applied to the body per iteration"),
+                flt_opt("scale", 1.0, kScaleFactor, "uniform scale applied to the body per iteration; scale^(count-1) must stay within [1e-6, 1e6]"),
                 blend_k(), kernel()}});
   return v;
 }

@@ -2,6 +2,7 @@
 // The catalogue of scene node kinds: the one table that the validator, the lowering, the IR printer,
 // the docs table, the JSON Schema and the test generators read. Adding a node kind is one entry here
 // (plus its X-macro line) and its two implementations: CPU in eval/eval.cpp, GLSL in glsl/kinds_glsl.cpp.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -49,7 +50,16 @@ struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_open = false;  // true: min itself is excluded
-  bool contains(double v) const { return (min_open ? v > min : v >= min) && v <= max; }
+  // When positive: a value must be 0 or at least this (repetition periods: a tinier period has more
+  // cells within |p| <= 1e4 than a float can count, and x / period overflows).
+  double zero_or_at_least = 0;
+  bool contains(double v) const {
+    return (min_open ? v > min : v >= min) && v <= max && (v == 0 || !(std::fabs(v) < zero_or_at_least));
+  }
+  // Every value in [lo, hi] is allowed.
+  bool contains_all(double lo, double hi) const {
+    return contains(lo) && contains(hi) && !(zero_or_at_least > 0 && lo < zero_or_at_least && hi > 0);
+  }
   std::string describe() const;  // "must be >= 0", "must be > 0", "any finite float"
 };
 

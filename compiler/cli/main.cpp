@@ -26,6 +26,11 @@ Usage:
                                  float interpreter and the unoptimized IR against the double-precision
                                  interpreter on N points (default 200000); exit 0 within the tolerance
                                  policy (spec/tolerance.md), 1 outside it
+  sdfc fuzz [--graphs N] [--seed S] [--points P] [--no-shrink]
+                                 generate N random scenes (default 100; seeds S, S+1, ...) covering every
+                                 node kind, and check each as `check` does on P points (default 2000);
+                                 on a failure, shrink the scene to a minimal one that still fails, print
+                                 it as JSON, and exit 1
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -240,6 +245,33 @@ int cmd_check(int argc, char** argv) {
   return r.ok() ? kExitOk : kExitBadInput;
 }
 
+int cmd_fuzz(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--no-shrink"}, {"--graphs", "--seed", "--points"});
+  if (!a.positional.empty()) throw UsageError{"fuzz takes no scene: it generates them"};
+  std::size_t graphs = count_arg(a, "--graphs", 100, 1, 100000000);
+  std::uint64_t seed = count_arg(a, "--seed", 1, 0, ~0ull >> 2);
+  std::size_t points = count_arg(a, "--points", 2000, 64, 10000000);
+  auto ctx = open_gl();
+  if (!ctx) return 4;
+  std::printf("fuzz: %zu random graphs from seed %llu, %zu points each, renderer %s\n", graphs,
+              static_cast<unsigned long long>(seed), points, ctx->renderer().c_str());
+  for (std::size_t i = 0; i < graphs; ++i) {
+    gl::FuzzOutcome r = gl::fuzz_graph(*ctx, seed + i, points, !a.has("--no-shrink"));
+    if (!r.ok) {
+      std::printf("graph %zu (seed %llu) FAILED: %s\n", i, static_cast<unsigned long long>(r.seed), r.failure.c_str());
+      std::printf("scene:\n%s\n", r.scene.dump(2).c_str());
+      if (!r.minimal.is_null()) std::printf("minimal failing scene:\n%s\n", r.minimal.dump(2).c_str());
+      return kExitBadInput;
+    }
+    if ((i + 1) % 25 == 0 || i + 1 == graphs) {
+      std::printf("  %zu/%zu graphs passed\n", i + 1, graphs);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("%zu passed, 0 failed\n", graphs);
+  return kExitOk;
+}
+
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
@@ -254,6 +286,7 @@ int run(int argc, char** argv) {
   if (cmd == "compile") return cmd_compile(argc, argv);
   if (cmd == "eval") return cmd_eval(argc, argv);
   if (cmd == "check") return cmd_check(argc, argv);
+  if (cmd == "fuzz") return cmd_fuzz(argc, argv);
   if (cmd == "catalogue") {
     Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
     if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
@@ -266,7 +299,7 @@ int run(int argc, char** argv) {
     std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "catalogue", "schema"});
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "catalogue", "schema"});
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

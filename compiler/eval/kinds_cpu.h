@@ -86,8 +86,11 @@ template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - o
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1, exact for spheres. (Quilez's sharper
 // k0*(k0-1)/k1 was measured at gradient norms of 1.08 for radii 1:2 and 28 for 1:10 outside the
 // surface, and unbounded near the centre, so it could overshoot a sphere tracer.)
+// Written as length(p * (m / r)) - m, m = min(r), so no intermediate exceeds |p|: p / r overflows
+// float for a radius of 1e-30 (found by sdfc fuzz, seed 6).
 template <typename T> T ellipsoid(V3<T> p, V3<T> r) {
-  return (length(p / r) - T(1)) * min_(r.x, min_(r.y, r.z));
+  T m = min_(r.x, min_(r.y, r.z));
+  return length(p * (V3<T>(m) / r)) - m;
 }
 
 template <typename T> T octahedron(V3<T> p, T s) {

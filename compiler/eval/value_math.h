@@ -2,6 +2,7 @@
 // The meaning of the IR's value ops, written once and used twice: by constant folding (in double)
 // and by the CPU evaluator (in float or double). The GLSL spelling in glsl/emit.cpp computes the same
 // formulas; keep the three in step.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -27,16 +28,27 @@ void degree_sincos(T degrees, T& s, T& c) {
   c = std::cos(radians);
 }
 
+// v / |v|, scaled by the largest component first so that tiny vectors (1e-30) do not underflow
+// to a zero length in float; the zero vector gives (0, 1, 0). Found by sdfc fuzz (seed 164: a plane
+// normal of (0, -1e-30, 0) flipped to (0, 1, 0) in float).
+template <typename T>
+void safe_normalize(const T* v, T* out) {
+  T m = std::max(std::fabs(v[0]), std::max(std::fabs(v[1]), std::fabs(v[2])));
+  if (!(m > T(0))) {
+    out[0] = T(0), out[1] = T(1), out[2] = T(0);
+    return;
+  }
+  T x = v[0] / m, y = v[1] / m, z = v[2] / m;
+  T len = std::sqrt(x * x + y * y + z * z);
+  out[0] = x / len, out[1] = y / len, out[2] = z / len;
+}
+
 template <typename T>
 std::vector<T> rotation_axis_angle(const T* axis, T degrees) {
   // The matrix applied to points, M = R(axis, -angle) = transpose(R), so the child turns by +angle.
-  T len = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-  T kx = T(0), ky = T(1), kz = T(0);
-  if (len > T(0)) {
-    kx = axis[0] / len;
-    ky = axis[1] / len;
-    kz = axis[2] / len;
-  }
+  T k[3];
+  safe_normalize(axis, k);
+  T kx = k[0], ky = k[1], kz = k[2];
   T c, s;
   degree_sincos(degrees, s, c);
   T t = T(1) - c;
@@ -81,10 +93,9 @@ std::vector<T> apply_value_op(ValueOp op, const std::vector<const std::vector<T>
       return r;
     }
     case ValueOp::Normalize: {
-      const auto& v = *a[0];
-      T len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      if (!(len > T(0))) return {T(0), T(1), T(0)};
-      return {v[0] / len, v[1] / len, v[2] / len};
+      std::vector<T> r(3);
+      safe_normalize(a[0]->data(), r.data());
+      return r;
     }
     case ValueOp::MatMul: return mat3_mul(*a[0], *a[1]);
     case ValueOp::RotAxisAngle: return rotation_axis_angle(a[0]->data(), (*a[1])[0]);

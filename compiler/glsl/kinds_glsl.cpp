@@ -7,14 +7,16 @@ namespace sdfc {
 const std::vector<HelperSource>& helper_sources() {
   // Listed in output order: a helper comes after the helpers it calls.
   static const std::vector<HelperSource> helpers = {
-      {"sdfc_safe_normalize", {}, R"(vec3 sdfc_safe_normalize(vec3 v) {
-  float l = length(v);
-  return l > 0.0 ? v / l : vec3(0.0, 1.0, 0.0);
+      {"sdfc_safe_normalize", {}, R"(// Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
+vec3 sdfc_safe_normalize(vec3 v) {
+  float m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+  if (!(m > 0.0)) return vec3(0.0, 1.0, 0.0);
+  vec3 w = v / m;
+  return w / length(w);
 })"},
-      {"sdfc_rotation_axis_angle", {}, R"(// The matrix applied to points: the child turns by +degrees about axis.
+      {"sdfc_rotation_axis_angle", {"sdfc_safe_normalize"}, R"(// The matrix applied to points: the child turns by +degrees about axis.
 mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
-  float len = length(axis);
-  vec3 k = len > 0.0 ? axis / len : vec3(0.0, 1.0, 0.0);
+  vec3 k = sdfc_safe_normalize(axis);
   float r = degrees * 0.0174532924;
   float c = cos(r);
   float s = sin(r);
@@ -63,9 +65,11 @@ mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
   return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
 })"},
-      {"sdfc_ellipsoid", {}, R"(// A bound with Lipschitz constant 1 (exact for spheres): safe to sphere-trace.
+      {"sdfc_ellipsoid", {}, R"(// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
+// that nothing overflows for tiny radii.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
-  return (length(p / r) - 1.0) * min(r.x, min(r.y, r.z));
+  float m = min(r.x, min(r.y, r.z));
+  return length(p * (vec3(m) / r)) - m;
 })"},
       {"sdfc_octahedron", {}, R"(float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);

@@ -426,7 +426,7 @@ class Validator {
     for (std::size_t c = c0; c < c1; ++c) {
       double lo = p.is_static ? p.default_value[c] : p.min[c];
       double hi = p.is_static ? p.default_value[c] : p.max[c];
-      if (!r.contains(lo) || !r.contains(hi)) {
+      if (!r.contains_all(lo, hi)) {
         std::string span = p.is_static ? "its default " + shortest_double(lo)
                                         : "its range [" + shortest_double(lo) + ", " + shortest_double(hi) + "]";
         sink_.error(ptr, "param " + in_quotes(p.name) + " can take values outside the range of " + field + ": " + span,
@@ -640,6 +640,19 @@ class Validator {
             sink_.error(pointer_join(n.pointer, "radius"),
                         "radius " + shortest_double(r[0].literal) + " is larger than the smallest half size " + shortest_double(m),
                         "radius <= min(half_size)");
+        }
+        break;
+      }
+      case KindId::Iterate: {
+        const auto& count = n.fields[idx("count")].scalars;
+        const auto& scale = n.fields[idx("scale")].scalars;
+        if (count.size() == 1 && scale.size() == 1 && scale[0].param < 0) {
+          double c = count[0].param < 0 ? count[0].literal : scene_.params[static_cast<std::size_t>(count[0].param)].default_value[0];
+          double smallest_or_largest = c > 1 ? std::pow(scale[0].literal, c - 1) : 1.0;
+          if (smallest_or_largest < 1e-6 || smallest_or_largest > 1e6)
+            sink_.error(pointer_join(n.pointer, "scale"),
+                        "scale " + shortest_double(scale[0].literal) + " to the power count - 1 is " + shortest_double(smallest_or_largest),
+                        "scale^(count-1) within [1e-6, 1e6], like a scale factor");
         }
         break;
       }

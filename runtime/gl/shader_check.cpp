@@ -1,5 +1,8 @@
 #include "gl/shader_check.h"
 
+#include "check/random_scene.h"
+#include "check/sample_points.h"
+#include "check/shrink.h"
 #include "driver.h"
 #include "eval/eval.h"
 
@@ -31,6 +34,47 @@ ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vec
   r.float_interpreter = compare_to_reference(compiled.module, points, evaluate_float(compiled.module, points), "float interpreter");
   r.unoptimized = compare_to_reference(compiled.module, points, evaluate_float(compiled.lowered, points), "unoptimized float interpreter");
   return r;
+}
+
+namespace {
+
+// "" when the scene passes; otherwise what failed. Invalid scenes (a shrink candidate) count as passing.
+std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, std::size_t points, std::uint64_t seed) {
+  DiagnosticSink sink("fuzz.json");
+  Scene scene;
+  if (!load_scene_text(scene_json.dump(), sink, scene)) return "";
+  try {
+    Module m = optimize(lower_scene(scene));
+    PointSet pts = check_points(m, points, seed);
+    ShaderCheck r = check_scene(ctx, scene, pts.points);
+    for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
+      if (!d->ok()) return d->tested_name + " outside the budget\n" + d->summary();
+  } catch (const std::exception& e) {
+    return std::string("exception: ") + e.what();
+  }
+  return "";
+}
+
+// The first words of a failure: the comparison (or "exception"), so shrinking keeps the same kind.
+std::string failure_kind(const std::string& failure) { return failure.substr(0, failure.find(" outside")).substr(0, 40); }
+
+}  // namespace
+
+FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t points, bool shrink) {
+  FuzzOutcome out;
+  out.seed = seed;
+  out.scene = random_scene(seed);
+  out.failure = failure_of(ctx, out.scene, points, seed);
+  out.ok = out.failure.empty();
+  if (!out.ok && shrink) {
+    std::string kind = failure_kind(out.failure);
+    out.minimal = shrink_scene(out.scene, [&](const nlohmann::json& candidate) {
+      std::string f = failure_of(ctx, candidate, points, seed);
+      return !f.empty() && failure_kind(f) == kind;
+    }, 2000);
+    out.failure = failure_of(ctx, out.minimal, points, seed);
+  }
+  return out;
 }
 
 }  // namespace sdfc::gl

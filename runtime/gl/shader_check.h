@@ -21,4 +21,16 @@ struct ShaderCheck {
 // rejects the generated code.
 ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points);
 
+// One random graph through the whole check: points from check_points(seed), all three comparisons.
+// A failure (a comparison outside the budget, or an internal error) is shrunk to a minimal scene
+// that still fails the same way, when `shrink` is set.
+struct FuzzOutcome {
+  std::uint64_t seed = 0;
+  bool ok = true;
+  std::string failure;     // which comparison failed and its report, or the internal error
+  nlohmann::json scene;    // the generated scene
+  nlohmann::json minimal;  // the shrunk scene (set only on failure with shrinking)
+};
+FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t points, bool shrink);
+
 }  // namespace sdfc::gl

@@ -5,10 +5,16 @@ layout(std140, set = 0, binding = 0) uniform SdfcParams {
   float u_spin;
   vec3 u_tilt;
 };
+// Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
+vec3 sdfc_safe_normalize(vec3 v) {
+  float m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+  if (!(m > 0.0)) return vec3(0.0, 1.0, 0.0);
+  vec3 w = v / m;
+  return w / length(w);
+}
 // The matrix applied to points: the child turns by +degrees about axis.
 mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
-  float len = length(axis);
-  vec3 k = len > 0.0 ? axis / len : vec3(0.0, 1.0, 0.0);
+  vec3 k = sdfc_safe_normalize(axis);
   float r = degrees * 0.0174532924;
   float c = cos(r);
   float s = sin(r);
@@ -42,9 +48,11 @@ float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
   return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
 }
-// A bound with Lipschitz constant 1 (exact for spheres): safe to sphere-trace.
+// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
+// that nothing overflows for tiny radii.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
-  return (length(p / r) - 1.0) * min(r.x, min(r.y, r.z));
+  float m = min(r.x, min(r.y, r.z));
+  return length(p * (vec3(m) / r)) - m;
 }
 float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);

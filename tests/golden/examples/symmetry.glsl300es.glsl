@@ -11,9 +11,11 @@ float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
   float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
   return length(pa - ba * h) - r;
 }
-// A bound with Lipschitz constant 1 (exact for spheres): safe to sphere-trace.
+// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
+// that nothing overflows for tiny radii.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
-  return (length(p / r) - 1.0) * min(r.x, min(r.y, r.z));
+  float m = min(r.x, min(r.y, r.z));
+  return length(p * (vec3(m) / r)) - m;
 }
 float sdfc_smin_cubic(float a, float b, float k) {
   if (k < 1.17549435e-38) return min(a, b);

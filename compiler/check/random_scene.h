@@ -1,0 +1,27 @@
+#pragma once
+// Random valid scenes for differential fuzzing. The generator reads the node kinds, their fields,
+// types and ranges from the catalogue, so a kind added there is generated with no edit here; rules
+// that span fields (which the catalogue does not describe) are met by validating each node and
+// drawing again.
+#include <cstddef>
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+namespace sdfc {
+
+struct RandomSceneOptions {
+  std::size_t max_depth = 5;          // node nesting: the root is level 1; at max_depth only leaves
+  std::size_t max_children = 3;       // for node lists (at least the kind's min_children)
+  double share_probability = 0.25;    // chance a child refers to an already generated named node (DAG sharing)
+  double param_probability = 0.2;     // chance a float/vec3 field refers to a uniform param instead of a literal
+  double edge_probability = 0.1;      // chance a numeric value is an edge value (0 where allowed, range minimum, tiny 1e-30, ...)
+};
+
+// A random scene that passes validation (load_scene_text in driver.h), the same JSON for a seed on
+// every platform: std::mt19937_64 is specified bit for bit, the mapping to ranges is our own, and
+// only exactly rounded arithmetic is used. Throws InternalError if it cannot make a valid node of
+// some kind (a catalogue kind whose rules no choice of values satisfies).
+nlohmann::json random_scene(std::uint64_t seed, const RandomSceneOptions& options = {});
+
+}  // namespace sdfc
