@@ -87,6 +87,9 @@ struct NodeKind {
   Exactness exactness;
   std::string exactness_note;  // when the result stops being an exact distance
   std::vector<FieldSpec> fields;
+  // The node's Lipschitz constant is this times the largest of its children's (1 for leaves);
+  // passes/lipschitz.cpp composes it, spec/nodes.md prints it, tests/lipschitz_test.cpp samples it.
+  double lipschitz_factor = 1.0;
   const FieldSpec* field(const std::string& name) const;
 };
 

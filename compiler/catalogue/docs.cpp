@@ -51,14 +51,17 @@ std::string escape_cell(std::string s) {
 }  // namespace
 
 std::string catalogue_markdown() {
-  std::string out = "| op | category | fields | distance | exactness |\n|---|---|---|---|---|\n";
+  std::string out = "| op | category | fields | distance | exactness | Lipschitz |\n|---|---|---|---|---|---|\n";
   for (const auto& k : catalogue()) {
     std::string fields;
     for (const auto& f : k.fields) fields += (fields.empty() ? "" : "<br>") + field_summary(f);
     std::string exact = exactness_name(k.exactness);
     if (!k.exactness_note.empty()) exact += ": " + k.exactness_note;
+    bool has_children = false;
+    for (const auto& f : k.fields) has_children |= f.type == FieldType::Node || f.type == FieldType::NodeList;
+    std::string lipschitz = shortest_double(k.lipschitz_factor) + (has_children ? " × children's" : "");
     out += "| `" + k.op + "` | " + category_name(k.category) + " | " + fields + " | " + escape_cell(k.summary) +
-           ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " |\n";
+           ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " | " + lipschitz + " |\n";
   }
   return out;
 }

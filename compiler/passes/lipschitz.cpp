@@ -1,6 +1,7 @@
 // Lipschitz analysis: an upper bound L on the gradient norm of every shape node's field, so a
 // sphere tracer can step d / L and never pass through a surface. Each kind multiplies the largest
-// bound of its children by its own factor; every kind in the catalogue today has factor 1:
+// bound of its children by its catalogue factor (NodeKind::lipschitz_factor); every kind in the
+// catalogue today has factor 1:
 //  - exact primitives are distances (L = 1); the ellipsoid's bound is built to be 1-Lipschitz;
 //  - min, max and negation keep L (union, intersection, subtraction, instances);
 //  - the smooth kernels' partial derivatives are non-negative and sum to 1, so a blend of L-Lipschitz
@@ -15,9 +16,6 @@
 
 namespace sdfc {
 
-namespace {
-double kind_factor(const Module&, const Node&) { return 1.0; }
-}  // namespace
 
 std::vector<double> lipschitz_bounds(const Module& m) {
   std::vector<double> bound(m.size(), 0.0);
@@ -26,7 +24,7 @@ std::vector<double> lipschitz_bounds(const Module& m) {
     if (!n.is_shape) continue;
     double kids = n.kids.empty() ? 1.0 : 0.0;
     for (NodeId k : n.kids) kids = std::max(kids, bound[k]);
-    bound[id] = kind_factor(m, n) * kids;
+    bound[id] = kind_info(n.kind()).lipschitz_factor * kids;
   }
   return bound;
 }
