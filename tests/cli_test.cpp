@@ -124,3 +124,23 @@ TEST_CASE("catalogue and schema print") {
   CHECK(run_sdfc("catalogue --markdown").out.find("| `sphere` |") != std::string::npos);
   CHECK(nlohmann::json::parse(run_sdfc("schema").out)["title"] == "sdfc scene, version 1");
 }
+
+TEST_CASE("sdfc check passes every example with its default 200,000 points") {
+  for (const auto& path : example_paths()) {
+    auto r = run_sdfc("check " + path);
+    INFO(path << "\n" << r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("200000 points") != std::string::npos);
+    CHECK(r.out.find("check passed") != std::string::npos);
+    CHECK(r.out.find("FAIL") == std::string::npos);
+  }
+}
+
+TEST_CASE("sdfc fuzz runs seeded graphs and reports them") {
+  auto r = run_sdfc("fuzz --graphs 5 --seed 42 --points 500");
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("5 passed, 0 failed") != std::string::npos);
+  CHECK(run_sdfc("fuzz --graphs 0").exit_code == 2);
+  CHECK(run_sdfc("check " + source_dir() + "/examples/fractal.json --points 10").exit_code == 2);
+}
