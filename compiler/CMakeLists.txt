@@ -7,6 +7,7 @@ add_library(sdfc_compiler STATIC
   catalogue/docs.cpp
   scene/read_json.cpp
   scene/validate.cpp
+  scene/render_settings.cpp
   ir/ir.cpp
   ir/print.cpp
   ir/lower.cpp

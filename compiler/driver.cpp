@@ -46,7 +46,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   out.lowered = lower_scene(scene);
   out.module = options.optimize ? optimize(out.lowered, &out.stats) : out.lowered;
   SceneGlsl parts = emit_scene(out.module, options.target);
-  GlslCode full = assemble_full_shader(parts, options.target, source_name);
+  GlslCode full = assemble_full_shader(parts, options.target, source_name, scene.render_settings, options.mode);
   GlslCode snippet = assemble_snippet(parts, options.target, source_name);
   if (options.full_shader || options.spirv) validate_generated(full, options.target, out.module, options.spirv ? &out.spirv : nullptr);
   if (!options.full_shader) {
@@ -62,7 +62,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   out.glsl = chosen.text();
   out.uniforms = parts.uniforms;
   if (options.full_shader)
-    for (const auto& u : full_shader_uniforms()) out.uniforms.push_back(u);
+    for (const auto& u : full_shader_uniforms(scene.render_settings)) out.uniforms.push_back(u);
   return out;
 }
 

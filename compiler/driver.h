@@ -17,6 +17,7 @@ struct CompileOptions {
   bool optimize = true;
   bool full_shader = false;  // write the complete fragment shader instead of the snippet
   bool spirv = false;        // also produce SPIR-V of the full shader (vulkan450 only)
+  RenderMode mode = RenderMode::Shaded;  // full shader: shaded, or the steps-per-pixel heat map
 };
 
 struct CompileOutput {

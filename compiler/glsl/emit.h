@@ -8,6 +8,7 @@
 
 #include "glsl/targets.h"
 #include "ir/ir.h"
+#include "scene/render_settings.h"
 
 namespace sdfc {
 
@@ -50,11 +51,15 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
 // The snippet: a header comment, uniforms, helpers and sceneSDF, with no #version line.
 GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name);
 
-// A complete fragment shader: the snippet plus camera uniforms and a plain raymarcher.
-GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::string& source_name);
+enum class RenderMode { Shaded, Heatmap };  // heatmap: march steps per pixel instead of colour
 
-// The uniforms a full shader adds (camera and viewport), with defaults.
-std::vector<UniformInfo> full_shader_uniforms();
+// A complete fragment shader: the snippet plus camera uniforms, the raymarcher with the scene's
+// march settings, and code for exactly the effects its render block enables.
+GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::string& source_name,
+                              const RenderSettings& render = {}, RenderMode mode = RenderMode::Shaded);
+
+// The uniforms a full shader adds (camera and viewport), with defaults from the render block.
+std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& render = {});
 
 // ---- The interface the per-kind GLSL implementations (glsl/kinds_glsl.cpp) write through.
 class GlslWriter {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "catalogue/catalogue.h"
+#include "scene/render_settings.h"
 #include "support/diagnostics.h"
 
 namespace sdfc {
@@ -57,7 +58,8 @@ struct Scene {
   std::vector<Param> params;
   std::vector<SceneNode> nodes;
   int root = -1;
-  nlohmann::json render;   // reserved for the runtime issue; kept as given
+  nlohmann::json render;   // the render block as given
+  RenderSettings render_settings;  // ... read and checked
   nlohmann::json physics;  // reserved for the physics issue; kept as given
   int find_param(const std::string& name) const;
 };

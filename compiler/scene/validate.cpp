@@ -73,7 +73,8 @@ class Validator {
     } else if (!doc_["version"].is_number_integer() || doc_["version"].get<long long>() != 1) {
       sink_.error("/version", "unsupported version " + doc_["version"].dump(), "this sdfc reads version 1");
     }
-    for (const char* reserved : {"render", "physics"}) {
+    if (doc_.contains("render")) read_render_settings(doc_["render"], sink_, scene_.render_settings);
+    for (const char* reserved : {"physics"}) {
       if (doc_.contains(reserved)) {
         if (!doc_[reserved].is_object())
           sink_.error(std::string("/") + reserved, std::string("\"") + reserved + "\" is " + json_kind(doc_[reserved]),

@@ -1,0 +1,58 @@
+#pragma once
+// The scene's "render" block: camera, shading, lights and effects, and the march settings. The full
+// shader (and the CPU renderer) contain code only for what is enabled here.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "support/diagnostics.h"
+
+namespace sdfc {
+
+enum class Shading { Normals, Lit };  // normal colours as in the seed report's balls, or lit
+enum class Shadows { None, Hard, Soft };
+enum class NormalMethod { Forward, Central, Tetrahedral };
+enum class EpsilonMode { Absolute, Relative };  // relative: epsilon * max(t, 1)
+
+using Rgb = std::array<double, 3>;
+using Xyz = std::array<double, 3>;
+
+struct Light {
+  Xyz direction{0.6, 0.8, 0.4};  // towards the light; normalized by the compiler
+  Rgb color{1, 1, 1};
+  double intensity = 1.0;
+};
+
+struct MarchSettings {
+  int max_steps = 256;
+  double epsilon = 0.0005;
+  EpsilonMode epsilon_mode = EpsilonMode::Relative;
+  double max_distance = 200.0;
+  NormalMethod normals = NormalMethod::Tetrahedral;
+  double normal_step = 0.0005;
+};
+
+struct RenderSettings {
+  Xyz camera_position{6, 5, 10};
+  Xyz camera_target{0, 1, 0};
+  double fov = 45;  // vertical, degrees
+  Shading shading = Shading::Normals;
+  std::vector<Light> lights;  // lit shading only; empty means one default light
+  double ambient = 0.2;
+  Shadows shadows = Shadows::None;
+  double shadow_softness = 8.0;  // soft shadows: larger is sharper
+  bool ambient_occlusion = false;
+  bool fog = false;
+  double fog_density = 0.02;
+  Rgb fog_color{0.35, 0.42, 0.52};
+  Rgb background_top{0.35, 0.42, 0.52};
+  Rgb background_bottom{0.08, 0.09, 0.11};
+  MarchSettings march;
+};
+
+// Reads the render block (null: all defaults), reporting problems at /render/... pointers.
+bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, RenderSettings& out);
+
+}  // namespace sdfc
