@@ -18,9 +18,9 @@ foreach(suite diagnostics ir passes glsl golden examples catalogue support cli l
 endforeach()
 
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
-foreach(suite gl differential numerics fuzz)
+foreach(suite gl differential numerics fuzz render)
   add_executable(test_${suite} ${suite}_test.cpp)
-  target_link_libraries(test_${suite} PRIVATE sdfc_test_support sdfc_gl)
+  target_link_libraries(test_${suite} PRIVATE sdfc_test_support sdfc_gl sdfc_render)
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
   add_dependencies(test_${suite} sdfc)
   catch_discover_tests(test_${suite} TEST_PREFIX "${suite}.")

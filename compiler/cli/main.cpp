@@ -7,6 +7,7 @@
 #include "catalogue/docs.h"
 #include "check/sample_points.h"
 #include "gl/shader_check.h"
+#include "render/cpu_renderer.h"
 #include "driver.h"
 #include "eval/eval.h"
 #include "support/float_format.h"
@@ -31,6 +32,10 @@ Usage:
                                  node kind, and check each as `check` does on P points (default 2000);
                                  on a failure, shrink the scene to a minimal one that still fails, print
                                  it as JSON, and exit 1
+  sdfc render SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]
+                                 render the scene's full shader headless (EGL; default 640x480) with its
+                                 render block's camera, shading and effects; --heatmap draws march steps
+                                 per pixel; --cpu renders the same image with the float interpreter
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -272,6 +277,40 @@ int cmd_fuzz(int argc, char** argv) {
   return kExitOk;
 }
 
+int cmd_render(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--heatmap", "--cpu", "--stats"}, {"--output", "--width", "--height"});
+  if (a.positional.size() != 1) throw UsageError{"render takes one scene file"};
+  if (!a.has("--output")) throw UsageError{"render needs -o OUT.png"};
+  int width = static_cast<int>(count_arg(a, "--width", 640, 1, 16384));
+  int height = static_cast<int>(count_arg(a, "--height", 480, 1, 16384));
+  DiagnosticSink sink(a.positional[0]);
+  Scene scene;
+  if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
+  CompileOptions o;
+  o.full_shader = true;
+  o.mode = a.has("--heatmap") ? RenderMode::Heatmap : RenderMode::Shaded;
+  CompileOutput out = compile_scene(scene, o, base_name(a.positional[0]));
+  std::vector<unsigned char> image;
+  std::string renderer;
+  if (a.has("--cpu")) {
+    render::CpuRenderStats stats;
+    image = render::render_cpu(out.module, scene.render_settings, o.mode, width, height, &stats);
+    renderer = "CPU interpreter (float)";
+    if (a.has("--stats"))
+      std::fprintf(stderr, "steps per pixel %.2f, sceneSDF evaluations %.0f (%.2f per pixel)\n", stats.mean_steps,
+                   stats.evaluations, stats.evaluations / (double(width) * height));
+  } else {
+    auto ctx = open_gl();
+    if (!ctx) return 4;
+    gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
+    image = gpu.render(width, height);
+    renderer = ctx->renderer();
+  }
+  if (!render::write_png(a.get("--output"), image, width, height)) throw UsageError{"cannot write " + a.get("--output")};
+  if (a.has("--stats")) std::fprintf(stderr, "rendered %dx%d with %s\n", width, height, renderer.c_str());
+  return kExitOk;
+}
+
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
@@ -287,6 +326,7 @@ int run(int argc, char** argv) {
   if (cmd == "eval") return cmd_eval(argc, argv);
   if (cmd == "check") return cmd_check(argc, argv);
   if (cmd == "fuzz") return cmd_fuzz(argc, argv);
+  if (cmd == "render") return cmd_render(argc, argv);
   if (cmd == "catalogue") {
     Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
     if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
@@ -299,7 +339,7 @@ int run(int argc, char** argv) {
     std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "catalogue", "schema"});
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "catalogue", "schema"});
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

@@ -51,7 +51,9 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
 // The snippet: a header comment, uniforms, helpers and sceneSDF, with no #version line.
 GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name);
 
-enum class RenderMode { Shaded, Heatmap };  // heatmap: march steps per pixel instead of colour
+// Heatmap: march steps per pixel instead of colour; HitMask: white where a ray hits, black elsewhere
+// (how the tests compare the GL and CPU renderers' silhouettes).
+enum class RenderMode { Shaded, Heatmap, HitMask };
 
 // A complete fragment shader: the snippet plus camera uniforms, the raymarcher with the scene's
 // march settings, and code for exactly the effects its render block enables.

@@ -151,6 +151,11 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
           "  vec3 rd = normalize(uv.x * right + uv.y * up + focal * forward);\n"
           "  int steps;\n"
           "  float t = sdfc_march(u_camera_position, rd, steps);\n";
+  if (mode == RenderMode::HitMask) {
+    text += "  sdfc_frag_color = vec4(vec3(t >= 0.0 ? 1.0 : 0.0), 1.0);\n}\n";
+    add_lines(c, text);
+    return c;
+  }
   if (!shaded) {
     // Steps per pixel, black (none) through red to yellow (the maximum), as in the seed report.
     text += "  float s = float(steps) / float(SDFC_MAX_STEPS);\n"

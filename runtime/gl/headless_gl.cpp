@@ -506,4 +506,102 @@ std::vector<float> DistanceEvaluator::evaluate(const std::vector<glm::vec3>& poi
   return distances;
 }
 
+// ---- ImageRenderer
+
+ImageRenderer::ImageRenderer(HeadlessContext& ctx, const std::string& fragment_shader, const std::vector<UniformInfo>& uniforms)
+    : ctx_(ctx), uniforms_(uniforms) {
+  if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
+  clear_gl_errors();
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
+  GLuint fs = 0;
+  try {
+    fs = compile_shader(GL_FRAGMENT_SHADER, fragment_shader);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  program_ = glCreateProgram();
+  glAttachShader(program_, vs);
+  glAttachShader(program_, fs);
+  glLinkProgram(program_);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint len = 0;
+    glGetProgramiv(program_, GL_INFO_LOG_LENGTH, &len);
+    std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
+    glGetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    glDeleteProgram(program_);
+    throw std::runtime_error("sdfc::gl: the image shader failed to link:\n" + log);
+  }
+  glGenVertexArrays(1, &vertex_array_);
+  for (const auto& u : uniforms_) {
+    GLint location = glGetUniformLocation(program_, u.name.c_str());
+    if (location >= 0 && !u.default_value.empty()) upload_uniform(program_, location, u, u.default_value);
+  }
+  check_gl("creating the image renderer");
+}
+
+ImageRenderer::~ImageRenderer() {
+  if (!ctx_.make_current()) return;
+  if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
+  if (program_) glDeleteProgram(program_);
+}
+
+bool ImageRenderer::set_uniform_values(const std::string& name, const std::vector<float>& values) {
+  auto it = std::find_if(uniforms_.begin(), uniforms_.end(), [&](const UniformInfo& u) { return u.name == name; });
+  if (it == uniforms_.end()) throw std::invalid_argument("sdfc::gl: no uniform named " + name);
+  if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
+  const GLint location = glGetUniformLocation(program_, name.c_str());
+  if (location < 0) return false;
+  upload_uniform(program_, location, *it, std::vector<double>(values.begin(), values.end()));
+  return true;
+}
+
+std::vector<unsigned char> ImageRenderer::render(int width, int height) {
+  if (width < 1 || height < 1 || width > 16384 || height > 16384)
+    throw std::invalid_argument("sdfc::gl: image size " + std::to_string(width) + "x" + std::to_string(height) + " is out of range");
+  if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
+  clear_gl_errors();
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_FRAMEBUFFER_SRGB);
+  GLuint color = 0, fbo = 0;
+  glGenTextures(1, &color);
+  glBindTexture(GL_TEXTURE_2D, color);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+  GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  std::vector<unsigned char> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+  if (status == GL_FRAMEBUFFER_COMPLETE) {
+    GLint location = glGetUniformLocation(program_, "u_resolution");
+    if (location >= 0) glProgramUniform2f(program_, location, static_cast<float>(width), static_cast<float>(height));
+    glViewport(0, 0, width, height);
+    glUseProgram(program_);
+    glBindVertexArray(vertex_array_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &color);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("sdfc::gl: image framebuffer incomplete: " + framebuffer_status_name(status));
+  check_gl("rendering an image");
+  // GL's rows run bottom-up; images run top-down.
+  std::vector<unsigned char> image(rows.size());
+  const std::size_t stride = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(height - 1 - y) * stride), stride,
+                image.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * stride));
+  return image;
+}
+
 }  // namespace sdfc::gl

@@ -75,4 +75,26 @@ class DistanceEvaluator {
   void release() noexcept;
 };
 
+// Renders a complete fragment shader (compile_scene with full_shader, glsl410) into an RGBA8 image,
+// offscreen: the same shader the viewer draws, for `sdfc render` and the image tests.
+class ImageRenderer {
+ public:
+  // Compiles and links with a full-screen-triangle vertex shader and sets every uniform from its
+  // default. Throws std::runtime_error with the info log on failure.
+  ImageRenderer(HeadlessContext& ctx, const std::string& fragment_shader, const std::vector<UniformInfo>& uniforms);
+  ~ImageRenderer();
+  ImageRenderer(const ImageRenderer&) = delete;
+  ImageRenderer& operator=(const ImageRenderer&) = delete;
+
+  // As DistanceEvaluator::set_uniform_values.
+  bool set_uniform_values(const std::string& name, const std::vector<float>& values);
+  // width*height*4 bytes, rows from the top of the image down; sets u_resolution.
+  std::vector<unsigned char> render(int width, int height);
+
+ private:
+  HeadlessContext& ctx_;
+  std::vector<UniformInfo> uniforms_;
+  unsigned program_ = 0, vertex_array_ = 0;
+};
+
 }  // namespace sdfc::gl

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Renders every example headless (the same shader the viewer uses) into docs/images/ for the README.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+for scene in examples/*.json; do
+  name=$(basename "$scene" .json)
+  build/sdfc render "$scene" -o "docs/images/$name.png" --width 480 --height 360
+done
+build/sdfc render examples/fractal.json -o docs/images/fractal.heatmap.png --width 480 --height 360 --heatmap
+ls -l docs/images

@@ -1,0 +1,140 @@
+// Headless rendering: the GL image of every example against its CPU twin (hit mask and colours),
+// the heat map, and the effects rule: a scene's shader holds code only for the effects it enables.
+#include <catch2/catch.hpp>
+
+#include "render/cpu_renderer.h"
+#include "support/gl_fixture.h"
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+
+namespace {
+
+struct Images {
+  std::vector<unsigned char> gl, cpu;
+};
+
+Images render_both(const Scene& scene, RenderMode mode, int w, int h) {
+  CompileOptions o;
+  o.full_shader = true;
+  o.mode = mode;
+  CompileOutput out = compile_scene(scene, o, "test.json");
+  gl::ImageRenderer gpu(gl_context(), out.glsl, out.uniforms);
+  return {gpu.render(w, h), render::render_cpu(out.module, scene.render_settings, mode, w, h)};
+}
+
+std::string full_shader(const std::string& json) {
+  CompileOptions o;
+  o.full_shader = true;
+  return compile_scene(scene_from(json), o, "test.json").glsl;
+}
+
+}  // namespace
+
+TEST_CASE("every example renders the same on the GL path and the CPU path") {
+  const int w = 160, h = 120;
+  for (const auto& path : example_paths()) {
+    INFO(path);
+    Scene s = scene_from(read_text(path));
+    // Hit mask: silhouettes may differ where a grazing ray's last steps straddle epsilon (float
+    // built-ins differ by ulps between llvmpipe and the CPU): at most 1% of pixels.
+    Images mask = render_both(s, RenderMode::HitMask, w, h);
+    std::size_t mask_diff = 0, hits = 0;
+    for (std::size_t i = 0; i < mask.gl.size(); i += 4) {
+      mask_diff += mask.gl[i] != mask.cpu[i];
+      hits += mask.cpu[i] == 255;
+    }
+    CHECK(hits > 100);  // the camera sees the scene
+    CHECK(mask_diff <= static_cast<std::size_t>(w * h / 100));
+    // Colours: 8-bit rounding and ulp differences in normals, shadows and fog give 1-2 levels; a
+    // channel off by more than 8 levels (3%) is allowed on at most 2% of pixels (the silhouettes
+    // and shadow edges above), and the mean difference stays under one level.
+    Images color = render_both(s, RenderMode::Shaded, w, h);
+    std::size_t far_off = 0;
+    double total = 0;
+    for (std::size_t i = 0; i < color.gl.size(); i += 4) {
+      int worst = 0;
+      for (int c = 0; c < 3; ++c) {
+        int d = std::abs(int(color.gl[i + c]) - int(color.cpu[i + c]));
+        worst = std::max(worst, d);
+        total += d;
+      }
+      far_off += worst > 8;
+    }
+    CHECK(far_off <= static_cast<std::size_t>(w * h / 50));
+    CHECK(total / (w * h * 3) < 1.0);
+  }
+}
+
+TEST_CASE("the heat map shows march steps, and agrees between GL and CPU") {
+  Scene s = scene_from(read_text(source_dir() + "/examples/fractal.json"));
+  Images heat = render_both(s, RenderMode::Heatmap, 96, 72);
+  std::set<int> reds;
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < heat.gl.size(); i += 4) {
+    reds.insert(heat.gl[i]);
+    CHECK(heat.gl[i + 2] == 0);  // black through red to yellow: no blue
+    differ += std::abs(int(heat.gl[i]) - int(heat.cpu[i])) > 4;
+  }
+  CHECK(reds.size() > 10);  // many different step counts
+  CHECK(differ <= heat.gl.size() / 4 / 50);
+}
+
+TEST_CASE("a scene's shader contains code only for the effects it enables") {
+  const std::string base = R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": )";
+  std::string plain = full_shader(base + R"({"shading": "normals"}})");
+  for (const char* absent : {"sdfc_shadow", "sdfc_ambient_occlusion", "albedo", "exp(-"}) CHECK(plain.find(absent) == std::string::npos);
+  std::string lit = full_shader(base + R"({"shading": "lit"}})");
+  CHECK(lit.find("albedo") != std::string::npos);
+  for (const char* absent : {"sdfc_shadow", "sdfc_ambient_occlusion", "exp(-"}) CHECK(lit.find(absent) == std::string::npos);
+  std::string all = full_shader(base + R"({"shading": "lit", "shadows": "soft", "ambient_occlusion": true, "fog": {"density": 0.1}}})");
+  for (const char* present : {"float sdfc_shadow(", "float sdfc_ambient_occlusion(", "exp(-0.1 * t)", "min(res, 8.0 * h / t)"})
+    CHECK(all.find(present) != std::string::npos);
+  std::string hard = full_shader(base + R"({"shading": "lit", "shadows": "hard"}})");
+  CHECK(hard.find("if (h < SDFC_EPSILON) return 0.0;") != std::string::npos);
+  CHECK(hard.find("min(res,") == std::string::npos);
+  CompileOptions heat;
+  heat.full_shader = true;
+  heat.mode = RenderMode::Heatmap;
+  std::string heatmap = compile_scene(scene_from(base + R"({"shading": "lit", "shadows": "soft"}})"), heat, "t.json").glsl;
+  CHECK(heatmap.find("sdfc_normal") == std::string::npos);  // the heat map needs no shading at all
+  CHECK(heatmap.find("sdfc_shadow") == std::string::npos);
+}
+
+TEST_CASE("march settings reach the shader") {
+  std::string s = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march":
+      {"max_steps": 77, "epsilon": 0.01, "epsilon_mode": "absolute", "max_distance": 33, "normals": "central", "normal_step": 0.002}}})");
+  CHECK(s.find("const int SDFC_MAX_STEPS = 77;") != std::string::npos);
+  CHECK(s.find("const float SDFC_EPSILON = 0.01;") != std::string::npos);
+  CHECK(s.find("if (d < SDFC_EPSILON) return t;") != std::string::npos);
+  CHECK(s.find("const float SDFC_MAX_DISTANCE = 33.0;") != std::string::npos);
+  CHECK(s.find("sceneSDF(p + vec3(0.002, 0.0, 0.0)) - sceneSDF(p - vec3(0.002, 0.0, 0.0))") != std::string::npos);
+  std::string rel = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}})");
+  CHECK(rel.find("SDFC_EPSILON * max(t, 1.0)") != std::string::npos);
+}
+
+TEST_CASE("every normal method and effect renders alike on both paths") {
+  for (const char* normals : {"forward", "central", "tetrahedral"}) {
+    INFO(normals);
+    Scene s = scene_from(std::string(R"({"version": 1, "root": {"op": "union", "children": [{"op": "sphere", "radius": 1},
+        {"op": "plane", "offset": -1}]}, "render": {"camera": {"position": [0, 2, 5], "target": [0, 0, 0]}, "shading": "lit",
+        "shadows": "soft", "ambient_occlusion": true, "fog": {"density": 0.05}, "march": {"normals": ")") + normals + R"("}}})");
+    Images im = render_both(s, RenderMode::Shaded, 96, 72);
+    std::size_t far_off = 0;
+    for (std::size_t i = 0; i < im.gl.size(); i += 4)
+      for (int c = 0; c < 3; ++c) far_off += std::abs(int(im.gl[i + c]) - int(im.cpu[i + c])) > 8;
+    CHECK(far_off <= im.gl.size() / 4 / 50);
+  }
+}
+
+TEST_CASE("render block errors are reported with pointers") {
+  auto e = errors_of(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "normal",
+      "shadows": "soft", "march": {"max_steps": 0, "normals": "sobel"}, "camera": {"fov": 200}, "fogg": {}}})");
+  CHECK(has_error(e, "/render/shading", "did you mean \"normals\"?"));
+  CHECK(has_error(e, "/render/march/max_steps", "a whole number from 1 to 100000"));
+  CHECK(has_error(e, "/render/march/normals", "one of forward, central, tetrahedral"));
+  CHECK(has_error(e, "/render/camera/fov", "out of range"));
+  CHECK(has_error(e, "/render/fogg", "did you mean \"fog\"?"));
+  CHECK(has_error(e, "/render", "shadows and ambient occlusion need \"shading\": \"lit\""));
+}
