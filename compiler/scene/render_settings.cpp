@@ -3,6 +3,7 @@
 #include <cfloat>
 #include <cmath>
 
+#include "scene/json_checks.h"
 #include "support/float_format.h"
 
 namespace sdfc {
@@ -14,15 +15,7 @@ class Reader {
   Reader(DiagnosticSink& sink) : sink_(sink) {}
 
   void keys(const nlohmann::json& obj, const std::string& ptr, const std::vector<std::string>& allowed) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
-      std::string hint = did_you_mean(it.key(), allowed);
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      sink_.error(pointer_join(ptr, it.key()),
-                  "unknown field \"" + it.key() + "\"" + (hint.empty() ? "" : "; did you mean \"" + hint + "\"?"),
-                  "allowed: " + list);
-    }
+    report_unknown_keys(sink_, obj, ptr, allowed, "");
   }
 
   void number(const nlohmann::json& obj, const std::string& ptr, const char* key, double& out, double lo, double hi,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "scene/json_checks.h"
 #include "scene/scene.h"
 #include "support/float_format.h"
 
@@ -103,16 +104,7 @@ class Validator {
 
   void check_keys(const json& obj, const std::string& ptr, const std::vector<std::string>& allowed,
                   const std::string& what) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
-      std::string hint = did_you_mean(it.key(), allowed);
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      sink_.error(pointer_join(ptr, it.key()),
-                  "unknown field " + in_quotes(it.key()) + " in " + what +
-                      (hint.empty() ? "" : "; did you mean " + in_quotes(hint) + "?"),
-                  "allowed: " + list);
-    }
+    report_unknown_keys(sink_, obj, ptr, allowed, what);
   }
 
   // A JSON number that is a finite, normal-or-zero float.

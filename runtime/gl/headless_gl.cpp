@@ -164,6 +164,38 @@ void main() {
 }
 )";
 
+// The full-screen-triangle vertex shader linked with `fragment_source`; throws with the info log
+// and the numbered fragment source when compiling or linking fails.
+GLuint link_full_screen_program(const std::string& fragment_source) {
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
+  GLuint fs = 0;
+  try {
+    fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  // Flagged for deletion now; they go when the program does.
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    GLint log_length = 0;
+    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &log_length);
+    std::string log(static_cast<std::size_t>(std::max(log_length, 1)), '\0');
+    glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    log.resize(std::strlen(log.c_str()));
+    glDeleteProgram(program);
+    throw std::runtime_error("sdfc::gl: program failed to link:\n" + log + "\nfragment source:\n" + numbered(fragment_source));
+  }
+  return program;
+}
+
 const char* const kFragmentMain = R"(
 uniform sampler2D sdfcgl_points;
 layout(location = 0) out float sdfcgl_distance;
@@ -329,32 +361,7 @@ DistanceEvaluator::DistanceEvaluator(HeadlessContext& ctx, const std::string& sn
   try {
     const std::string fragment_source = "#version 410 core\n" + snippet +
                                         (snippet.empty() || snippet.back() != '\n' ? "\n" : "") + kFragmentMain;
-    GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
-    GLuint fs = 0;
-    try {
-      fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source);
-    } catch (...) {
-      glDeleteShader(vs);
-      throw;
-    }
-    program_ = glCreateProgram();
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
-    // Flagged for deletion now; they go when the program does.
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint linked = GL_FALSE;
-    glGetProgramiv(program_, GL_LINK_STATUS, &linked);
-    if (linked != GL_TRUE) {
-      GLint log_length = 0;
-      glGetProgramiv(program_, GL_INFO_LOG_LENGTH, &log_length);
-      std::string log(static_cast<std::size_t>(std::max(log_length, 1)), '\0');
-      glGetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), nullptr, log.data());
-      log.resize(std::strlen(log.c_str()));
-      throw std::runtime_error("sdfc::gl: program failed to link:\n" + log + "\nfragment source:\n" +
-                               numbered(fragment_source));
-    }
+    program_ = link_full_screen_program(fragment_source);
     check_gl("compiling the evaluator program");
 
     // The chunk is 1024x1024 points unless the driver's limits are smaller; smaller draws also keep
@@ -512,30 +519,7 @@ ImageRenderer::ImageRenderer(HeadlessContext& ctx, const std::string& fragment_s
     : ctx_(ctx), uniforms_(uniforms) {
   if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
   clear_gl_errors();
-  GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
-  GLuint fs = 0;
-  try {
-    fs = compile_shader(GL_FRAGMENT_SHADER, fragment_shader);
-  } catch (...) {
-    glDeleteShader(vs);
-    throw;
-  }
-  program_ = glCreateProgram();
-  glAttachShader(program_, vs);
-  glAttachShader(program_, fs);
-  glLinkProgram(program_);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    GLint len = 0;
-    glGetProgramiv(program_, GL_INFO_LOG_LENGTH, &len);
-    std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
-    glGetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    glDeleteProgram(program_);
-    throw std::runtime_error("sdfc::gl: the image shader failed to link:\n" + log);
-  }
+  program_ = link_full_screen_program(fragment_shader);
   glGenVertexArrays(1, &vertex_array_);
   for (const auto& u : uniforms_) {
     GLint location = glGetUniformLocation(program_, u.name.c_str());
