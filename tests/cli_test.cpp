@@ -1,5 +1,6 @@
 // The command line as users run it: exit codes 0/1/2, outputs, files written.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -143,4 +144,19 @@ TEST_CASE("sdfc fuzz runs seeded graphs and reports them") {
   CHECK(r.out.find("5 passed, 0 failed") != std::string::npos);
   CHECK(run_sdfc("fuzz --graphs 0").exit_code == 2);
   CHECK(run_sdfc("check " + source_dir() + "/examples/fractal.json --points 10").exit_code == 2);
+}
+
+TEST_CASE("sdfc render writes PNGs on the GL and CPU paths") {
+  for (const char* extra : {"", " --cpu", " --heatmap", " --heatmap --cpu"}) {
+    std::string png = temp_file(std::string("render") + std::to_string(std::strlen(extra)) + ".png");
+    auto r = run_sdfc("render " + example("primitives.json") + " -o " + png + " --width 64 --height 48 --stats" + extra);
+    INFO(extra << "\n" << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.find("rendered 64x48 with") != std::string::npos);
+    std::string bytes = read_text(png);
+    REQUIRE(bytes.size() > 8);
+    CHECK(bytes.substr(1, 3) == "PNG");
+  }
+  CHECK(run_sdfc("render " + example("primitives.json")).exit_code == 2);  // no -o
+  CHECK(run_sdfc("render " + example("primitives.json") + " -o x.png --width 0").exit_code == 2);
 }
