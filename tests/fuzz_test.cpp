@@ -53,3 +53,15 @@ TEST_CASE("regressions found by fuzzing stay fixed") {
                                "base": {"op": "box", "half_size": 1}, "body": {"op": "sphere", "radius": 1}}})"),
                   "/root/scale", "scale^(count-1) within [1e-6, 1e6]"));
 }
+
+TEST_CASE("the budget counts constants times the scale factors above them") {
+  // Found by random scenes: nested scale(1e6) makes distances of 1e12; a budget from the largest
+  // constant alone (1e6) was 7.6 where float rounding of 1e12 is 65536.
+  Scene s = scene_from(R"({"version": 1, "root": {"op": "scale", "factor": 1000000, "child": {"op": "union", "children": [
+      {"op": "sphere", "radius": 0}, {"op": "scale", "factor": 1000000, "child": {"op": "sphere", "radius": 1}}]}}})");
+  Module m = optimize(lower_scene(s));
+  CHECK(tolerance_policy(m).scene_scale == Approx(1e12));
+  gl::ShaderCheck r = gl::check_scene(gl_context(), s, random_points(8, 3000, 50.0));
+  INFO(r.shader.summary());
+  CHECK(r.ok());
+}

@@ -127,9 +127,9 @@ TEST_CASE("random scenes are valid, cover the catalogue, share named nodes and u
     INFO("op " << kind.op);
     CHECK(ops_seen.count(kind.op) == 1);
   }
-  CHECK(shared >= 10);
-  CHECK(with_uniforms >= 30);
-  CHECK(with_static >= 10);
+  CHECK(shared >= 30);
+  CHECK(with_uniforms >= 60);
+  CHECK(with_static >= 30);
 }
 
 TEST_CASE("random scenes are deterministic per seed and differ between seeds") {

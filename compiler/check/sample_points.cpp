@@ -45,13 +45,8 @@ PointSet check_points(const Module& m, std::size_t count, std::uint64_t seed) {
   std::vector<std::pair<int, double>> planes = {{0, 0.0}, {1, 0.0}, {2, 0.0}};
   std::vector<std::pair<int, double>> borders;
   // A fold's period or offset may be a uniform: probe where its default puts the planes.
-  auto known = [&](NodeId v) -> const std::vector<double>* {
-    const Node& value = m.node(v);
-    if (value.is_const()) return &value.data;
-    if (!value.is_shape && value.value_op() == ValueOp::Uniform)
-      return &m.params[static_cast<std::size_t>(value.attrs[attr::kParam])].default_value;
-    return nullptr;
-  };
+  const std::vector<std::vector<double>> values = value_defaults(m);
+  auto known = [&](NodeId v) -> const std::vector<double>* { return &values[v]; };
   for (const Node& n : m.nodes()) {
     if (!n.is_shape) continue;
     if (n.kind() == KindId::Mirror && known(n.args[0])) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eval/eval.h"
+
 namespace sdfc {
 
 double TolerancePolicy::budget(const glm::dvec3& p) const {
@@ -12,6 +14,25 @@ double TolerancePolicy::budget(const glm::dvec3& p) const {
 
 TolerancePolicy tolerance_policy(const Module& m) {
   TolerancePolicy t;
+  // Scale nodes multiply what lies beneath them: s * f(p / s) carries f's constants times s into
+  // the result. So each constant counts at its magnitude times the product of the scale factors
+  // above it (the largest over all paths). Found by random scenes: scale(1e6) of a union holding
+  // another scale(1e6) makes distances of 1e12 that a budget from the largest constant (1e6) missed.
+  std::vector<double> above(m.size(), 0.0);  // product of scale factors on the way down (0: unreached)
+  above[m.root] = 1.0;
+  const std::vector<std::vector<double>> values = value_defaults(m);
+  auto value_of = [&](NodeId v) -> const std::vector<double>* { return &values[v]; };
+  for (NodeId id = static_cast<NodeId>(m.size()); id-- > 0;) {  // parents come after their children
+    const Node& n = m.node(id);
+    if (!n.is_shape || above[id] == 0.0) continue;
+    double factor = 1.0;
+    if (n.kind() == KindId::Scale)
+      if (const auto* f = value_of(n.args[0])) factor = std::max(1.0, std::fabs((*f)[0]));
+    for (NodeId a : n.args)
+      if (const auto* v = value_of(a))
+        for (double d : *v) t.scene_scale = std::max(t.scene_scale, above[id] * std::fabs(d));
+    for (NodeId k : n.kids) above[k] = std::max(above[k], above[id] * factor);
+  }
   std::vector<std::size_t> path(m.size(), 0);
   for (NodeId id = 0; id < m.size(); ++id) {
     const Node& n = m.node(id);
@@ -19,13 +40,6 @@ TolerancePolicy tolerance_policy(const Module& m) {
       std::size_t longest = 0;
       for (NodeId k : n.kids) longest = std::max(longest, path[k]);
       path[id] = longest + 1;
-      continue;
-    }
-    if (n.is_const()) {
-      for (double d : n.data) t.scene_scale = std::max(t.scene_scale, std::fabs(d));
-    } else if (n.value_op() == ValueOp::Uniform) {
-      for (double d : m.params[static_cast<std::size_t>(n.attrs[attr::kParam])].default_value)
-        t.scene_scale = std::max(t.scene_scale, std::fabs(d));
     } else if (n.value_op() == ValueOp::RotAxisAngle || n.value_op() == ValueOp::RotEuler) {
       t.uniform_rotations += n.value_op() == ValueOp::RotEuler ? 3 : 1;
     }

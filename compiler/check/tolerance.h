@@ -8,7 +8,7 @@
 namespace sdfc {
 
 struct TolerancePolicy {
-  double scene_scale = 0;        // S: the largest magnitude among the scene's constants and param values
+  double scene_scale = 0;        // S: the largest magnitude among the constants and param values, each times the scale factors above it
   std::size_t path_length = 0;   // L: shape nodes on the longest root-to-leaf path
   std::size_t uniform_rotations = 0;  // rotations computed in the shader from uniforms (sin/cos)
   double ulps_per_unit = 0;      // (32 + 8 L): the budget in float ulps of the magnitude M

@@ -226,6 +226,22 @@ template class Evaluator<double>;
 template class Evaluator<Dual<double>>;
 template class Evaluator<Dual<float>>;
 
+std::vector<std::vector<double>> value_defaults(const Module& m) {
+  std::vector<std::vector<double>> values(m.size());
+  for (NodeId id = 0; id < m.size(); ++id) {
+    const Node& n = m.node(id);
+    if (n.is_shape) continue;
+    if (n.is_const()) values[id] = n.data;
+    else if (n.value_op() == ValueOp::Uniform) values[id] = m.params[static_cast<std::size_t>(n.attrs[attr::kParam])].default_value;
+    else {
+      std::vector<const std::vector<double>*> operands;
+      for (NodeId a : n.args) operands.push_back(&values[a]);
+      values[id] = apply_value_op<double>(n.value_op(), operands);
+    }
+  }
+  return values;
+}
+
 DistanceGradient gradient_at(const Evaluator<Dual<double>>& e, const glm::dvec3& p) {
   using D = Dual<double>;
   D d = e.distance({D(p.x, 1, 0, 0), D(p.y, 0, 1, 0), D(p.z, 0, 0, 1)});

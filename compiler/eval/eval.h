@@ -70,6 +70,10 @@ extern template class Evaluator<double>;
 extern template class Evaluator<Dual<double>>;
 extern template class Evaluator<Dual<float>>;
 
+// Every value node's components in double, with params at their defaults (empty for shape nodes):
+// what the shader computes before it looks at p.
+std::vector<std::vector<double>> value_defaults(const Module& m);
+
 // The distance and its gradient at p, exact (dual numbers) in double. The gradient is zero where the
 // field has none (a sphere's centre); callers normalize with a fallback.
 struct DistanceGradient {

@@ -601,6 +601,16 @@ class Validator {
     return true;
   }
 
+  // The smallest and largest value a scalar can take: a literal, a static param's default, or a
+  // uniform param's [min, max] (component-wise for components of a vec3 param).
+  std::pair<double, double> bounds(const Scalar& s) const {
+    if (s.param < 0) return {s.literal, s.literal};
+    const Param& p = scene_.params[static_cast<std::size_t>(s.param)];
+    std::size_t c = s.component < 0 ? 0 : static_cast<std::size_t>(s.component);
+    if (p.is_static) return {p.default_value[c], p.default_value[c]};
+    return {p.min[c], p.max[c]};
+  }
+
   // Rules that involve more than one field of a node.
   void check_node(const SceneNode& n) {
     auto idx = [&](const std::string& name) {
@@ -625,14 +635,17 @@ class Validator {
           sink_.error(pointer_join(n.pointer, "normal"), "plane normal is zero", "a non-zero vector");
         break;
       case KindId::RoundBox: {
+        // radius <= min(half_size) for every value the params involved can take.
         const auto& hs = n.fields[idx("half_size")].scalars;
         const auto& r = n.fields[idx("radius")].scalars;
-        if (hs.size() == 3 && r.size() == 1 && r[0].param < 0 && hs[0].param < 0 && hs[1].param < 0 && hs[2].param < 0) {
-          double m = std::min({hs[0].literal, hs[1].literal, hs[2].literal});
-          if (r[0].literal > m)
+        if (hs.size() == 3 && r.size() == 1) {
+          double smallest = std::min({bounds(hs[0]).first, bounds(hs[1]).first, bounds(hs[2]).first});
+          double largest = bounds(r[0]).second;
+          if (largest > smallest)
             sink_.error(pointer_join(n.pointer, "radius"),
-                        "radius " + shortest_double(r[0].literal) + " is larger than the smallest half size " + shortest_double(m),
-                        "radius <= min(half_size)");
+                        "radius " + std::string(r[0].param < 0 ? "" : "(up to) ") + shortest_double(largest) +
+                            " is larger than the smallest half size " + shortest_double(smallest),
+                        "radius <= min(half_size), for every value of the params involved");
         }
         break;
       }
