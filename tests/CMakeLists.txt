@@ -25,3 +25,13 @@ foreach(suite gl differential numerics fuzz render)
   add_dependencies(test_${suite} sdfc)
   catch_discover_tests(test_${suite} TEST_PREFIX "${suite}.")
 endforeach()
+
+# The viewer: sdfc_viewer_demo in a window under Xvfb (xvfb-run), its screenshots read back with
+# stb_image; and the viewer library's GL-free scene state.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(VIEWER_TEST_STB REQUIRED IMPORTED_TARGET stb)
+add_executable(test_viewer viewer_test.cpp)
+target_link_libraries(test_viewer PRIVATE sdfc_test_support sdfc_viewer PkgConfig::VIEWER_TEST_STB)
+add_dependencies(test_viewer sdfc_viewer_demo)
+target_compile_definitions(test_viewer PRIVATE SDFC_VIEWER_BINARY="$<TARGET_FILE:sdfc_viewer_demo>")
+catch_discover_tests(test_viewer TEST_PREFIX "viewer.")

@@ -160,3 +160,15 @@ TEST_CASE("sdfc render writes PNGs on the GL and CPU paths") {
   CHECK(run_sdfc("render " + example("primitives.json")).exit_code == 2);  // no -o
   CHECK(run_sdfc("render " + example("primitives.json") + " -o x.png --width 0").exit_code == 2);
 }
+
+TEST_CASE("sdfc view opens a window under Xvfb, runs frames and saves a screenshot") {
+  std::string png = temp_file("view.png");
+  // xvfb-run gives the viewer a real X display in CI; there is no skipping when it is missing.
+  auto r = run_sdfc_under_xvfb("view " + example("primitives.json") + " --frames 5 --width 200 --height 150 --screenshot " + png);
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  std::string bytes = read_text(png);
+  REQUIRE(bytes.size() > 8);
+  CHECK(bytes.substr(1, 3) == "PNG");
+  CHECK(run_sdfc("view").exit_code == 2);
+}

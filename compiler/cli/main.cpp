@@ -8,6 +8,7 @@
 #include "check/sample_points.h"
 #include "gl/shader_check.h"
 #include "render/cpu_renderer.h"
+#include "viewer/viewer.h"
 #include "driver.h"
 #include "eval/eval.h"
 #include "support/float_format.h"
@@ -36,6 +37,14 @@ Usage:
                                  render the scene's full shader headless (EGL; default 640x480) with its
                                  render block's camera, shading and effects; --heatmap draws march steps
                                  per pixel; --cpu renders the same image with the float interpreter
+  sdfc view SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]
+                                 open the scene in a window (GLFW, OpenGL 4.1): orbit with the left mouse
+                                 button, zoom with the wheel, fly with WASD (Q/E down/up, shift faster),
+                                 R resets the camera, Esc quits; a panel with every param, the march
+                                 settings, shaded or heat-map mode, the scene's effects, and frame times.
+                                 The scene reloads when its file changes (an invalid edit shows its
+                                 errors and keeps the last good scene). --frames N exits after N frames,
+                                 --screenshot saves the last one, --stats prints frame work each second
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -66,7 +75,8 @@ Exit codes:
      for check and fuzz: a comparison outside the tolerance policy
   2  bad usage: unknown command or option, missing argument
   3  internal error: a bug in sdfc (please report it with the scene)
-  4  no OpenGL: check and fuzz could not create a headless OpenGL context
+  4  no OpenGL: check, fuzz and render could not create a headless OpenGL context, or view
+     could not open a window
 
 The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.
 )";
@@ -311,6 +321,19 @@ int cmd_render(int argc, char** argv) {
   return kExitOk;
 }
 
+int cmd_view(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--stats"}, {"--frames", "--screenshot", "--width", "--height"});
+  if (a.positional.size() != 1) throw UsageError{"view takes one scene file"};
+  viewer::ViewerOptions o;
+  o.scene_path = a.positional[0];
+  o.width = static_cast<int>(count_arg(a, "--width", 900, 64, 16384));
+  o.height = static_cast<int>(count_arg(a, "--height", 900, 64, 16384));
+  o.frames = static_cast<int>(count_arg(a, "--frames", 0, 0, 100000000));
+  o.screenshot_path = a.get("--screenshot");
+  o.stats = a.has("--stats");
+  return viewer::run_viewer(o);
+}
+
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
@@ -327,6 +350,7 @@ int run(int argc, char** argv) {
   if (cmd == "check") return cmd_check(argc, argv);
   if (cmd == "fuzz") return cmd_fuzz(argc, argv);
   if (cmd == "render") return cmd_render(argc, argv);
+  if (cmd == "view") return cmd_view(argc, argv);
   if (cmd == "catalogue") {
     Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
     if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
@@ -339,7 +363,7 @@ int run(int argc, char** argv) {
     std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "catalogue", "schema"});
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "view", "catalogue", "schema"});
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

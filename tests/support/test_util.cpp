@@ -56,14 +56,21 @@ bool has_error(const std::vector<Diagnostic>& diags, const std::string& pointer,
   return false;
 }
 
-RunResult run_sdfc(const std::string& args, const std::string& stdin_file) {
+RunResult run_sdfc_under_xvfb(const std::string& args) {
+  // run_sdfc prefixes the binary; wrap it by running the wrapper with the binary as its argument.
+  return run_sdfc(args, "", "timeout 120 xvfb-run -a -s \"-screen 0 1280x1024x24\" ");
+}
+
+RunResult run_sdfc(const std::string& args, const std::string& stdin_file) { return run_sdfc(args, stdin_file, ""); }
+
+RunResult run_sdfc(const std::string& args, const std::string& stdin_file, const std::string& wrapper) {
   namespace fs = std::filesystem;
   static int counter = 0;
   fs::path dir = fs::temp_directory_path() / ("sdfc-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::string out = (dir / ("out" + std::to_string(counter))).string();
   std::string err = (dir / ("err" + std::to_string(counter++))).string();
-  std::string cmd = std::string(SDFC_BINARY) + " " + args + " >" + out + " 2>" + err +
+  std::string cmd = wrapper + std::string(SDFC_BINARY) + " " + args + " >" + out + " 2>" + err +
                     (stdin_file.empty() ? " </dev/null" : " <" + stdin_file);
   int status = std::system(cmd.c_str());
   RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), read_text(out), read_text(err)};

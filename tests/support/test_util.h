@@ -26,6 +26,9 @@ struct RunResult {
   std::string out, err;
 };
 RunResult run_sdfc(const std::string& args, const std::string& stdin_file = "");
+RunResult run_sdfc(const std::string& args, const std::string& stdin_file, const std::string& wrapper);
+// The same inside `xvfb-run -a` (a virtual X display), with a 120 s timeout.
+RunResult run_sdfc_under_xvfb(const std::string& args);
 
 // Points that probe a scene: the origin, axis planes, a grid and random points in [-r, r]^3.
 std::vector<glm::dvec3> probe_points(std::uint32_t seed, std::size_t random_count, double r);

@@ -1,0 +1,141 @@
+#include "viewer/screen_program.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <epoxy/gl.h>
+
+namespace sdfc::viewer {
+
+namespace {
+
+// No vertex buffer: the three vertices of a triangle that covers the screen come from gl_VertexID.
+const char* const kVertexShader = R"(#version 410 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+std::string info_log(GLuint object, bool program) {
+  GLint length = 0;
+  if (program) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
+  else glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+  std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+  if (program) glGetProgramInfoLog(object, length, nullptr, log.data());
+  else glGetShaderInfoLog(object, length, nullptr, log.data());
+  log.resize(log.find('\0') == std::string::npos ? log.size() : log.find('\0'));
+  return log;
+}
+
+GLuint compile_shader(GLenum kind, const std::string& source, std::string* error) {
+  GLuint shader = glCreateShader(kind);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok == GL_TRUE) return shader;
+  *error = std::string(kind == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader rejected by the GL driver:\n" +
+           info_log(shader, false);
+  glDeleteShader(shader);
+  return 0;
+}
+
+}  // namespace
+
+std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, std::string* error) {
+  auto start = std::chrono::steady_clock::now();
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader, error);
+  if (!vs) return nullptr;
+  GLuint fs = compile_shader(GL_FRAGMENT_SHADER, scene.glsl, error);
+  if (!fs) {
+    glDeleteShader(vs);
+    return nullptr;
+  }
+  std::unique_ptr<ScreenProgram> p(new ScreenProgram);
+  p->program_ = glCreateProgram();
+  glAttachShader(p->program_, vs);
+  glAttachShader(p->program_, fs);
+  glLinkProgram(p->program_);
+  glDetachShader(p->program_, vs);
+  glDetachShader(p->program_, fs);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(p->program_, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    *error = "the GL driver could not link the shader:\n" + info_log(p->program_, true);
+    return nullptr;
+  }
+  glGenVertexArrays(1, &p->vertex_array_);
+
+  glUseProgram(p->program_);
+  for (const auto& u : scene.uniforms) {
+    GLint loc = glGetUniformLocation(p->program_, u.name.c_str());
+    if (loc < 0) continue;  // optimised out by the driver
+    if (u.array_size > 0) {
+      std::vector<float> values(u.default_value.begin(), u.default_value.end());
+      GLsizei entries = static_cast<GLsizei>(std::min(values.size() / 3, u.array_size));
+      if (entries > 0) glUniform3fv(loc, entries, values.data());
+    } else if (u.type == "int") {
+      glUniform1i(loc, u.default_value.empty() ? 0 : static_cast<GLint>(u.default_value[0]));
+    } else if (u.role == "param") {
+      p->slots_.push_back({Feed::Param, u.param, u.type == "vec3" ? 3 : 1, loc});
+    } else if (u.name == "u_resolution") {
+      p->slots_.push_back({Feed::Resolution, "", 2, loc});
+    } else if (u.name == "u_camera_position") {
+      p->slots_.push_back({Feed::CameraPosition, "", 3, loc});
+    } else if (u.name == "u_camera_target") {
+      p->slots_.push_back({Feed::CameraTarget, "", 3, loc});
+    } else if (u.name == "u_camera_fov") {
+      p->slots_.push_back({Feed::CameraFov, "", 1, loc});
+    }
+  }
+  glUseProgram(0);
+  p->link_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return p;
+}
+
+ScreenProgram::~ScreenProgram() {
+  if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
+  if (program_) glDeleteProgram(program_);
+}
+
+void ScreenProgram::draw(const SceneState& state, const OrbitCamera& camera, int width, int height) const {
+  glViewport(0, 0, width, height);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SCISSOR_TEST);
+  glUseProgram(program_);
+  glm::vec3 eye(camera.position()), target(camera.target());
+  for (const auto& s : slots_) {
+    switch (s.feed) {
+      case Feed::Param: {
+        const ParamControl* c = state.find(s.param);
+        if (!c) break;
+        if (s.components == 3) glUniform3f(s.location, c->value[0], c->value[1], c->value[2]);
+        else glUniform1f(s.location, c->value[0]);
+        break;
+      }
+      case Feed::Resolution:
+        glUniform2f(s.location, static_cast<float>(width), static_cast<float>(height));
+        break;
+      case Feed::CameraPosition:
+        glUniform3f(s.location, eye.x, eye.y, eye.z);
+        break;
+      case Feed::CameraTarget:
+        glUniform3f(s.location, target.x, target.y, target.z);
+        break;
+      case Feed::CameraFov:
+        glUniform1f(s.location, static_cast<float>(camera.fov));
+        break;
+    }
+  }
+  glBindVertexArray(vertex_array_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glUseProgram(0);
+}
+
+}  // namespace sdfc::viewer

@@ -1,0 +1,319 @@
+// The viewer: sdfc_viewer_demo in a real window under Xvfb (xvfb-run), its screenshots read back, hot
+// reload driven by editing a scene file while it runs; and the GL-free scene state behind its panel.
+// Xvfb is a test dependency (scripts/install-deps.sh --with-tests): without it these tests fail.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <stb/stb_image.h>
+#include <sys/wait.h>
+#include <thread>
+
+#include "support/test_util.h"
+#include "viewer/scene_state.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+namespace fs = std::filesystem;
+using viewer::CompiledScene;
+using viewer::ParamControl;
+using viewer::SceneState;
+
+namespace {
+
+fs::path temp_dir() {
+  fs::path dir = fs::temp_directory_path() / ("sdfc-viewer-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_file(const fs::path& p, const std::string& content) { std::ofstream(p, std::ios::binary) << content; }
+
+// Replaces the file in one step, as editors that save by rename do, so the viewer never polls a
+// half-written file.
+void replace_file(const fs::path& p, const std::string& content) {
+  fs::path tmp = p.string() + ".tmp";
+  write_file(tmp, content);
+  fs::rename(tmp, p);
+}
+
+std::string shell_quote(const std::string& s) { return "'" + s + "'"; }
+
+// Every viewer run in a fresh X server of its own; `timeout` bounds a run that hangs.
+std::string viewer_command(const std::string& args) {
+  REQUIRE(std::system("command -v xvfb-run >/dev/null 2>&1") == 0);  // fail, not skip: Xvfb is required
+  return "timeout 120 xvfb-run -a -s '-screen 0 1280x1024x24' " + shell_quote(SDFC_VIEWER_BINARY) + " " + args;
+}
+
+int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+
+struct Run {
+  int exit_code;
+  std::string out, err;
+};
+
+Run run_shell(const std::string& command, const std::string& name) {
+  fs::path dir = temp_dir();
+  fs::path out = dir / (name + ".out"), err = dir / (name + ".err");
+  int status = std::system((command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null").c_str());
+  return {exit_code(status), read_text(out.string()), read_text(err.string())};
+}
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+  bool varied(int x0) const {  // some pixel at x >= x0 differs from another
+    for (int y = 0; y < height; ++y)
+      for (int x = x0; x < width; ++x)
+        for (int c = 0; c < 3; ++c)
+          if (rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] != rgb[static_cast<std::size_t>(x0) * 3 + c]) return true;
+    return false;
+  }
+};
+
+Image read_png(const std::string& path) {
+  Image img;
+  int channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &img.width, &img.height, &channels, 3);
+  INFO(path << ": " << (data ? "" : stbi_failure_reason()));
+  REQUIRE(data != nullptr);
+  img.rgb.assign(data, data + static_cast<std::size_t>(img.width) * img.height * 3);
+  stbi_image_free(data);
+  return img;
+}
+
+bool scale_first_sphere(nlohmann::json& j, double factor) {
+  if (j.is_object() && j.value("op", "") == "sphere" && j.contains("radius") && j["radius"].is_number()) {
+    j["radius"] = j["radius"].get<double>() * factor;
+    return true;
+  }
+  if (j.is_object() || j.is_array())
+    for (auto& child : j)
+      if (scale_first_sphere(child, factor)) return true;
+  return false;
+}
+
+// Waits until the file contains `text` `times` times, or the viewer has exited (its rc file exists).
+bool wait_for(const fs::path& file, const std::string& text, int times, const fs::path& rc_file) {
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream in(file);
+    std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    int found = 0;
+    for (std::size_t at = s.find(text); at != std::string::npos; at = s.find(text, at + 1)) ++found;
+    if (found >= times) return true;
+    if (fs::exists(rc_file)) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+SceneState load_state(const std::string& path) {
+  SceneState s;
+  std::string diagnostics;
+  bool ok = s.load(path, nullptr, &diagnostics);
+  INFO(diagnostics);
+  REQUIRE(ok);
+  return s;
+}
+
+CompiledScene compile_state(const SceneState& s) {
+  CompiledScene c;
+  std::string diagnostics;
+  bool ok = s.compile(c, &diagnostics);
+  INFO(diagnostics);
+  REQUIRE(ok);
+  return c;
+}
+
+ParamControl& control(SceneState& s, const std::string& name) {
+  for (auto& p : s.params())
+    if (p.name == name) return p;
+  FAIL("no control for " << name);
+  throw std::logic_error("unreachable");
+}
+
+}  // namespace
+
+TEST_CASE("every example opens, renders 20 frames and saves its last one") {
+  for (const auto& path : example_paths()) {
+    std::string name = fs::path(path).stem().string();
+    std::string png = (temp_dir() / (name + ".png")).string();
+    fs::remove(png);
+    // Not square, so a transposed or unflipped read-back would show in the size.
+    Run r = run_shell(viewer_command(shell_quote(path) + " --frames 20 --width 240 --height 160 --screenshot " + shell_quote(png)),
+                      "example-" + name);
+    INFO(path << "\nstdout:\n" << r.out << "\nstderr:\n" << r.err);
+    REQUIRE(r.exit_code == 0);
+    Image img = read_png(png);
+    CHECK(img.width == 240);
+    CHECK(img.height == 160);
+    // The panel sits at the left, at most 40% of the width: the right half is the raymarched scene.
+    CHECK(img.varied(img.width / 2));
+  }
+}
+
+TEST_CASE("hot reload: an edit is picked up, an invalid edit keeps the last good scene") {
+  fs::path dir = temp_dir();
+  fs::path scene = dir / "reload.json", out = dir / "reload.out", err = dir / "reload.err", rc = dir / "reload.rc";
+  fs::path png = dir / "reload.png";
+  for (const auto& f : {out, err, rc, png}) fs::remove(f);
+  std::string original = read_text(source_dir() + "/examples/primitives.json");
+  write_file(scene, original);
+  nlohmann::json edited = nlohmann::json::parse(original);
+  REQUIRE(scale_first_sphere(edited, 1.3));
+
+  // At most 60 frames a second (the viewer's frame cap), so 300 frames outlast the edits below,
+  // which wait on the viewer's own output rather than on the clock.
+  std::string command = viewer_command(shell_quote(scene.string()) + " --frames 300 --width 160 --height 120 --stats --screenshot " +
+                                       shell_quote(png.string()));
+  REQUIRE(std::system(("(" + command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) +
+                       " </dev/null; echo $? >" + shell_quote(rc.string()) + ") &").c_str()) == 0);
+  auto report = [&] { return "stdout:\n" + read_text(out.string()) + "\nstderr:\n" + read_text(err.string()); };
+
+  REQUIRE(wait_for(out, "stats:", 1, rc));  // a second in: the window is up and the file watched
+  replace_file(scene, edited.dump(2));
+  INFO(report());
+  REQUIRE(wait_for(out, "reloaded " + scene.string(), 1, rc));
+  replace_file(scene, "{\"version\": 1, \"root\": {\"op\": \"sphere\", \"radius\": ");
+  REQUIRE(wait_for(out, "kept the last good scene", 1, rc));
+  replace_file(scene, original);
+  REQUIRE(wait_for(out, "reloaded " + scene.string(), 2, rc));
+  REQUIRE(wait_for(rc, "\n", 1, dir / "never"));
+
+  INFO(report());
+  CHECK(read_text(rc.string()) == "0\n");
+  CHECK(read_text(err.string()).find(scene.string() + ":1:") != std::string::npos);  // the JSON syntax error, with its place
+  CHECK(read_text(out.string()).find("scene changed: reloaded") != std::string::npos);
+  Image img = read_png(png.string());
+  CHECK(img.varied(img.width / 2));
+}
+
+TEST_CASE("an invalid initial scene exits 1 with its diagnostics, before any window") {
+  fs::path bad = temp_dir() / "bad.json";
+  write_file(bad, R"({"version": 1, "root": {"op": "sphere", "radius": -1}})");
+  // No display at all: the scene is checked first, so this needs no X server.
+  Run r = run_shell("env -u DISPLAY -u WAYLAND_DISPLAY " + shell_quote(SDFC_VIEWER_BINARY) + " " + shell_quote(bad.string()), "bad");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err == bad.string() + ":/root/radius: error: radius -1 is out of range (radius must be >= 0)\n");
+  CHECK(r.out.empty());
+  Run missing = run_shell(shell_quote(SDFC_VIEWER_BINARY) + " /nonexistent/scene.json", "missing");
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.err.find("/nonexistent/scene.json") != std::string::npos);
+}
+
+TEST_CASE("no display exits 4 with a clear message") {
+  Run r = run_shell("env -u DISPLAY -u WAYLAND_DISPLAY " + shell_quote(SDFC_VIEWER_BINARY) + " " +
+                        shell_quote(source_dir() + "/examples/primitives.json") + " --frames 1",
+                    "no-display");
+  CHECK(r.exit_code == 4);
+  CHECK(r.err.find("cannot open a window") != std::string::npos);
+}
+
+TEST_CASE("the demo's usage errors exit 2") {
+  CHECK(run_shell(shell_quote(SDFC_VIEWER_BINARY), "usage-none").exit_code == 2);
+  CHECK(run_shell(shell_quote(SDFC_VIEWER_BINARY) + " a.json --frames -1", "usage-frames").exit_code == 2);
+  CHECK(run_shell(shell_quote(SDFC_VIEWER_BINARY) + " a.json --bogus", "usage-option").exit_code == 2);
+}
+
+TEST_CASE("panel state: a static param recompiles to a different shader, a uniform param does not") {
+  SceneState s = load_state(source_dir() + "/examples/fractal.json");
+  ParamControl& iterations = control(s, "iterations");
+  CHECK(iterations.is_static);
+  CHECK(iterations.whole);  // it feeds iterate's count
+  std::string before = compile_state(s).glsl;
+  iterations.value[0] = 2;
+  std::string fewer = compile_state(s).glsl;
+  CHECK(fewer != before);
+  CHECK(fewer.size() < before.size());
+  iterations.value[0] = 4;
+  CHECK(compile_state(s).glsl == before);
+
+  SceneState sym = load_state(source_dir() + "/examples/symmetry.json");
+  ParamControl& blend = control(sym, "blend");
+  CHECK_FALSE(blend.is_static);
+  std::string shader = compile_state(sym).glsl;
+  blend.value[0] = blend.slider_max[0];
+  CHECK(compile_state(sym).glsl == shader);  // a uniform: the viewer only uploads the new value
+}
+
+TEST_CASE("panel state: a static value outside a field's range is a diagnostic, not a crash") {
+  fs::path p = temp_dir() / "static_radius.json";
+  write_file(p, R"({"version": 1,
+    "params": {"r": {"type": "float", "default": 1, "min": -1, "max": 2, "static": true}},
+    "root": {"op": "sphere", "radius": {"param": "r"}}})");
+  SceneState s = load_state(p.string());
+  ParamControl& r = control(s, "r");
+  CHECK_FALSE(r.whole);
+  r.value[0] = -0.5f;
+  CompiledScene c;
+  std::string diagnostics;
+  CHECK_FALSE(s.compile(c, &diagnostics));
+  CHECK(diagnostics.find("param \"r\"") != std::string::npos);
+  r.value[0] = 1.5f;
+  CHECK(s.compile(c, &diagnostics));
+}
+
+TEST_CASE("panel state: effect toggles exist only for what the render block enables") {
+  SceneState prims = load_state(source_dir() + "/examples/primitives.json");
+  SceneState plain;
+  fs::path p = temp_dir() / "plain.json";
+  write_file(p, R"({"version": 1, "root": {"op": "sphere", "radius": 1}})");
+  plain = load_state(p.string());
+  CHECK_FALSE(plain.has_shadows());
+  CHECK_FALSE(plain.has_ambient_occlusion());
+  CHECK_FALSE(plain.has_fog());
+  if (!prims.has_shadows()) return;  // the example's render block decides; nothing to switch off otherwise
+  CHECK(compile_state(prims).glsl.find("sdfc_shadow") != std::string::npos);
+  prims.choices().shadows = false;
+  CHECK(compile_state(prims).glsl.find("sdfc_shadow") == std::string::npos);
+  prims.choices().mode = RenderMode::Heatmap;
+  CHECK(compile_state(prims).glsl != compile_state(load_state(source_dir() + "/examples/primitives.json")).glsl);
+}
+
+TEST_CASE("panel state: a reload keeps the sliders the edit did not touch") {
+  fs::path p = temp_dir() / "keep.json";
+  auto scene = [](double a_default, double b_default) {
+    return R"({"version": 1, "params": {
+      "a": {"type": "float", "default": )" + std::to_string(a_default) + R"(, "min": 0, "max": 2},
+      "b": {"type": "float", "default": )" + std::to_string(b_default) + R"(, "min": 0, "max": 2},
+      "c": {"type": "vec3", "default": [0, 0, 0]}},
+      "root": {"op": "translate", "offset": {"param": "c"}, "child": {"op": "smooth_union", "k": {"param": "a"},
+               "children": [{"op": "sphere", "radius": {"param": "b"}}, {"op": "box", "half_size": 0.5}]}}})";
+  };
+  write_file(p, scene(0.5, 1));
+  SceneState s = load_state(p.string());
+  ParamControl& c = control(s, "c");
+  CHECK(c.components == 3);
+  CHECK(c.slider_min[0] == -1.0f);  // no bounds: default +- a span
+  CHECK(c.slider_max[0] == 1.0f);
+  control(s, "a").value[0] = 1.5f;
+  control(s, "b").value[0] = 1.5f;
+  write_file(p, scene(0.5, 0.25));
+  SceneState next;
+  std::string diagnostics;
+  REQUIRE(next.load(p.string(), &s, &diagnostics));
+  CHECK(control(next, "a").value[0] == 1.5f);   // same default in the file: the slider stays
+  CHECK(control(next, "b").value[0] == 0.25f);  // the edit changed it: the file wins
+  write_file(p, "{");
+  SceneState broken = next;
+  CHECK_FALSE(broken.load(p.string(), &next, &diagnostics));
+  CHECK(diagnostics.find(p.string()) != std::string::npos);
+  CHECK(control(broken, "a").value[0] == 1.5f);  // a failed load changes nothing
+}
+
+TEST_CASE("file watcher: a change is seen once, a missing file is no change") {
+  fs::path p = temp_dir() / "watched.json";
+  write_file(p, "1");
+  viewer::FileWatcher w(p, std::chrono::milliseconds(0));
+  auto now = std::chrono::steady_clock::now();
+  CHECK_FALSE(w.poll(now));
+  fs::last_write_time(p, fs::last_write_time(p) + std::chrono::seconds(1));
+  CHECK(w.poll(now));
+  CHECK_FALSE(w.poll(now));
+  fs::remove(p);
+  CHECK_FALSE(w.poll(now));
+  write_file(p, "2");
+  fs::last_write_time(p, fs::last_write_time(p) + std::chrono::seconds(5));
+  CHECK(w.poll(now));
+}
