@@ -8,6 +8,7 @@ add_library(sdfc_compiler STATIC
   scene/read_json.cpp
   scene/validate.cpp
   scene/render_settings.cpp
+  scene/physics_settings.cpp
   scene/json_checks.cpp
   ir/ir.cpp
   ir/print.cpp

@@ -17,6 +17,13 @@ foreach(suite diagnostics ir passes glsl golden examples catalogue support cli l
   catch_discover_tests(test_${suite} TEST_PREFIX "${suite}.")
 endforeach()
 
+# The physics runtime (Bullet): no GL needed.
+add_executable(test_physics physics_test.cpp)
+target_link_libraries(test_physics PRIVATE sdfc_test_support sdfc_physics)
+target_compile_options(test_physics PRIVATE -ffp-contract=off)
+add_dependencies(test_physics sdfc)
+catch_discover_tests(test_physics TEST_PREFIX "physics.")
+
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
 foreach(suite gl differential numerics fuzz render)
   add_executable(test_${suite} ${suite}_test.cpp)

@@ -1,5 +1,7 @@
 // sdfc: the command-line front end. Parses arguments, runs the driver, maps outcomes to exit codes.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -7,6 +9,7 @@
 #include "catalogue/docs.h"
 #include "check/sample_points.h"
 #include "gl/shader_check.h"
+#include "physics/world.h"
 #include "render/cpu_renderer.h"
 #include "viewer/viewer.h"
 #include "driver.h"
@@ -34,9 +37,18 @@ Usage:
                                  on a failure, shrink the scene to a minimal one that still fails, print
                                  it as JSON, and exit 1
   sdfc render SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]
+                    [--time T] [--seed S]
                                  render the scene's full shader headless (EGL; default 640x480) with its
                                  render block's camera, shading and effects; --heatmap draws march steps
-                                 per pixel; --cpu renders the same image with the float interpreter
+                                 per pixel; --cpu renders the same image with the float interpreter;
+                                 --time simulates the scene's physics block up to T seconds (seed S,
+                                 default 1) and draws the bodies where they are then; --stats also
+                                 prints "physics: none" or "physics: N bodies"
+  sdfc simulate SCENE --steps N [--seed S] [--impulse-every K]
+                                 run the scene's physics alone for N fixed steps (a random impulse on
+                                 every ball at step 0, and every K steps if K > 0; seed S, default 1)
+                                 and print the final body positions and velocities as JSON (17
+                                 significant digits: the same scene, steps and seed print the same bytes)
   sdfc view SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]
                                  open the scene in a window (GLFW, OpenGL 4.1): orbit with the left mouse
                                  button, zoom with the wheel, fly with WASD (Q/E down/up, shift faster),
@@ -288,7 +300,8 @@ int cmd_fuzz(int argc, char** argv) {
 }
 
 int cmd_render(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--heatmap", "--cpu", "--stats"}, {"--output", "--width", "--height"});
+  Args a = parse_args(argc, argv, 2, {"--heatmap", "--cpu", "--stats"},
+                     {"--output", "--width", "--height", "--time", "--seed"});
   if (a.positional.size() != 1) throw UsageError{"render takes one scene file"};
   if (!a.has("--output")) throw UsageError{"render needs -o OUT.png"};
   int width = static_cast<int>(count_arg(a, "--width", 640, 1, 16384));
@@ -300,11 +313,35 @@ int cmd_render(int argc, char** argv) {
   o.full_shader = true;
   o.mode = a.has("--heatmap") ? RenderMode::Heatmap : RenderMode::Shaded;
   CompileOutput out = compile_scene(scene, o, base_name(a.positional[0]));
+  // Physics: a world only when the scene declares bodies; --time steps it before drawing.
+  double sim_time = 0;
+  if (a.has("--time")) {
+    char* end = nullptr;
+    std::string t = a.get("--time");
+    sim_time = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !std::isfinite(sim_time) || sim_time < 0 || sim_time > 3600)
+      throw UsageError{"--time needs seconds from 0 to 3600, not '" + t + "'"};
+  }
+  std::uint64_t seed = count_arg(a, "--seed", 1, 0, ~0ull >> 1);
+  auto world = physics::World::create(scene, seed);
+  std::vector<std::vector<double>> overrides;
+  if (world) {
+    auto steps = static_cast<int>(std::floor(sim_time / world->settings().time_step + 1e-9));
+    world->run_steps(steps, 0);
+    for (const auto& r : world->reports()) std::fprintf(stderr, "physics: %s\n", r.c_str());
+    overrides.resize(scene.params.size());
+    overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
+    if (a.has("--stats"))
+      std::fprintf(stderr, "physics: %d bodies, %d steps to t=%s\n", world->ball_count(), steps,
+                   shortest_double(world->simulated_time()).c_str());
+  } else if (a.has("--stats")) {
+    std::fprintf(stderr, "physics: none\n");
+  }
   std::vector<unsigned char> image;
   std::string renderer;
   if (a.has("--cpu")) {
     render::CpuRenderStats stats;
-    image = render::render_cpu(out.module, scene.render_settings, o.mode, width, height, &stats);
+    image = render::render_cpu(out.module, scene.render_settings, o.mode, width, height, &stats, 0, overrides);
     renderer = "CPU interpreter (float)";
     if (a.has("--stats"))
       std::fprintf(stderr, "steps per pixel %.2f, sceneSDF evaluations %.0f (%.2f per pixel)\n", stats.mean_steps,
@@ -313,11 +350,39 @@ int cmd_render(int argc, char** argv) {
     auto ctx = open_gl();
     if (!ctx) return 4;
     gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
+    if (world) {
+      const std::string u = "u_" + world->positions_param();
+      std::vector<float> pos = world->positions_floats();
+      pos.resize(static_cast<std::size_t>(world->max_ball_count()) * 3, 0.0f);  // the whole array uniform
+      gpu.set_uniform_values(u, pos);
+      gpu.set_uniform_values(u + "_count", {static_cast<float>(world->ball_count())});
+    }
     image = gpu.render(width, height);
     renderer = ctx->renderer();
   }
   if (!render::write_png(a.get("--output"), image, width, height)) throw UsageError{"cannot write " + a.get("--output")};
   if (a.has("--stats")) std::fprintf(stderr, "rendered %dx%d with %s\n", width, height, renderer.c_str());
+  return kExitOk;
+}
+
+int cmd_simulate(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {}, {"--steps", "--seed", "--impulse-every"});
+  if (a.positional.size() != 1) throw UsageError{"simulate takes one scene file"};
+  if (!a.has("--steps")) throw UsageError{"simulate needs --steps N"};
+  auto steps = static_cast<int>(count_arg(a, "--steps", 0, 0, 10000000));
+  std::uint64_t seed = count_arg(a, "--seed", 1, 0, ~0ull >> 1);
+  auto every = static_cast<int>(count_arg(a, "--impulse-every", 0, 0, 10000000));
+  DiagnosticSink sink(a.positional[0]);
+  Scene scene;
+  if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
+  auto world = physics::World::create(scene, seed);
+  if (!world) {
+    std::fprintf(stderr, "sdfc: error: %s has no physics bodies to simulate\n", a.positional[0].c_str());
+    return kExitBadInput;
+  }
+  world->run_steps(steps, every);
+  for (const auto& r : world->reports()) std::fprintf(stderr, "physics: %s\n", r.c_str());
+  std::fputs(world->state_json().c_str(), stdout);
   return kExitOk;
 }
 
@@ -351,6 +416,7 @@ int run(int argc, char** argv) {
   if (cmd == "fuzz") return cmd_fuzz(argc, argv);
   if (cmd == "render") return cmd_render(argc, argv);
   if (cmd == "view") return cmd_view(argc, argv);
+  if (cmd == "simulate") return cmd_simulate(argc, argv);
   if (cmd == "catalogue") {
     Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
     if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
@@ -363,7 +429,7 @@ int run(int argc, char** argv) {
     std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "view", "catalogue", "schema"});
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "simulate", "view", "catalogue", "schema"});
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "catalogue/catalogue.h"
+#include "scene/physics_settings.h"
 #include "scene/render_settings.h"
 #include "support/diagnostics.h"
 
@@ -60,7 +61,8 @@ struct Scene {
   int root = -1;
   nlohmann::json render;   // the render block as given
   RenderSettings render_settings;  // ... read and checked
-  nlohmann::json physics;  // reserved for the physics issue; kept as given
+  nlohmann::json physics;  // the physics block as given
+  PhysicsSettings physics_settings;  // ... read and checked
   int find_param(const std::string& name) const;
 };
 

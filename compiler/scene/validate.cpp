@@ -75,18 +75,13 @@ class Validator {
       sink_.error("/version", "unsupported version " + doc_["version"].dump(), "this sdfc reads version 1");
     }
     if (doc_.contains("render")) read_render_settings(doc_["render"], sink_, scene_.render_settings);
-    for (const char* reserved : {"physics"}) {
-      if (doc_.contains(reserved)) {
-        if (!doc_[reserved].is_object())
-          sink_.error(std::string("/") + reserved, std::string("\"") + reserved + "\" is " + json_kind(doc_[reserved]),
-                      "an object");
-      }
-    }
     if (doc_.contains("render")) scene_.render = doc_["render"];
     if (doc_.contains("physics")) scene_.physics = doc_["physics"];
     if (doc_.contains("description") && !doc_["description"].is_string())
       sink_.error("/description", "\"description\" is " + json_kind(doc_["description"]), "a string");
     if (doc_.contains("params")) read_params(doc_["params"]);
+    // After the params: "positions" names one of them.
+    if (doc_.contains("physics")) read_physics_settings(doc_["physics"], scene_.params, sink_, scene_.physics_settings);
     if (doc_.contains("nodes")) read_named_nodes(doc_["nodes"]);
     if (!doc_.contains("root")) {
       sink_.error("", "missing \"root\"", "\"root\" is the scene's top node: an inline node or a node name");

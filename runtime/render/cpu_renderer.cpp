@@ -35,8 +35,9 @@ struct Ray {
 
 class RowRenderer {
  public:
-  RowRenderer(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height)
-      : eval_(m), r_(r), mode_(mode), width_(width), height_(height), step_scale_(1.0f) {
+  RowRenderer(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
+              const std::vector<std::vector<double>>& overrides)
+      : eval_(m, overrides), r_(r), mode_(mode), width_(width), height_(height), step_scale_(1.0f) {
     double lipschitz = scene_lipschitz(m);
     if (lipschitz > 1.0) step_scale_ = static_cast<float>(1.0 / lipschitz);
   }
@@ -249,7 +250,8 @@ class RowRenderer {
 }  // namespace
 
 std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
-                                      CpuRenderStats* stats, unsigned threads) {
+                                      CpuRenderStats* stats, unsigned threads,
+                                      const std::vector<std::vector<double>>& param_overrides) {
   std::vector<unsigned char> image(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(height));
@@ -259,7 +261,7 @@ std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, 
   const int band = 8;  // rows per work item: small enough to balance, large enough to batch
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&, t] {
-      RowRenderer rr(m, r, mode, width, height);
+      RowRenderer rr(m, r, mode, width, height, param_overrides);
       for (int y = next_row.fetch_add(band); y < height; y = next_row.fetch_add(band)) {
         int y1 = std::min(height, y + band);
         rr.render_rows(y, y1, image.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width) * 4, per[t]);

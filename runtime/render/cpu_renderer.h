@@ -17,8 +17,10 @@ struct CpuRenderStats {
 
 // RGBA8, rows top to bottom, exactly as ImageRenderer returns them. Rays march in lockstep batches
 // (a wavefront), so each step is one batched walk over the IR; rows are split over `threads`.
+// `param_overrides[i]`, when non-empty, replaces param i's value (e.g. ball centres from physics).
 std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
-                                      CpuRenderStats* stats = nullptr, unsigned threads = 0);
+                                      CpuRenderStats* stats = nullptr, unsigned threads = 0,
+                                      const std::vector<std::vector<double>>& param_overrides = {});
 
 // Writes RGBA8 rows as a PNG; false when the file cannot be written.
 bool write_png(const std::string& path, const std::vector<unsigned char>& rgba, int width, int height);

@@ -1,0 +1,167 @@
+#include "scene/physics_settings.h"
+
+#include <cmath>
+
+#include "scene/json_checks.h"
+#include "scene/scene.h"
+#include "support/float_format.h"
+
+namespace sdfc {
+
+namespace {
+
+using json = nlohmann::json;
+
+bool number(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, double& out, double lo,
+            double hi, bool lo_open) {
+  if (!obj.contains(key)) return true;
+  const auto& j = obj[key];
+  std::string p = pointer_join(ptr, key);
+  if (!j.is_number()) {
+    sink.error(p, std::string(key) + " is not a number", "a number");
+    return false;
+  }
+  double v = j.get<double>();
+  if (!std::isfinite(v) || (lo_open ? v <= lo : v < lo) || v > hi) {
+    sink.error(p, std::string(key) + " " + j.dump() + " is out of range",
+               std::string(lo_open ? "> " : ">= ") + shortest_double(lo) + " and <= " + shortest_double(hi));
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+bool triple(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, std::array<double, 3>& out,
+            double lo, double hi) {
+  if (!obj.contains(key)) return true;
+  const auto& j = obj[key];
+  std::string p = pointer_join(ptr, key);
+  if (!j.is_array() || j.size() != 3) {
+    sink.error(p, std::string(key) + " is not an array of 3 numbers", "[x, y, z]");
+    return false;
+  }
+  std::array<double, 3> v{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>()) || j[i].get<double>() < lo || j[i].get<double>() > hi) {
+      sink.error(pointer_join(p, i), "component " + j[i].dump() + " is not allowed",
+                 "a number from " + shortest_double(lo) + " to " + shortest_double(hi));
+      return false;
+    }
+    v[i] = j[i].get<double>();
+  }
+  out = v;
+  return true;
+}
+
+bool object(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key) {
+  if (!obj.contains(key)) return false;
+  if (!obj[key].is_object()) {
+    sink.error(pointer_join(ptr, key), std::string(key) + " is not an object", "an object");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool read_physics_settings(const json& block, const std::vector<Param>& params, DiagnosticSink& sink,
+                           PhysicsSettings& out) {
+  std::size_t errors_before = sink.error_count();
+  if (block.is_null()) return true;
+  const std::string ptr = "/physics";
+  if (!block.is_object()) {
+    sink.error(ptr, "\"physics\" is not an object", "an object with gravity, time_step, box and balls");
+    return false;
+  }
+  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "balls"}, "");
+  triple(sink, block, ptr, "gravity", out.gravity, -1000, 1000);
+  number(sink, block, ptr, "time_step", out.time_step, 0, 0.1, true);
+  if (block.contains("max_steps_per_advance")) {
+    const auto& j = block["max_steps_per_advance"];
+    if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 1000)
+      sink.error(ptr + "/max_steps_per_advance", "max_steps_per_advance " + j.dump() + " is not allowed",
+                 "a whole number from 1 to 1000");
+    else
+      out.max_steps_per_advance = static_cast<int>(j.get<long long>());
+  }
+  bool box_ok = true;
+  if (object(sink, block, ptr, "box")) {
+    const std::string bp = ptr + "/box";
+    report_unknown_keys(sink, block["box"], bp, {"min", "max"}, "");
+    box_ok &= triple(sink, block["box"], bp, "min", out.box.min, -1e4, 1e4);
+    box_ok &= triple(sink, block["box"], bp, "max", out.box.max, -1e4, 1e4);
+    if (box_ok)
+      for (int i = 0; i < 3; ++i)
+        if (!(out.box.min[i] < out.box.max[i])) {
+          sink.error(bp, "the box's min is not below its max on the " + std::string(1, "xyz"[i]) + " axis",
+                     "min < max on every axis");
+          box_ok = false;
+          break;
+        }
+  } else if (block.contains("box")) {
+    box_ok = false;
+  }
+  if (object(sink, block, ptr, "balls")) {
+    const auto& b = block["balls"];
+    const std::string bp = ptr + "/balls";
+    auto& balls = out.balls;
+    report_unknown_keys(sink, b, bp, {"positions", "count", "radius", "restitution", "friction", "mass"}, "");
+    if (!b.contains("positions")) {
+      sink.error(bp, "balls have no \"positions\"", "\"positions\": the name of a vec3_array param");
+    } else if (!b["positions"].is_string()) {
+      sink.error(bp + "/positions", "positions is not a string", "the name of a vec3_array param");
+    } else {
+      balls.positions = b["positions"].get<std::string>();
+      std::vector<std::string> arrays;
+      for (std::size_t i = 0; i < params.size(); ++i) {
+        if (params[i].type == ParamType::Vec3Array) arrays.push_back(params[i].name);
+        if (params[i].name == balls.positions) balls.param = static_cast<int>(i);
+      }
+      if (balls.param < 0) {
+        std::string hint = did_you_mean(balls.positions, arrays);
+        sink.error(bp + "/positions", "no param named \"" + balls.positions + "\"" + (hint.empty() ? "" : "; did you mean \"" + hint + "\"?"),
+                   "the name of a vec3_array param");
+      } else {
+        const Param& p = params[static_cast<std::size_t>(balls.param)];
+        if (p.type != ParamType::Vec3Array) {
+          sink.error(bp + "/positions", "param \"" + balls.positions + "\" is a " + param_type_name(p.type) + ", not a vec3_array",
+                     "the name of a vec3_array param");
+          balls.param = -1;
+        } else if (p.is_static) {
+          sink.error(bp + "/positions", "param \"" + balls.positions + "\" is static, so nothing can drive it",
+                     "a vec3_array param that is not static");
+          balls.param = -1;
+        } else {
+          balls.max_count = static_cast<int>(p.max_count);
+          balls.count = std::min(balls.max_count, static_cast<int>(p.default_value.size() / 3));
+        }
+      }
+    }
+    if (b.contains("count")) {
+      const auto& j = b["count"];
+      long long hi = balls.param >= 0 ? balls.max_count : 1000000;
+      if (!j.is_number_integer() || j.get<long long>() < 0 || j.get<long long>() > hi)
+        sink.error(bp + "/count", "count " + j.dump() + " is not allowed",
+                   "a whole number from 0 to " + std::to_string(hi) +
+                       (balls.param >= 0 ? " (the max_count of \"" + balls.positions + "\")" : ""));
+      else
+        balls.count = static_cast<int>(j.get<long long>());
+    }
+    number(sink, b, bp, "radius", balls.radius, 0, 100, true);
+    number(sink, b, bp, "restitution", balls.restitution, 0, 1, false);
+    number(sink, b, bp, "friction", balls.friction, 0, 10, false);
+    number(sink, b, bp, "mass", balls.mass, 0, 1e6, true);
+    if (box_ok)
+      for (int i = 0; i < 3; ++i)
+        if (2 * balls.radius >= out.box.max[i] - out.box.min[i]) {
+          sink.error(bp + "/radius", "a ball of radius " + shortest_double(balls.radius) + " does not fit in the box on the " +
+                                         std::string(1, "xyz"[i]) + " axis",
+                     "a radius below half the box's smallest side");
+          break;
+        }
+    out.enabled = balls.param >= 0;
+  }
+  return sink.error_count() == errors_before;
+}
+
+}  // namespace sdfc

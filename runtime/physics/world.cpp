@@ -1,0 +1,272 @@
+#include "physics/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <btBulletDynamicsCommon.h>
+
+namespace sdfc::physics {
+
+std::uint64_t SplitMix64::next() {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+double SplitMix64::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+namespace {
+
+btVector3 bt(const Vec3d& v) {
+  return btVector3(static_cast<btScalar>(v[0]), static_cast<btScalar>(v[1]), static_cast<btScalar>(v[2]));
+}
+Vec3d vd(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
+bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+std::string num(double d) {
+  if (!std::isfinite(d)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", d);
+  return buf;
+}
+std::string vec(const Vec3d& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
+
+}  // namespace
+
+struct World::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::unique_ptr<btSphereShape> sphere;
+  std::vector<std::unique_ptr<btBoxShape>> wall_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> walls;
+  std::vector<std::unique_ptr<btRigidBody>> balls;
+};
+
+std::unique_ptr<World> World::create(const Scene& scene, std::uint64_t seed) {
+  if (!scene.physics_settings.enabled) return nullptr;
+  return std::unique_ptr<World>(new World(scene, seed));
+}
+
+World::World(const Scene& scene, std::uint64_t seed)
+    : settings_(scene.physics_settings), seed_(seed), impulse_rng_{seed ^ 0x5DEECE66DULL}, impl_(std::make_unique<Impl>()) {
+  const auto& b = settings_.balls;
+  if (b.param >= 0 && static_cast<std::size_t>(b.param) < scene.params.size())
+    defaults_ = scene.params[static_cast<std::size_t>(b.param)].default_value;
+  auto& w = impl_->world;
+  w.setGravity(bt(settings_.gravity));
+  // Walls: six thick static boxes just outside the box's faces, overlapping at the corners.
+  const auto& lo = settings_.box.min;
+  const auto& hi = settings_.box.max;
+  double thick = 1.0;
+  for (int a = 0; a < 3; ++a) thick = std::max(thick, hi[a] - lo[a]);
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      Vec3d half, centre;
+      for (int k = 0; k < 3; ++k) {
+        half[k] = 0.5 * (hi[k] - lo[k]) + thick;
+        centre[k] = 0.5 * (hi[k] + lo[k]);
+      }
+      half[a] = 0.5 * thick;
+      centre[a] = side == 0 ? lo[a] - 0.5 * thick : hi[a] + 0.5 * thick;
+      auto shape = std::make_unique<btBoxShape>(bt(half));
+      btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
+      info.m_startWorldTransform.setIdentity();
+      info.m_startWorldTransform.setOrigin(bt(centre));
+      info.m_restitution = 1;  // Bullet multiplies the two: the balls' restitution applies
+      info.m_friction = 1;
+      auto body = std::make_unique<btRigidBody>(info);
+      w.addRigidBody(body.get());
+      impl_->wall_shapes.push_back(std::move(shape));
+      impl_->walls.push_back(std::move(body));
+    }
+  impl_->sphere = std::make_unique<btSphereShape>(static_cast<btScalar>(b.radius));
+  for (int i = 0; i < b.count; ++i) add_ball(i);
+}
+
+World::~World() {
+  if (!impl_) return;
+  for (auto& body : impl_->balls) impl_->world.removeRigidBody(body.get());
+  for (auto& body : impl_->walls) impl_->world.removeRigidBody(body.get());
+}
+
+bool World::has_world() const { return impl_ != nullptr; }
+
+Vec3d World::spawn_position(int i) const {
+  SplitMix64 rng{seed_ ^ (0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(i + 1))};
+  const double r = settings_.balls.radius;
+  Vec3d p;
+  for (int a = 0; a < 3; ++a) p[a] = rng.uniform(settings_.box.min[a] + r, settings_.box.max[a] - r);
+  return p;
+}
+
+void World::add_ball(int i) {
+  const auto& b = settings_.balls;
+  Vec3d p;
+  if (static_cast<std::size_t>(3 * i + 2) < defaults_.size()) {
+    for (int a = 0; a < 3; ++a)
+      p[a] = std::clamp(defaults_[static_cast<std::size_t>(3 * i + a)], settings_.box.min[a] + b.radius,
+                        settings_.box.max[a] - b.radius);
+  } else {
+    p = spawn_position(i);
+  }
+  auto m = static_cast<btScalar>(b.mass);
+  btVector3 inertia(0, 0, 0);
+  impl_->sphere->calculateLocalInertia(m, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, impl_->sphere.get(), inertia);
+  info.m_startWorldTransform.setIdentity();
+  info.m_startWorldTransform.setOrigin(bt(p));
+  info.m_restitution = static_cast<btScalar>(b.restitution);
+  info.m_friction = static_cast<btScalar>(b.friction);
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setActivationState(DISABLE_DEACTIVATION);
+  // Continuous collision detection: a ball moving more than half its radius in a step is swept.
+  body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * b.radius));
+  body->setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * b.radius));
+  impl_->world.addRigidBody(body.get());
+  impl_->balls.push_back(std::move(body));
+}
+
+int World::ball_count() const { return static_cast<int>(impl_->balls.size()); }
+
+void World::set_ball_count(int n) {
+  n = std::clamp(n, 0, settings_.balls.max_count);
+  while (ball_count() < n) add_ball(ball_count());
+  while (ball_count() > n) {
+    impl_->world.removeRigidBody(impl_->balls.back().get());
+    impl_->balls.pop_back();
+  }
+}
+
+Vec3d World::ball_position(int i) const { return vd(impl_->balls.at(static_cast<std::size_t>(i))->getWorldTransform().getOrigin()); }
+Vec3d World::ball_velocity(int i) const { return vd(impl_->balls.at(static_cast<std::size_t>(i))->getLinearVelocity()); }
+
+void World::set_ball_position(int i, const Vec3d& p) {
+  auto& body = *impl_->balls.at(static_cast<std::size_t>(i));
+  btTransform t = body.getWorldTransform();
+  t.setOrigin(bt(p));
+  body.setWorldTransform(t);
+  body.setInterpolationWorldTransform(t);
+}
+
+void World::set_ball_velocity(int i, const Vec3d& v) {
+  auto& body = *impl_->balls.at(static_cast<std::size_t>(i));
+  body.setLinearVelocity(bt(v));
+  body.setInterpolationLinearVelocity(bt(v));
+}
+
+void World::check_bodies(const char* when) {
+  const auto& lo = settings_.box.min;
+  const auto& hi = settings_.box.max;
+  for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
+    auto& body = *impl_->balls[i];
+    const btVector3& p = body.getWorldTransform().getOrigin();
+    const char* why = nullptr;
+    if (!finite(p) || !finite(body.getLinearVelocity()) || !finite(body.getAngularVelocity()) ||
+        !finite(body.getWorldTransform().getBasis().getRow(0)) || !finite(body.getWorldTransform().getBasis().getRow(1)) ||
+        !finite(body.getWorldTransform().getBasis().getRow(2)))
+      why = "non-finite state";
+    else
+      for (int a = 0; a < 3; ++a)
+        if (double(p[a]) < lo[a] || double(p[a]) > hi[a]) why = "left the box";
+    if (!why) continue;
+    Vec3d s = spawn_position(static_cast<int>(i));
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(bt(s));
+    body.setWorldTransform(t);
+    body.setInterpolationWorldTransform(t);
+    body.setLinearVelocity(btVector3(0, 0, 0));
+    body.setAngularVelocity(btVector3(0, 0, 0));
+    body.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+    body.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+    body.clearForces();
+    impl_->world.updateSingleAabb(&body);
+    ++resets_;
+    if (reports_.size() < 1000)
+      reports_.push_back("ball " + std::to_string(i) + ": " + why + " " + when + " step " + std::to_string(steps_) +
+                         "; reset to " + vec(s));
+  }
+}
+
+void World::step() {
+  check_bodies("before");
+  impl_->world.stepSimulation(static_cast<btScalar>(settings_.time_step), 0);
+  ++steps_;
+  check_bodies("after");
+  int contacts = 0;
+  for (int m = 0; m < impl_->dispatcher.getNumManifolds(); ++m)
+    contacts += impl_->dispatcher.getManifoldByIndexInternal(m)->getNumContacts();
+  last_contacts_ = contacts;
+  total_contacts_ += contacts;
+}
+
+AdvanceReport World::advance(double seconds) {
+  AdvanceReport r;
+  if (!(seconds > 0) || !std::isfinite(seconds)) return r;
+  const double h = settings_.time_step;
+  accumulator_ += seconds;
+  auto owed = static_cast<long long>(std::floor(accumulator_ / h));
+  long long cap = settings_.max_steps_per_advance;
+  if (owed > cap) {
+    r.dropped_time = static_cast<double>(owed - cap) * h;
+    accumulator_ -= r.dropped_time;
+    dropped_ += r.dropped_time;
+    owed = cap;
+  }
+  for (long long i = 0; i < owed; ++i) step();
+  accumulator_ = std::max(0.0, accumulator_ - static_cast<double>(owed) * h);
+  r.steps = static_cast<int>(owed);
+  return r;
+}
+
+void World::apply_random_impulses(double strength) {
+  for (auto& body : impl_->balls) {
+    double m = settings_.balls.mass;
+    Vec3d j{m * impulse_rng_.uniform(-strength, strength), m * impulse_rng_.uniform(0, strength),
+            m * impulse_rng_.uniform(-strength, strength)};
+    body->applyCentralImpulse(bt(j));
+  }
+}
+
+void World::run_steps(int n, int impulse_every) {
+  for (int i = 0; i < n; ++i) {
+    if (i == 0 || (impulse_every > 0 && i % impulse_every == 0)) apply_random_impulses();
+    step();
+  }
+}
+
+std::vector<double> World::positions_doubles() const {
+  std::vector<double> out;
+  out.reserve(impl_->balls.size() * 3);
+  for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
+    Vec3d p = vd(impl_->balls[i]->getWorldTransform().getOrigin());
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) p = spawn_position(static_cast<int>(i));
+    out.insert(out.end(), p.begin(), p.end());
+  }
+  return out;
+}
+
+std::vector<float> World::positions_floats() const {
+  std::vector<double> d = positions_doubles();
+  return std::vector<float>(d.begin(), d.end());
+}
+
+std::string World::state_json() const {
+  std::string s = "{\n  \"time\": " + num(simulated_time()) + ",\n  \"steps\": " + std::to_string(steps_) +
+                  ",\n  \"seed\": " + std::to_string(seed_) + ",\n  \"resets\": " + std::to_string(resets_) +
+                  ",\n  \"dropped_time\": " + num(dropped_) + ",\n  \"balls\": [";
+  for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
+    s += i ? ",\n" : "\n";
+    s += "    {\"position\": " + vec(ball_position(static_cast<int>(i))) + ", \"velocity\": " +
+         vec(ball_velocity(static_cast<int>(i))) + "}";
+  }
+  s += impl_->balls.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  return s;
+}
+
+}  // namespace sdfc::physics

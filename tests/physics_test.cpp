@@ -1,0 +1,248 @@
+// The physics block (validation) and the Bullet runtime (runtime/physics): determinism, walls, CCD,
+// resets of broken bodies, ball counts, the accumulator, and the CLI's simulate and render --time.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "physics/world.h"
+#include "support/test_util.h"
+
+using namespace sdfc;
+using sdfc::physics::World;
+
+namespace {
+
+std::string ball_scene(const std::string& physics, int max_count = 16) {
+  return R"({"version": 1,
+    "params": {"balls": {"type": "vec3_array", "default": [[0, 1, 0], [1, 2, 0.5]], "max_count": )" +
+         std::to_string(max_count) + R"(},
+               "size": {"type": "float", "default": 0.4, "min": 0.1, "max": 1}},
+    "root": {"op": "instances", "positions": "balls", "child": {"op": "sphere", "radius": {"param": "size"}}})" +
+         (physics.empty() ? "" : ", \"physics\": " + physics) + "}";
+}
+
+const char* kBalls = R"({"gravity": [0, -9.81, 0], "time_step": 0.008333, "box": {"min": [-3, 0, -3], "max": [3, 6, 3]},
+  "balls": {"positions": "balls", "count": 12, "radius": 0.4, "restitution": 0.9, "mass": 1}})";
+
+bool inside(const World& w) {
+  const auto& b = w.settings().box;
+  for (int i = 0; i < w.ball_count(); ++i) {
+    auto p = w.ball_position(i);
+    for (int a = 0; a < 3; ++a)
+      if (!(p[a] >= b.min[a] && p[a] <= b.max[a])) return false;
+  }
+  return true;
+}
+
+bool all_finite(const std::vector<float>& v) {
+  for (float f : v)
+    if (!std::isfinite(f)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("the physics block is validated at /physics pointers", "[physics]") {
+  using test::errors_of;
+  using test::has_error;
+  auto e = errors_of(ball_scene(R"({"gravty": [0, -9.8, 0], "balls": {"positions": "balls"}})"));
+  CHECK(has_error(e, "/physics/gravty", "gravity"));
+  e = errors_of(ball_scene(R"({"balls": {"positions": "size"}})"));
+  CHECK(has_error(e, "/physics/balls/positions", "vec3_array"));
+  e = errors_of(ball_scene(R"({"balls": {"positions": "bals"}})"));
+  CHECK(has_error(e, "/physics/balls/positions", "did you mean \"balls\""));
+  e = errors_of(ball_scene(R"({"balls": {"positions": "balls", "count": 17}})"));
+  CHECK(has_error(e, "/physics/balls/count", "count 17"));
+  e = errors_of(ball_scene(R"({"balls": {"positions": "balls", "radius": 0}})"));
+  CHECK(has_error(e, "/physics/balls/radius", "out of range"));
+  e = errors_of(ball_scene(R"({"box": {"min": [0, 0, 0], "max": [1, -1, 1]}, "balls": {"positions": "balls"}})"));
+  CHECK(has_error(e, "/physics/box", "min is not below its max"));
+  e = errors_of(ball_scene(R"({"time_step": 0.2, "balls": {"positions": "balls"}})"));
+  CHECK(has_error(e, "/physics/time_step", "out of range"));
+  e = errors_of(ball_scene(R"({"balls": {"positions": "balls", "restitution": 1.5}})"));
+  CHECK(has_error(e, "/physics/balls/restitution", "out of range"));
+  e = errors_of(ball_scene(R"([1, 2])"));
+  CHECK(has_error(e, "/physics", "not an object"));
+
+  Scene s = test::scene_from(ball_scene(kBalls));
+  CHECK(s.physics_settings.enabled);
+  CHECK(s.physics_settings.balls.count == 12);
+  CHECK(s.physics_settings.balls.max_count == 16);
+  CHECK(s.physics_settings.balls.radius == 0.4);
+  // Without "count": the param's default count.
+  Scene d = test::scene_from(ball_scene(R"({"balls": {"positions": "balls"}})"));
+  CHECK(d.physics_settings.balls.count == 2);
+}
+
+TEST_CASE("a static scene creates no physics world", "[physics]") {
+  Scene s = test::scene_from(ball_scene(""));
+  CHECK_FALSE(s.physics_settings.enabled);
+  CHECK(World::create(s, 1) == nullptr);
+  Scene b = test::scene_from(ball_scene(kBalls));
+  auto w = World::create(b, 1);
+  REQUIRE(w != nullptr);
+  CHECK(w->has_world());
+  CHECK(w->ball_count() == 12);
+}
+
+TEST_CASE("initial positions: the param's defaults first, then seeded spots in the box", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));
+  auto a = World::create(s, 5), b = World::create(s, 6);
+  CHECK(a->ball_position(0) == physics::Vec3d{0, 1, 0});
+  CHECK(std::abs(a->ball_position(1)[1] - 2.0) < 1e-6);
+  CHECK(a->ball_position(5) != b->ball_position(5));  // seeded
+  CHECK(inside(*a));
+  auto a2 = World::create(s, 5);
+  CHECK(a->state_json() == a2->state_json());
+}
+
+TEST_CASE("the same seed gives the same simulation in one process", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));
+  auto a = World::create(s, 7), b = World::create(s, 7), c = World::create(s, 8);
+  a->run_steps(600, 60);
+  b->run_steps(600, 60);
+  c->run_steps(600, 60);
+  CHECK(a->state_json() == b->state_json());
+  CHECK(a->state_json() != c->state_json());
+  CHECK(a->state_json().find("\"steps\": 600") != std::string::npos);
+}
+
+TEST_CASE("sdfc simulate prints byte-identical JSON for the same scene, steps and seed", "[physics][cli]") {
+  std::string scene = test::source_dir() + "/examples/bouncy_balls.json";
+  auto r1 = test::run_sdfc("simulate " + scene + " --steps 240 --seed 3 --impulse-every 60");
+  auto r2 = test::run_sdfc("simulate " + scene + " --steps 240 --seed 3 --impulse-every 60");
+  auto r3 = test::run_sdfc("simulate " + scene + " --steps 240 --seed 4 --impulse-every 60");
+  REQUIRE(r1.exit_code == 0);
+  CHECK(r1.out == r2.out);
+  CHECK(r1.out != r3.out);
+  auto j = nlohmann::json::parse(r1.out);
+  CHECK(j["balls"].size() == 40);
+  CHECK(j["steps"] == 240);
+  CHECK(j["balls"][0]["position"].size() == 3);
+  CHECK(test::run_sdfc("simulate " + scene).exit_code == 2);  // --steps is required
+  // A scene without bodies has nothing to simulate.
+  auto none = test::run_sdfc("simulate " + test::source_dir() + "/examples/primitives.json --steps 1");
+  CHECK(none.exit_code == 1);
+  CHECK(none.err.find("no physics bodies") != std::string::npos);
+}
+
+TEST_CASE("balls stay inside the box over a long run with impulses", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));
+  auto w = World::create(s, 11);
+  bool ok = true;
+  for (int i = 0; i < 5000 && ok; ++i) {
+    if (i % 100 == 0) w->apply_random_impulses(12.0);
+    w->step();
+    ok = inside(*w) && all_finite(w->positions_floats());
+  }
+  CHECK(ok);
+  CHECK(w->reset_count() == 0);
+  CHECK(w->total_contact_points() > 0);
+}
+
+TEST_CASE("a ball fired at 500 m/s does not pass through a wall", "[physics]") {
+  Scene s = test::scene_from(ball_scene(R"({"gravity": [0, 0, 0], "box": {"min": [-3, 0, -3], "max": [3, 6, 3]},
+    "balls": {"positions": "balls", "count": 1, "radius": 0.25, "restitution": 0.9}})"));
+  auto w = World::create(s, 1);
+  w->set_ball_position(0, {0, 3, 0});
+  w->set_ball_velocity(0, {500, 0, 0});
+  bool ok = true, bounced = false;
+  for (int i = 0; i < 120 && ok; ++i) {
+    w->step();
+    ok = inside(*w);
+    if (w->ball_velocity(0)[0] < 0) bounced = true;
+  }
+  CHECK(ok);
+  CHECK(bounced);
+  CHECK(w->reset_count() == 0);
+}
+
+TEST_CASE("a body gone NaN is reset and reported; positions stay finite", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));
+  auto w = World::create(s, 2);
+  w->run_steps(10, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  w->set_ball_position(3, {nan, 1, 0});
+  CHECK(all_finite(w->positions_floats()));  // never NaN to the shader, even before the check
+  w->step();
+  CHECK(w->reset_count() == 1);
+  REQUIRE(w->reports().size() == 1);
+  CHECK(w->reports()[0].find("ball 3") != std::string::npos);
+  CHECK(w->reports()[0].find("non-finite") != std::string::npos);
+  CHECK(all_finite(w->positions_floats()));
+  CHECK(inside(*w));
+  // A body put outside the box is reset too.
+  w->set_ball_position(4, {100, 1, 0});
+  w->step();
+  CHECK(w->reset_count() == 2);
+  CHECK(w->reports()[1].find("left the box") != std::string::npos);
+  for (int i = 0; i < 100; ++i) w->step();
+  CHECK(all_finite(w->positions_floats()));
+  CHECK(inside(*w));
+}
+
+TEST_CASE("the collision radius changes the contacts", "[physics]") {
+  auto run = [](const char* radius) {
+    Scene s = test::scene_from(ball_scene(std::string(R"({"balls": {"positions": "balls", "count": 12, "radius": )") +
+                                          radius + "}}"));
+    auto w = World::create(s, 9);
+    w->run_steps(300, 0);
+    return std::make_pair(w->total_contact_points(), w->state_json());
+  };
+  auto small = run("0.2"), big = run("0.6");
+  CHECK(small.first != big.first);
+  CHECK(small.second != big.second);
+  // The floor rests the balls at their radius.
+  Scene s = test::scene_from(ball_scene(R"({"balls": {"positions": "balls", "count": 1, "radius": 0.6, "restitution": 0}})"));
+  auto w = World::create(s, 1);
+  w->run_steps(600, 0);
+  CHECK(std::abs(w->ball_position(0)[1] - 0.6) < 0.05);
+}
+
+TEST_CASE("set_ball_count adds and removes bodies without a new world", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));
+  auto w = World::create(s, 3);
+  w->run_steps(20, 0);
+  auto first = w->ball_position(0);
+  w->set_ball_count(16);
+  CHECK(w->ball_count() == 16);
+  CHECK(w->positions_floats().size() == 48);
+  CHECK(w->ball_position(0) == first);  // the others are untouched
+  w->set_ball_count(100);
+  CHECK(w->ball_count() == 16);  // clamped to max_count
+  w->set_ball_count(3);
+  CHECK(w->ball_count() == 3);
+  CHECK(w->positions_floats().size() == 9);
+  w->run_steps(20, 0);
+  CHECK(inside(*w));
+  w->set_ball_count(0);
+  w->step();
+  CHECK(w->positions_floats().empty());
+}
+
+TEST_CASE("advance steps at a fixed rate, keeps the remainder and drops time beyond the cap", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));
+  auto w = World::create(s, 1);
+  const double h = w->settings().time_step;
+  CHECK(w->advance(0.6 * h).steps == 0);
+  CHECK(w->advance(0.6 * h).steps == 1);  // the remainder was kept
+  auto r = w->advance(100 * h);
+  CHECK(r.steps == w->settings().max_steps_per_advance);
+  CHECK(r.dropped_time > 0);
+  CHECK(w->total_dropped_time() == r.dropped_time);
+  CHECK(w->steps_taken() == 1 + w->settings().max_steps_per_advance);
+}
+
+TEST_CASE("sdfc render --stats says whether the scene has physics", "[physics][cli]") {
+  std::string dir = test::source_dir() + "/examples/";
+  std::string out = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") + "/sdfc_physics_test.png";
+  auto balls = test::run_sdfc("render " + dir + "bouncy_balls.json --cpu --stats --time 0.5 --width 16 --height 12 -o " + out);
+  CHECK(balls.exit_code == 0);
+  CHECK(balls.err.find("physics: 40 bodies") != std::string::npos);
+  auto none = test::run_sdfc("render " + dir + "primitives.json --cpu --stats --width 16 --height 12 -o " + out);
+  CHECK(none.exit_code == 0);
+  CHECK(none.err.find("physics: none") != std::string::npos);
+  CHECK(test::run_sdfc("render " + dir + "bouncy_balls.json --cpu --time -1 -o " + out).exit_code == 2);
+}
