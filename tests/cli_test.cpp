@@ -172,3 +172,15 @@ TEST_CASE("sdfc view opens a window under Xvfb, runs frames and saves a screensh
   CHECK(bytes.substr(1, 3) == "PNG");
   CHECK(run_sdfc("view").exit_code == 2);
 }
+
+TEST_CASE("sdfc view --stats reports physics work only for scenes with bodies") {
+  auto balls = run_sdfc_under_xvfb("view " + example("bouncy_balls.json") + " --frames 8 --width 160 --height 120 --stats");
+  INFO(balls.out << balls.err);
+  CHECK(balls.exit_code == 0);
+  CHECK(balls.out.find("stats: physics: 40 bodies") != std::string::npos);
+  auto still = run_sdfc_under_xvfb("view " + example("primitives.json") + " --frames 4 --width 160 --height 120 --stats");
+  INFO(still.out << still.err);
+  CHECK(still.exit_code == 0);
+  CHECK(still.out.find("stats: physics: none") != std::string::npos);
+  CHECK(still.out.find("bodies") == std::string::npos);
+}

@@ -246,3 +246,17 @@ TEST_CASE("sdfc render --stats says whether the scene has physics", "[physics][c
   CHECK(none.err.find("physics: none") != std::string::npos);
   CHECK(test::run_sdfc("render " + dir + "bouncy_balls.json --cpu --time -1 -o " + out).exit_code == 2);
 }
+
+TEST_CASE("the collision radius can change live, as the viewer's slider does", "[physics]") {
+  Scene s = test::scene_from(ball_scene(R"({"balls": {"positions": "balls", "count": 1, "radius": 0.3, "restitution": 0}})"));
+  auto w = World::create(s, 1);
+  w->run_steps(600, 0);
+  CHECK(std::abs(w->ball_position(0)[1] - 0.3) < 0.05);  // resting on the floor at its radius
+  w->set_collision_radius(0.8);
+  CHECK(w->collision_radius() == 0.8);
+  w->run_steps(600, 0);
+  CHECK(std::abs(w->ball_position(0)[1] - 0.8) < 0.05);  // the same world, now resting higher
+  w->set_collision_radius(1e9);                             // clamped to fit the box
+  CHECK(w->collision_radius() < 1e9);
+  for (double c : w->positions_doubles()) CHECK(std::isfinite(c));
+}

@@ -269,4 +269,19 @@ std::string World::state_json() const {
   return s;
 }
 
+void World::set_collision_radius(double radius) {
+  double room = 0.5 * std::min({settings_.box.max[0] - settings_.box.min[0], settings_.box.max[1] - settings_.box.min[1],
+                                settings_.box.max[2] - settings_.box.min[2]});
+  radius = std::clamp(radius, 1e-3, 0.999 * room);
+  if (radius == settings_.balls.radius) return;
+  settings_.balls.radius = radius;
+  impl_->sphere->setUnscaledRadius(static_cast<btScalar>(radius));
+  for (auto& body : impl_->balls) {
+    body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * radius));
+    body->setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * radius));
+    body->activate(true);
+    impl_->world.updateSingleAabb(body.get());
+  }
+}
+
 }  // namespace sdfc::physics

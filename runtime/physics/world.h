@@ -54,6 +54,10 @@ class World {
   int max_ball_count() const { return settings_.balls.max_count; }
   // Adds or removes balls (clamped to 0..max_count) without rebuilding the world.
   void set_ball_count(int n);
+  // The collision radius of every ball, live: the shared sphere shape is scaled, as in the seed
+  // report, and the CCD radii follow. Clamped to (0, half the box's smallest side).
+  void set_collision_radius(double radius);
+  double collision_radius() const { return settings_.balls.radius; }
   Vec3d ball_position(int i) const;
   Vec3d ball_velocity(int i) const;
   void set_ball_position(int i, const Vec3d& p);  // for tests and tools: any value, NaN included

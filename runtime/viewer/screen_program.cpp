@@ -138,4 +138,12 @@ void ScreenProgram::draw(const SceneState& state, const OrbitCamera& camera, int
   glUseProgram(0);
 }
 
+void ScreenProgram::set_positions(const std::string& param, const std::vector<float>& xyz) const {
+  glUseProgram(program_);
+  GLint positions = glGetUniformLocation(program_, ("u_" + param).c_str());
+  GLint count = glGetUniformLocation(program_, ("u_" + param + "_count").c_str());
+  if (positions >= 0 && !xyz.empty()) glUniform3fv(positions, static_cast<GLsizei>(xyz.size() / 3), xyz.data());
+  if (count >= 0) glUniform1i(count, static_cast<GLint>(xyz.size() / 3));
+}
+
 }  // namespace sdfc::viewer

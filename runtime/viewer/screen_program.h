@@ -22,6 +22,9 @@ class ScreenProgram {
   // Draws into the bound framebuffer, `width` x `height` pixels, with the state's slider values.
   void draw(const SceneState& state, const OrbitCamera& camera, int width, int height) const;
 
+  // Uploads an array param's positions (3 floats each) and its active count, e.g. from physics.
+  void set_positions(const std::string& param, const std::vector<float>& xyz) const;
+
   double link_ms = 0;  // GL compile and link time
 
  private:

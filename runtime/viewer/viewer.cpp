@@ -21,6 +21,7 @@
 #include <imgui.h>
 #include <stb/stb_image_write.h>
 
+#include "physics/world.h"
 #include "viewer/camera.h"
 #include "viewer/scene_state.h"
 #include "viewer/screen_program.h"
@@ -98,8 +99,16 @@ struct StatsWindow {
   bool reloaded = false, uniforms_changed = false;
   int recompiles = 0;
   double compile_ms = 0, link_ms = 0;  // of the last recompile
+  int physics_steps = 0;               // fixed physics steps taken in the window
+  const physics::World* world = nullptr;
   void print(double seconds) {
     if (frames == 0) return;
+    // The per-frame work: physics only for scenes that declare bodies (a static scene has no world).
+    if (world)
+      std::printf("stats: physics: %d bodies, %d steps, %d contacts, %d resets\n", world->ball_count(), physics_steps,
+                  world->contact_points(), world->reset_count());
+    else
+      std::printf("stats: physics: none\n");
     std::printf("stats: %d frames in %.2f s, frame time %.2f ms avg, %.2f ms max; scene changed: ", frames, seconds,
                 sum_ms / frames, max_ms);
     if (recompiles > 0)
@@ -108,7 +117,9 @@ struct StatsWindow {
     else
       std::printf("%s\n", uniforms_changed ? "uniforms only" : "no");
     std::fflush(stdout);
+    const physics::World* keep = world;
     *this = StatsWindow{};
+    world = keep;
   }
 };
 
@@ -283,6 +294,26 @@ bool same_camera(const RenderSettings& a, const RenderSettings& b) {
   return a.camera_position == b.camera_position && a.camera_target == b.camera_target && a.fov == b.fov;
 }
 
+// Live physics controls (scenes with a physics block only), and space for random impulses on
+// every ball, as in the seed report.
+void physics_panel(physics::World& world, GLFWwindow* window) {
+  // Top right, clear of the main panel on the left.
+  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 330.0f, 10.0f), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(320.0f, 0.0f), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Physics");
+  int count = world.ball_count();
+  if (ImGui::SliderInt("ball count", &count, 0, world.max_ball_count())) world.set_ball_count(count);
+  float radius = static_cast<float>(world.collision_radius());
+  if (ImGui::SliderFloat("collision size", &radius, 0.05f, 2.0f)) world.set_collision_radius(radius);
+  if (ImGui::Button("impulse") || (!ImGui::GetIO().WantCaptureKeyboard && glfwGetKey(window, GLFW_KEY_SPACE) == GLFW_PRESS))
+    world.apply_random_impulses();
+  ImGui::Text("hold space for random impulses");
+  ImGui::Text("%d balls, %d contacts, %lld steps, %d resets", world.ball_count(), world.contact_points(), world.steps_taken(),
+              world.reset_count());
+  ImGui::Text("visible size and blend radius: the params above");
+  ImGui::End();
+}
+
 int run(const ViewerOptions& options) {
   const std::string& path = options.scene_path;
   if (options.width < 1 || options.height < 1 || options.frames < 0) {
@@ -346,6 +377,8 @@ int run(const ViewerOptions& options) {
     return kExitInternal;
   }
 
+  // A Bullet world only when the scene declares bodies: a static scene steps and uploads nothing.
+  std::unique_ptr<physics::World> world = physics::World::create(state.scene(), 1);
   OrbitCamera home(state.file_render()), camera = home;
   InputState input;
   FrameTimes times;
@@ -357,6 +390,7 @@ int run(const ViewerOptions& options) {
   const double period = 1.0 / std::clamp(mode && mode->refreshRate > 0 ? mode->refreshRate : 60, 30, 240);
   double last_frame = glfwGetTime(), stats_since = last_frame;
   int frame = 0;
+  std::size_t reported = 0;  // physics reset reports printed so far
 
   for (;;) {
     glfwPollEvents();
@@ -379,6 +413,7 @@ int run(const ViewerOptions& options) {
         if (!same_camera(next.file_render(), state.file_render())) camera = home = OrbitCamera(next.file_render());
         state = std::move(next);
         w.program = std::move(p);
+        world = physics::World::create(state.scene(), 1);
         file_error.clear();
         compile_error.clear();
         print_block(std::cerr, state.warnings);
@@ -399,6 +434,7 @@ int run(const ViewerOptions& options) {
     ImGui::NewFrame();
     handle_input(w.handle, input, camera, home, dt);
     PanelResult panel = draw_panel(state, camera, home, times, title);
+    if (world) physics_panel(*world, w.handle);
     draw_errors(file_error, compile_error, path);
     stats.uniforms_changed |= panel.uniforms_changed;
     // However many widgets changed this frame, the shader is rebuilt once.
@@ -420,6 +456,14 @@ int run(const ViewerOptions& options) {
 
     int fb_width = 0, fb_height = 0;
     glfwGetFramebufferSize(w.handle, &fb_width, &fb_height);
+    stats.world = world.get();
+    if (world) {
+      // Fixed steps with an accumulator; at most max_steps_per_advance a frame, so a slow frame
+      // drops time instead of spiralling.
+      stats.physics_steps += world->advance(frame > 0 ? dt : 0.0).steps;
+      w.program->set_positions(world->positions_param(), world->positions_floats());
+      for (; reported < world->reports().size(); ++reported) std::cerr << "sdfc view: physics: " << world->reports()[reported] << "\n";
+    }
     if (fb_width > 0 && fb_height > 0) w.program->draw(state, camera, fb_width, fb_height);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
