@@ -1,8 +1,13 @@
 #include "scene/json_checks.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "support/float_format.h"
 
 namespace sdfc {
+
+using json = nlohmann::json;
 
 void report_unknown_keys(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr,
                          const std::vector<std::string>& allowed, const std::string& what) {
@@ -16,6 +21,56 @@ void report_unknown_keys(DiagnosticSink& sink, const nlohmann::json& obj, const 
                    (hint.empty() ? "" : "; did you mean \"" + hint + "\"?"),
                "allowed: " + list);
   }
+}
+
+bool read_number(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, double& out, double lo,
+            double hi, bool lo_open) {
+  if (!obj.contains(key)) return true;
+  const auto& j = obj[key];
+  std::string p = pointer_join(ptr, key);
+  if (!j.is_number()) {
+    sink.error(p, std::string(key) + " is not a number", "a number");
+    return false;
+  }
+  double v = j.get<double>();
+  if (!std::isfinite(v) || (lo_open ? v <= lo : v < lo) || v > hi) {
+    sink.error(p, std::string(key) + " " + j.dump() + " is out of range",
+               std::string(lo_open ? "> " : ">= ") + shortest_double(lo) + " and <= " + shortest_double(hi));
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+bool read_triple(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, std::array<double, 3>& out,
+            double lo, double hi) {
+  if (!obj.contains(key)) return true;
+  const auto& j = obj[key];
+  std::string p = pointer_join(ptr, key);
+  if (!j.is_array() || j.size() != 3) {
+    sink.error(p, std::string(key) + " is not an array of 3 numbers", "[x, y, z]");
+    return false;
+  }
+  std::array<double, 3> v{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>()) || j[i].get<double>() < lo || j[i].get<double>() > hi) {
+      sink.error(pointer_join(p, i), "component " + j[i].dump() + " is not allowed",
+                 "a number from " + shortest_double(lo) + " to " + shortest_double(hi));
+      return false;
+    }
+    v[i] = j[i].get<double>();
+  }
+  out = v;
+  return true;
+}
+
+bool read_object(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key) {
+  if (!obj.contains(key)) return false;
+  if (!obj[key].is_object()) {
+    sink.error(pointer_join(ptr, key), std::string(key) + " is not an object", "an object");
+    return false;
+  }
+  return true;
 }
 
 }  // namespace sdfc

@@ -12,56 +12,6 @@ namespace {
 
 using json = nlohmann::json;
 
-bool number(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, double& out, double lo,
-            double hi, bool lo_open) {
-  if (!obj.contains(key)) return true;
-  const auto& j = obj[key];
-  std::string p = pointer_join(ptr, key);
-  if (!j.is_number()) {
-    sink.error(p, std::string(key) + " is not a number", "a number");
-    return false;
-  }
-  double v = j.get<double>();
-  if (!std::isfinite(v) || (lo_open ? v <= lo : v < lo) || v > hi) {
-    sink.error(p, std::string(key) + " " + j.dump() + " is out of range",
-               std::string(lo_open ? "> " : ">= ") + shortest_double(lo) + " and <= " + shortest_double(hi));
-    return false;
-  }
-  out = v;
-  return true;
-}
-
-bool triple(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, std::array<double, 3>& out,
-            double lo, double hi) {
-  if (!obj.contains(key)) return true;
-  const auto& j = obj[key];
-  std::string p = pointer_join(ptr, key);
-  if (!j.is_array() || j.size() != 3) {
-    sink.error(p, std::string(key) + " is not an array of 3 numbers", "[x, y, z]");
-    return false;
-  }
-  std::array<double, 3> v{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (!j[i].is_number() || !std::isfinite(j[i].get<double>()) || j[i].get<double>() < lo || j[i].get<double>() > hi) {
-      sink.error(pointer_join(p, i), "component " + j[i].dump() + " is not allowed",
-                 "a number from " + shortest_double(lo) + " to " + shortest_double(hi));
-      return false;
-    }
-    v[i] = j[i].get<double>();
-  }
-  out = v;
-  return true;
-}
-
-bool object(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key) {
-  if (!obj.contains(key)) return false;
-  if (!obj[key].is_object()) {
-    sink.error(pointer_join(ptr, key), std::string(key) + " is not an object", "an object");
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 bool read_physics_settings(const json& block, const std::vector<Param>& params, DiagnosticSink& sink,
@@ -74,8 +24,8 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
     return false;
   }
   report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "balls"}, "");
-  triple(sink, block, ptr, "gravity", out.gravity, -1000, 1000);
-  number(sink, block, ptr, "time_step", out.time_step, 0, 0.1, true);
+  read_triple(sink, block, ptr, "gravity", out.gravity, -1000, 1000);
+  read_number(sink, block, ptr, "time_step", out.time_step, 0, 0.1, true);
   if (block.contains("max_steps_per_advance")) {
     const auto& j = block["max_steps_per_advance"];
     if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 1000)
@@ -85,11 +35,11 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
       out.max_steps_per_advance = static_cast<int>(j.get<long long>());
   }
   bool box_ok = true;
-  if (object(sink, block, ptr, "box")) {
+  if (read_object(sink, block, ptr, "box")) {
     const std::string bp = ptr + "/box";
     report_unknown_keys(sink, block["box"], bp, {"min", "max"}, "");
-    box_ok &= triple(sink, block["box"], bp, "min", out.box.min, -1e4, 1e4);
-    box_ok &= triple(sink, block["box"], bp, "max", out.box.max, -1e4, 1e4);
+    box_ok &= read_triple(sink, block["box"], bp, "min", out.box.min, -1e4, 1e4);
+    box_ok &= read_triple(sink, block["box"], bp, "max", out.box.max, -1e4, 1e4);
     if (box_ok)
       for (int i = 0; i < 3; ++i)
         if (!(out.box.min[i] < out.box.max[i])) {
@@ -101,7 +51,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
   } else if (block.contains("box")) {
     box_ok = false;
   }
-  if (object(sink, block, ptr, "balls")) {
+  if (read_object(sink, block, ptr, "balls")) {
     const auto& b = block["balls"];
     const std::string bp = ptr + "/balls";
     auto& balls = out.balls;
@@ -147,10 +97,10 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
       else
         balls.count = static_cast<int>(j.get<long long>());
     }
-    number(sink, b, bp, "radius", balls.radius, 0, 100, true);
-    number(sink, b, bp, "restitution", balls.restitution, 0, 1, false);
-    number(sink, b, bp, "friction", balls.friction, 0, 10, false);
-    number(sink, b, bp, "mass", balls.mass, 0, 1e6, true);
+    read_number(sink, b, bp, "radius", balls.radius, 0, 100, true);
+    read_number(sink, b, bp, "restitution", balls.restitution, 0, 1, false);
+    read_number(sink, b, bp, "friction", balls.friction, 0, 10, false);
+    read_number(sink, b, bp, "mass", balls.mass, 0, 1e6, true);
     if (box_ok)
       for (int i = 0; i < 3; ++i)
         if (2 * balls.radius >= out.box.max[i] - out.box.min[i]) {

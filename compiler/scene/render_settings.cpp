@@ -20,20 +20,7 @@ class Reader {
 
   void number(const nlohmann::json& obj, const std::string& ptr, const char* key, double& out, double lo, double hi,
               bool lo_open = false) {
-    if (!obj.contains(key)) return;
-    const auto& j = obj[key];
-    std::string p = pointer_join(ptr, key);
-    if (!j.is_number()) {
-      sink_.error(p, std::string(key) + " is not a number", "a number");
-      return;
-    }
-    double v = j.get<double>();
-    if (!std::isfinite(v) || (lo_open ? v <= lo : v < lo) || v > hi) {
-      sink_.error(p, std::string(key) + " " + j.dump() + " is out of range",
-                  std::string(lo_open ? "> " : ">= ") + shortest_double(lo) + " and <= " + shortest_double(hi));
-      return;
-    }
-    out = v;
+    read_number(sink_, obj, ptr, key, out, lo, hi, lo_open);
   }
 
   void integer(const nlohmann::json& obj, const std::string& ptr, const char* key, int& out, int lo, int hi) {
@@ -49,21 +36,7 @@ class Reader {
 
   void triple(const nlohmann::json& obj, const std::string& ptr, const char* key, std::array<double, 3>& out, double lo,
               double hi) {
-    if (!obj.contains(key)) return;
-    const auto& j = obj[key];
-    std::string p = pointer_join(ptr, key);
-    if (!j.is_array() || j.size() != 3) {
-      sink_.error(p, std::string(key) + " is not an array of 3 numbers", "[x, y, z]");
-      return;
-    }
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!j[i].is_number() || !std::isfinite(j[i].get<double>()) || j[i].get<double>() < lo || j[i].get<double>() > hi) {
-        sink_.error(pointer_join(p, i), "component " + j[i].dump() + " is not allowed",
-                    "a number from " + shortest_double(lo) + " to " + shortest_double(hi));
-        return;
-      }
-      out[i] = j[i].get<double>();
-    }
+    read_triple(sink_, obj, ptr, key, out, lo, hi);
   }
 
   template <typename E>
@@ -89,14 +62,7 @@ class Reader {
     sink_.error(pointer_join(ptr, key), std::string(key) + " is not a string", "one of " + list);
   }
 
-  bool object(const nlohmann::json& obj, const std::string& ptr, const char* key) {
-    if (!obj.contains(key)) return false;
-    if (!obj[key].is_object()) {
-      sink_.error(pointer_join(ptr, key), std::string(key) + " is not an object", "an object");
-      return false;
-    }
-    return true;
-  }
+  bool object(const nlohmann::json& obj, const std::string& ptr, const char* key) { return read_object(sink_, obj, ptr, key); }
 
  private:
   DiagnosticSink& sink_;
