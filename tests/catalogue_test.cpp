@@ -73,3 +73,26 @@ TEST_CASE("the schema names every kind and its fields") {
     for (const auto& f : catalogue()[i].fields) CHECK(kinds[i]["properties"].contains(f.name));
   }
 }
+
+TEST_CASE("the schema describes every render and physics key the examples use") {
+  auto schema = scene_json_schema();
+  std::function<void(const nlohmann::json&, const nlohmann::json&, const std::string&)> walk =
+      [&](const nlohmann::json& value, const nlohmann::json& s, const std::string& where) {
+        if (!value.is_object() || !s.contains("properties")) return;
+        for (auto it = value.begin(); it != value.end(); ++it) {
+          INFO(where << "/" << it.key());
+          REQUIRE(s["properties"].contains(it.key()));
+          walk(it.value(), s["properties"][it.key()], where + "/" + it.key());
+        }
+      };
+  std::size_t blocks = 0;
+  for (const auto& path : example_paths()) {
+    auto doc = nlohmann::json::parse(read_text(path));
+    for (const char* block : {"render", "physics"})
+      if (doc.contains(block)) {
+        walk(doc[block], schema["properties"][block], path + ":/" + block);
+        ++blocks;
+      }
+  }
+  CHECK(blocks >= 6);
+}

@@ -81,6 +81,67 @@ std::string catalogue_text() {
   return out;
 }
 
+namespace {
+
+nlohmann::json number_in(double lo, double hi, const char* doc) {
+  return {{"type", "number"}, {"minimum", lo}, {"maximum", hi}, {"description", doc}};
+}
+nlohmann::json triple(const char* doc) {
+  return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}, {"description", doc}};
+}
+nlohmann::json object_of(nlohmann::json props, const char* doc) {
+  return {{"type", "object"}, {"additionalProperties", false}, {"properties", std::move(props)}, {"description", doc}};
+}
+
+// The render and physics blocks (spec/scene-format.md); their readers in compiler/scene/ are the
+// authority on ranges, this is for editor completion.
+nlohmann::json render_schema() {
+  using nlohmann::json;
+  json colour = triple("red, green, blue in [0, 1]");
+  return object_of(
+      {{"camera", object_of({{"position", triple("camera position")}, {"target", triple("point looked at")},
+                             {"fov", number_in(1, 179, "vertical field of view, degrees")}},
+                            "the camera")},
+       {"shading", {{"enum", {"normals", "lit"}}}},
+       {"lights", {{"type", "array"}, {"maxItems", 4},
+                   {"items", object_of({{"direction", triple("towards the light")}, {"color", colour},
+                                        {"intensity", number_in(0, 100, "light intensity")}},
+                                       "a directional light")}}},
+       {"ambient", number_in(0, 1, "ambient light")},
+       {"shadows", {{"enum", {"none", "hard", "soft"}}}},
+       {"shadow_softness", {{"type", "number"}, {"exclusiveMinimum", 0}, {"description", "soft shadows: larger is sharper"}}},
+       {"ambient_occlusion", {{"type", "boolean"}}},
+       {"fog", object_of({{"density", number_in(0, 10, "fog density")}, {"color", colour}}, "exponential fog")},
+       {"background", {{"anyOf", {colour, object_of({{"top", colour}, {"bottom", colour}}, "a vertical gradient")}}}},
+       {"march", object_of({{"max_steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}}},
+                            {"epsilon", number_in(0, 1, "surface epsilon")},
+                            {"epsilon_mode", {{"enum", {"absolute", "relative"}}}},
+                            {"max_distance", number_in(0, 1e5, "rays stop past it")},
+                            {"normals", {{"enum", {"forward", "central", "tetrahedral"}}}},
+                            {"normal_step", number_in(0, 1, "normal difference step")}},
+                           "march settings")}},
+      "how to draw the scene: camera, shading, lights, effects, march settings");
+}
+
+nlohmann::json physics_schema() {
+  using nlohmann::json;
+  return object_of(
+      {{"gravity", triple("m/s^2")},
+       {"time_step", number_in(0, 0.1, "fixed step, seconds")},
+       {"max_steps_per_advance", {{"type", "integer"}, {"minimum", 1}}},
+       {"box", object_of({{"min", triple("lower corner")}, {"max", triple("upper corner")}}, "the invisible walls")},
+       {"balls", object_of({{"positions", {{"type", "string"}, {"description", "the vec3_array param the centres drive"}}},
+                            {"count", {{"type", "integer"}, {"minimum", 0}}},
+                            {"radius", {{"type", "number"}, {"exclusiveMinimum", 0}, {"description", "collision radius"}}},
+                            {"restitution", number_in(0, 1, "bounciness")},
+                            {"friction", number_in(0, 10, "friction")},
+                            {"mass", {{"type", "number"}, {"exclusiveMinimum", 0}}}},
+                           "balls simulated by Bullet")}},
+      "rigid bodies simulated by Bullet and the params they drive");
+}
+
+}  // namespace
+
 nlohmann::json scene_json_schema() {
   using nlohmann::json;
   json defs;
@@ -156,8 +217,8 @@ nlohmann::json scene_json_schema() {
             {"root", {{"$ref", "#/$defs/child"}}},
             {"nodes", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/node"}}}}},
             {"params", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/param"}}}}},
-            {"render", {{"type", "object"}, {"description", "reserved for the renderer: camera, lights, effects"}}},
-            {"physics", {{"type", "object"}, {"description", "reserved for physics-driven params"}}}}},
+            {"render", render_schema()},
+            {"physics", physics_schema()}}},
           {"$defs", defs}};
 }
 
