@@ -1,6 +1,8 @@
 // The physics block (validation) and the Bullet runtime (runtime/physics): determinism, walls, CCD,
 // resets of broken bodies, ball counts, the accumulator, and the CLI's simulate and render --time.
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
 
 #include <cmath>
 #include <cstdlib>
@@ -259,4 +261,50 @@ TEST_CASE("the collision radius can change live, as the viewer's slider does", "
   w->set_collision_radius(1e9);                             // clamped to fit the box
   CHECK(w->collision_radius() < 1e9);
   for (double c : w->positions_doubles()) CHECK(std::isfinite(c));
+}
+
+namespace {
+// A sphere placed by a vec3 param that a physics body drives.
+const char* kBoundScene = R"({"version": 1,
+  "params": {"ball": {"type": "vec3", "default": [0, 3, 0]}},
+  "physics": {"box": {"min": [-2, 0, -2], "max": [2, 4, 2]}, "bodies": [{"drives": "ball", "radius": 0.5, "restitution": 0}]},
+  "root": {"op": "translate", "offset": {"param": "ball"}, "child": {"op": "sphere", "radius": 0.5}}})";
+}  // namespace
+
+TEST_CASE("a body drives a vec3 param: it falls and the param follows", "[physics]") {
+  Scene s = test::scene_from(kBoundScene);
+  auto w = World::create(s, 1);
+  REQUIRE(w != nullptr);
+  CHECK(w->ball_count() == 0);
+  CHECK(w->body_count() == 1);
+  auto start = w->driven_params();
+  REQUIRE(start.size() == 1);
+  CHECK(start[0].second[1] == Approx(3.0));
+  w->run_steps(600, 0);
+  auto end = w->driven_params();
+  CHECK(end[0].first == 0);                          // the param's index
+  CHECK(std::abs(end[0].second[1] - 0.5) < 0.05);    // resting on the floor at its radius
+  CHECK(w->state_json().find("\"drives\": \"ball\"") != std::string::npos);
+  // The CLI: simulate reports the body, and render --time draws with it on both paths.
+  std::string path = (std::filesystem::temp_directory_path() / "sdfc-bound-body.json").string();
+  std::ofstream(path) << kBoundScene;
+  auto sim = test::run_sdfc("simulate " + path + " --steps 600");
+  CHECK(sim.exit_code == 0);
+  CHECK(sim.out.find("\"drives\": \"ball\"") != std::string::npos);
+  for (const char* how : {"", " --cpu"}) {
+    auto r = test::run_sdfc("render " + path + " -o " + path + ".png --width 32 --height 24 --time 3 --stats" + how);
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.find("physics: 1 bodies") != std::string::npos);
+  }
+}
+
+TEST_CASE("bound bodies are validated", "[physics]") {
+  auto e = test::errors_of(R"({"version": 1, "params": {"ball": {"type": "vec3", "default": [0, 1, 0], "min": -1, "max": 1},
+      "fixed": {"type": "vec3", "default": [0, 1, 0], "static": true}},
+      "physics": {"box": {"min": [-2, 0, -2], "max": [2, 4, 2]}, "bodies": [{"drives": "ball"}, {"drives": "fixed"}, {"drives": "bal"}]},
+      "root": {"op": "sphere", "radius": 1}})");
+  CHECK(test::has_error(e, "/physics/bodies/0/drives", "range does not cover the box"));
+  CHECK(test::has_error(e, "/physics/bodies/1/drives", "is not a vec3 param that can be driven"));
+  CHECK(test::has_error(e, "/physics/bodies/2/drives", "did you mean \"ball\"?"));
 }

@@ -136,7 +136,14 @@ nlohmann::json physics_schema() {
                             {"restitution", number_in(0, 1, "bounciness")},
                             {"friction", number_in(0, 10, "friction")},
                             {"mass", {{"type", "number"}, {"exclusiveMinimum", 0}}}},
-                           "balls simulated by Bullet")}},
+                           "balls simulated by Bullet")},
+       {"bodies", {{"type", "array"}, {"maxItems", 64},
+                   {"items", object_of({{"drives", {{"type", "string"}, {"description", "the vec3 param the centre drives"}}},
+                                        {"radius", {{"type", "number"}, {"exclusiveMinimum", 0}}},
+                                        {"restitution", number_in(0, 1, "bounciness")},
+                                        {"friction", number_in(0, 10, "friction")},
+                                        {"mass", {{"type", "number"}, {"exclusiveMinimum", 0}}}},
+                                       "a sphere body driving a vec3 param")}}}},
       "rigid bodies simulated by Bullet and the params they drive");
 }
 

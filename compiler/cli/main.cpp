@@ -330,9 +330,11 @@ int cmd_render(int argc, char** argv) {
     world->run_steps(steps, 0);
     for (const auto& r : world->reports()) std::fprintf(stderr, "physics: %s\n", r.c_str());
     overrides.resize(scene.params.size());
-    overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
+    if (world->settings().balls.param >= 0)
+      overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
+    for (const auto& [param, p] : world->driven_params()) overrides[static_cast<std::size_t>(param)] = {p[0], p[1], p[2]};
     if (a.has("--stats"))
-      std::fprintf(stderr, "physics: %d bodies, %d steps to t=%s\n", world->ball_count(), steps,
+      std::fprintf(stderr, "physics: %d bodies, %d steps to t=%s\n", world->ball_count() + world->body_count(), steps,
                    shortest_double(world->simulated_time()).c_str());
   } else if (a.has("--stats")) {
     std::fprintf(stderr, "physics: none\n");
@@ -350,13 +352,22 @@ int cmd_render(int argc, char** argv) {
     auto ctx = open_gl();
     if (!ctx) return 4;
     gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
-    if (world) {
+    if (world && world->settings().balls.param >= 0) {
       const std::string u = "u_" + world->positions_param();
       std::vector<float> pos = world->positions_floats();
       pos.resize(static_cast<std::size_t>(world->max_ball_count()) * 3, 0.0f);  // the whole array uniform
       gpu.set_uniform_values(u, pos);
       gpu.set_uniform_values(u + "_count", {static_cast<float>(world->ball_count())});
     }
+    if (world)
+      for (const auto& [param, p] : world->driven_params()) {
+        // A bound param the optimizer removed has no uniform; nothing to set then.
+        bool declared = false;
+        for (const auto& u : out.uniforms) declared |= u.name == "u_" + scene.params[static_cast<std::size_t>(param)].name;
+        if (declared)
+          gpu.set_uniform_values("u_" + scene.params[static_cast<std::size_t>(param)].name,
+                                 {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])});
+      }
     image = gpu.render(width, height);
     renderer = ctx->renderer();
   }

@@ -1,5 +1,7 @@
 #include "scene/physics_settings.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "scene/json_checks.h"
@@ -23,7 +25,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
     sink.error(ptr, "\"physics\" is not an object", "an object with gravity, time_step, box and balls");
     return false;
   }
-  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "balls"}, "");
+  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "balls", "bodies"}, "");
   read_triple(sink, block, ptr, "gravity", out.gravity, -1000, 1000);
   read_number(sink, block, ptr, "time_step", out.time_step, 0, 0.1, true);
   if (block.contains("max_steps_per_advance")) {
@@ -109,8 +111,72 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
                      "a radius below half the box's smallest side");
           break;
         }
-    out.enabled = balls.param >= 0;
   }
+  if (block.contains("bodies")) {
+    const auto& list = block["bodies"];
+    const std::string lp = ptr + "/bodies";
+    if (!list.is_array() || list.size() > 64) {
+      sink.error(lp, "bodies is not an array of at most 64 bodies", "[{\"drives\": NAME, \"radius\": 0.5}]");
+    } else {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string bp = pointer_join(lp, i);
+        const auto& b = list[i];
+        if (!b.is_object()) {
+          sink.error(bp, "a body is not an object", "{\"drives\": NAME, \"radius\": 0.5}");
+          continue;
+        }
+        report_unknown_keys(sink, b, bp, {"drives", "radius", "restitution", "friction", "mass"}, "");
+        BodySettings body;
+        if (!b.contains("drives") || !b["drives"].is_string()) {
+          sink.error(bp, "a body needs \"drives\": the name of a vec3 param", "the name of a vec3 param that is not static");
+          continue;
+        }
+        body.drives = b["drives"].get<std::string>();
+        std::vector<std::string> vec3s;
+        for (std::size_t k = 0; k < params.size(); ++k) {
+          if (params[k].type == ParamType::Vec3) vec3s.push_back(params[k].name);
+          if (params[k].name == body.drives) body.param = static_cast<int>(k);
+        }
+        if (body.param < 0 || params[static_cast<std::size_t>(body.param)].type != ParamType::Vec3 ||
+            params[static_cast<std::size_t>(body.param)].is_static) {
+          std::string hint = did_you_mean(body.drives, vec3s);
+          sink.error(bp + "/drives", "\"" + body.drives + "\" is not a vec3 param that can be driven" +
+                                         (hint.empty() ? "" : "; did you mean \"" + hint + "\"?"),
+                     "the name of a vec3 param that is not static");
+          continue;
+        }
+        read_number(sink, b, bp, "radius", body.radius, 0, 100, true);
+        read_number(sink, b, bp, "restitution", body.restitution, 0, 1, false);
+        read_number(sink, b, bp, "friction", body.friction, 0, 10, false);
+        read_number(sink, b, bp, "mass", body.mass, 0, 1e6, true);
+        const auto& def = params[static_cast<std::size_t>(body.param)].default_value;
+        bool fits = true;
+        for (int a = 0; a < 3; ++a) {
+          if (2 * body.radius >= out.box.max[a] - out.box.min[a]) fits = false;
+          body.start[a] = std::clamp(def[static_cast<std::size_t>(a)], out.box.min[a] + body.radius, out.box.max[a] - body.radius);
+        }
+        if (!fits) {
+          sink.error(bp + "/radius", "a body of radius " + shortest_double(body.radius) + " does not fit in the box",
+                     "a radius below half the box's smallest side");
+          continue;
+        }
+        // The body can go anywhere in the box, so the param must accept every such position: its
+        // range was what the validator checked its uses against.
+        const Param& driven = params[static_cast<std::size_t>(body.param)];
+        bool covered = true;
+        for (int a = 0; a < 3; ++a)
+          covered &= driven.min[static_cast<std::size_t>(a)] <= out.box.min[a] + body.radius &&
+                     driven.max[static_cast<std::size_t>(a)] >= out.box.max[a] - body.radius;
+        if (!covered) {
+          sink.error(bp + "/drives", "param \"" + body.drives + "\"'s range does not cover the box the body moves in",
+                     "a min and max that include the box (less the body's radius) on every axis");
+          continue;
+        }
+        out.bodies.push_back(body);
+      }
+    }
+  }
+  out.enabled = out.balls.param >= 0 || !out.bodies.empty();
   return sink.error_count() == errors_before;
 }
 

@@ -29,6 +29,18 @@ struct BallSettings {
   double mass = 1.0;
 };
 
+// A single sphere body whose centre drives a vec3 param (a uniform), e.g. a ball the scene places
+// with translate {"param": NAME}.
+struct BodySettings {
+  std::string drives;     // the vec3 param
+  int param = -1;
+  double radius = 0.5;
+  double restitution = 0.9;
+  double friction = 0.3;
+  double mass = 1.0;
+  std::array<double, 3> start{0, 0, 0};  // the param's default, moved inside the box
+};
+
 struct PhysicsSettings {
   bool enabled = false;   // a physics block with bodies was given
   std::array<double, 3> gravity{0, -9.81, 0};
@@ -36,6 +48,7 @@ struct PhysicsSettings {
   int max_steps_per_advance = 8;   // the rest of a long frame is dropped (and reported)
   PhysicsBox box;
   BallSettings balls;
+  std::vector<BodySettings> bodies;
 };
 
 // Reads the physics block (null: no physics), reporting problems at /physics/... pointers. Needs

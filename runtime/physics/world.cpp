@@ -45,6 +45,8 @@ struct World::Impl {
   std::vector<std::unique_ptr<btBoxShape>> wall_shapes;
   std::vector<std::unique_ptr<btRigidBody>> walls;
   std::vector<std::unique_ptr<btRigidBody>> balls;
+  std::vector<std::unique_ptr<btSphereShape>> body_shapes;  // bound bodies: one shape each (own radius)
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
 };
 
 std::unique_ptr<World> World::create(const Scene& scene, std::uint64_t seed) {
@@ -86,11 +88,30 @@ World::World(const Scene& scene, std::uint64_t seed)
     }
   impl_->sphere = std::make_unique<btSphereShape>(static_cast<btScalar>(b.radius));
   for (int i = 0; i < b.count; ++i) add_ball(i);
+  for (const BodySettings& s : settings_.bodies) {
+    auto shape = std::make_unique<btSphereShape>(static_cast<btScalar>(s.radius));
+    auto m = static_cast<btScalar>(s.mass);
+    btVector3 inertia(0, 0, 0);
+    shape->calculateLocalInertia(m, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, shape.get(), inertia);
+    info.m_startWorldTransform.setIdentity();
+    info.m_startWorldTransform.setOrigin(bt(Vec3d{s.start[0], s.start[1], s.start[2]}));
+    info.m_restitution = static_cast<btScalar>(s.restitution);
+    info.m_friction = static_cast<btScalar>(s.friction);
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * s.radius));
+    body->setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * s.radius));
+    impl_->world.addRigidBody(body.get());
+    impl_->body_shapes.push_back(std::move(shape));
+    impl_->bodies.push_back(std::move(body));
+  }
 }
 
 World::~World() {
   if (!impl_) return;
   for (auto& body : impl_->balls) impl_->world.removeRigidBody(body.get());
+  for (auto& body : impl_->bodies) impl_->world.removeRigidBody(body.get());
   for (auto& body : impl_->walls) impl_->world.removeRigidBody(body.get());
 }
 
@@ -193,11 +214,53 @@ void World::check_bodies(const char* when) {
   }
 }
 
+int World::body_count() const { return static_cast<int>(impl_->bodies.size()); }
+
+std::vector<std::pair<int, Vec3d>> World::driven_params() const {
+  std::vector<std::pair<int, Vec3d>> out;
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+    Vec3d p = vd(impl_->bodies[i]->getWorldTransform().getOrigin());
+    const auto& start = settings_.bodies[i].start;
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(p[a])) p[a] = start[static_cast<std::size_t>(a)];  // never NaN to the shader
+    out.push_back({settings_.bodies[i].param, p});
+  }
+  return out;
+}
+
+// Bound bodies that went non-finite or left the box go back to their start, like balls do.
+void World::check_bound_bodies(const char* when) {
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+    auto& body = *impl_->bodies[i];
+    const btVector3& p = body.getWorldTransform().getOrigin();
+    bool bad = !finite(p) || !finite(body.getLinearVelocity()) || !finite(body.getAngularVelocity());
+    for (int a = 0; a < 3 && !bad; ++a)
+      bad = double(p[a]) < settings_.box.min[static_cast<std::size_t>(a)] || double(p[a]) > settings_.box.max[static_cast<std::size_t>(a)];
+    if (!bad) continue;
+    const auto& st = settings_.bodies[i].start;
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(bt(Vec3d{st[0], st[1], st[2]}));
+    body.setWorldTransform(t);
+    body.setInterpolationWorldTransform(t);
+    body.setLinearVelocity(btVector3(0, 0, 0));
+    body.setAngularVelocity(btVector3(0, 0, 0));
+    body.clearForces();
+    impl_->world.updateSingleAabb(&body);
+    ++resets_;
+    if (reports_.size() < 1000)
+      reports_.push_back("body " + std::to_string(i) + " (" + settings_.bodies[i].drives + "): reset " + when + " step " +
+                         std::to_string(steps_));
+  }
+}
+
 void World::step() {
   check_bodies("before");
+  check_bound_bodies("before");
   impl_->world.stepSimulation(static_cast<btScalar>(settings_.time_step), 0);
   ++steps_;
   check_bodies("after");
+  check_bound_bodies("after");
   int contacts = 0;
   for (int m = 0; m < impl_->dispatcher.getNumManifolds(); ++m)
     contacts += impl_->dispatcher.getManifoldByIndexInternal(m)->getNumContacts();
@@ -265,7 +328,15 @@ std::string World::state_json() const {
     s += "    {\"position\": " + vec(ball_position(static_cast<int>(i))) + ", \"velocity\": " +
          vec(ball_velocity(static_cast<int>(i))) + "}";
   }
-  s += impl_->balls.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  s += impl_->balls.empty() ? "]" : "\n  ]";
+  s += ",\n  \"bodies\": [";
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+    s += i ? ",\n" : "\n";
+    s += "    {\"drives\": \"" + settings_.bodies[i].drives + "\", \"position\": " +
+         vec(vd(impl_->bodies[i]->getWorldTransform().getOrigin())) + ", \"velocity\": " +
+         vec(vd(impl_->bodies[i]->getLinearVelocity())) + "}";
+  }
+  s += impl_->bodies.empty() ? "]\n}\n" : "\n  ]\n}\n";
   return s;
 }
 

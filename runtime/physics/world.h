@@ -77,6 +77,10 @@ class World {
   int contact_points() const { return last_contacts_; }
   long long total_contact_points() const { return total_contacts_; }
 
+  // The bound bodies' centres, each with the index of the vec3 param it drives; always finite.
+  std::vector<std::pair<int, Vec3d>> driven_params() const;
+  int body_count() const;
+
   // The state as JSON text: numbers with 17 significant digits, so equal states print equal bytes.
   std::string state_json() const;
 
@@ -88,6 +92,7 @@ class World {
   World(const Scene& scene, std::uint64_t seed);
   void add_ball(int i);
   void check_bodies(const char* when);
+  void check_bound_bodies(const char* when);
 
   PhysicsSettings settings_;
   std::vector<double> defaults_;  // the param's default centres

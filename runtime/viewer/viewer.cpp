@@ -105,7 +105,7 @@ struct StatsWindow {
     if (frames == 0) return;
     // The per-frame work: physics only for scenes that declare bodies (a static scene has no world).
     if (world)
-      std::printf("stats: physics: %d bodies, %d steps, %d contacts, %d resets\n", world->ball_count(), physics_steps,
+      std::printf("stats: physics: %d bodies, %d steps, %d contacts, %d resets\n", world->ball_count() + world->body_count(), physics_steps,
                   world->contact_points(), world->reset_count());
     else
       std::printf("stats: physics: none\n");
@@ -461,7 +461,12 @@ int run(const ViewerOptions& options) {
       // Fixed steps with an accumulator; at most max_steps_per_advance a frame, so a slow frame
       // drops time instead of spiralling.
       stats.physics_steps += world->advance(frame > 0 ? dt : 0.0).steps;
-      w.program->set_positions(world->positions_param(), world->positions_floats());
+      if (world->settings().balls.param >= 0) w.program->set_positions(world->positions_param(), world->positions_floats());
+      // A bound body moves its param's slider, which feeds the uniform like a user's drag would.
+      for (const auto& [param, p] : world->driven_params())
+        for (auto& c : state.params())
+          if (c.name == state.scene().params[static_cast<std::size_t>(param)].name)
+            for (int a = 0; a < 3; ++a) c.value[static_cast<std::size_t>(a)] = static_cast<float>(p[static_cast<std::size_t>(a)]);
       for (; reported < world->reports().size(); ++reported) std::cerr << "sdfc view: physics: " << world->reports()[reported] << "\n";
     }
     if (fb_width > 0 && fb_height > 0) w.program->draw(state, camera, fb_width, fb_height);
