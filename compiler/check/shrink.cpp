@@ -120,16 +120,16 @@ Survey survey(const json& scene) {
 // Named nodes the root reaches, directly or through other named nodes.
 std::set<std::string> reachable_names(const json& scene) {
   std::set<std::string> seen;
-  std::vector<const json*> todo;
-  if (scene.contains("root")) todo.push_back(&scene["root"]);
+  std::vector<const json*> pending;
+  if (scene.contains("root")) pending.push_back(&scene["root"]);
   const bool has_nodes = scene.contains("nodes") && scene["nodes"].is_object();
-  while (!todo.empty()) {
-    json wrapper = {{"root", *todo.back()}};
-    todo.pop_back();
+  while (!pending.empty()) {
+    json wrapper = {{"root", *pending.back()}};
+    pending.pop_back();
     Survey s = survey(wrapper);
     for (const auto& [name, uses] : s.name_uses) {
       if (!seen.insert(name).second) continue;
-      if (has_nodes && scene["nodes"].contains(name)) todo.push_back(&scene["nodes"][name]);
+      if (has_nodes && scene["nodes"].contains(name)) pending.push_back(&scene["nodes"][name]);
     }
   }
   return seen;
