@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh >/dev/null
+# The main job needs no test framework: tests stay off here (scripts/test.sh turns them on).
+bash scripts/build.sh -DSDFC_BUILD_TESTS=OFF >/dev/null
 echo "== build/sdfc compile examples/fractal.json" >&2
 build/sdfc compile examples/fractal.json
 mkdir -p out

@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh --with-tests
-bash scripts/build.sh
+bash scripts/build.sh -DSDFC_BUILD_TESTS=ON
 cd build
 ctest --output-on-failure -j"$(nproc)"
