@@ -158,10 +158,10 @@ TEST_CASE("random scenes respect the nesting and child limits") {
         INFO("depth " << depth << ", children " << children << ", seed " << seed << ": " << scene.dump());
         CHECK(is_valid(scene));
         CHECK(nesting(scene["root"], scene) <= depth);
-        std::vector<const json*> todo = {&scene};
-        while (!todo.empty()) {
-          const json& j = *todo.back();
-          todo.pop_back();
+        std::vector<const json*> pending = {&scene};
+        while (!pending.empty()) {
+          const json& j = *pending.back();
+          pending.pop_back();
           if (j.is_object() && j.contains("op"))
             for (const auto& f : find_kind(j["op"].get<std::string>())->fields)
               if (f.type == FieldType::NodeList && j.contains(f.name)) {
@@ -169,7 +169,7 @@ TEST_CASE("random scenes respect the nesting and child limits") {
                 CHECK(j[f.name].size() <= std::max(f.min_children, children));
               }
           if (j.is_structured())
-            for (const auto& v : j) todo.push_back(&v);
+            for (const auto& v : j) pending.push_back(&v);
         }
       }
     }
