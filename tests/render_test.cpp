@@ -112,6 +112,10 @@ TEST_CASE("march settings reach the shader") {
   CHECK(s.find("sceneSDF(p + vec3(0.002, 0.0, 0.0)) - sceneSDF(p - vec3(0.002, 0.0, 0.0))") != std::string::npos);
   std::string rel = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}})");
   CHECK(rel.find("SDFC_EPSILON * max(t, 1.0)") != std::string::npos);
+  CHECK(rel.find("t += d;") != std::string::npos);  // step scale 1 on an exact scene: no multiply
+  std::string careful = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march": {"step_scale": 0.5}}})");
+  CHECK(careful.find("t += d * 0.5;") != std::string::npos);
+  CHECK(march_step_factor(MarchSettings{.step_scale = 0.8}, 2.0) == 0.4);  // a bound L > 1 divides the step
 }
 
 TEST_CASE("every normal method and effect renders alike on both paths") {

@@ -118,7 +118,8 @@ nlohmann::json render_schema() {
                             {"epsilon_mode", {{"enum", {"absolute", "relative"}}}},
                             {"max_distance", number_in(0, 1e5, "rays stop past it")},
                             {"normals", {{"enum", {"forward", "central", "tetrahedral"}}}},
-                            {"normal_step", number_in(0, 1, "normal difference step")}},
+                            {"normal_step", number_in(0, 1, "normal difference step")},
+                            {"step_scale", number_in(0, 2, "multiplies the safe step d / L")}},
                            "march settings")}},
       "how to draw the scene: camera, shading, lights, effects, march settings");
 }

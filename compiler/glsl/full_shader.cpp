@@ -42,8 +42,9 @@ std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& r) {
 std::string march_function(const RenderSettings& r, double lipschitz) {
   const MarchSettings& m = r.march;
   std::string eps = m.epsilon_mode == EpsilonMode::Relative ? "SDFC_EPSILON * max(t, 1.0)" : "SDFC_EPSILON";
-  // A scene whose Lipschitz bound L exceeds 1 steps d / L; a 1-Lipschitz scene pays nothing.
-  std::string step = lipschitz > 1.0 ? "d * " + f(1.0 / lipschitz) : "d";
+  // The safe step is d / L for a scene whose Lipschitz bound L exceeds 1, times the user's step
+  // scale; when the factor is exactly 1 (the common case) the loop pays nothing for it.
+  std::string step = march_step_factor(m, lipschitz) != 1.0 ? "d * " + f(march_step_factor(m, lipschitz)) : "d";
   return "const int SDFC_MAX_STEPS = " + std::to_string(m.max_steps) + ";\n" +
          "const float SDFC_EPSILON = " + f(m.epsilon) + ";\n" +
          "const float SDFC_MAX_DISTANCE = " + f(m.max_distance) + ";\n" +

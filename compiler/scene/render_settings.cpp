@@ -150,7 +150,7 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
   if (r.object(block, ptr, "march")) {
     const auto& m = block["march"];
     std::string mp = ptr + "/march";
-    r.keys(m, mp, {"max_steps", "epsilon", "epsilon_mode", "max_distance", "normals", "normal_step"});
+    r.keys(m, mp, {"max_steps", "epsilon", "epsilon_mode", "max_distance", "normals", "normal_step", "step_scale"});
     r.integer(m, mp, "max_steps", out.march.max_steps, 1, 100000);
     r.number(m, mp, "epsilon", out.march.epsilon, 0, 1, true);
     r.choice(m, mp, "epsilon_mode", out.march.epsilon_mode, {{"absolute", EpsilonMode::Absolute}, {"relative", EpsilonMode::Relative}});
@@ -158,6 +158,7 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
     r.choice(m, mp, "normals", out.march.normals,
              {{"forward", NormalMethod::Forward}, {"central", NormalMethod::Central}, {"tetrahedral", NormalMethod::Tetrahedral}});
     r.number(m, mp, "normal_step", out.march.normal_step, 0, 1, true);
+    r.number(m, mp, "step_scale", out.march.step_scale, 0, 2, true);
   }
   if (out.shading == Shading::Lit && out.lights.empty()) out.lights.push_back(Light{});
   return sink.error_count() == errors_before;

@@ -32,6 +32,9 @@ struct MarchSettings {
   double max_distance = 200.0;
   NormalMethod normals = NormalMethod::Tetrahedral;
   double normal_step = 0.0005;
+  // Multiplies the safe step d / L (L: the scene's Lipschitz bound). Below 1 is more careful; above 1
+  // over-relaxes and may step through thin features. 1 is the exact sphere-tracing step.
+  double step_scale = 1.0;
 };
 
 struct RenderSettings {
@@ -51,6 +54,12 @@ struct RenderSettings {
   Rgb background_bottom{0.08, 0.09, 0.11};
   MarchSettings march;
 };
+
+// The factor the march multiplies each distance by: step_scale / L when the scene's Lipschitz
+// bound L exceeds 1, else step_scale. The shader and the CPU renderer both use this.
+inline double march_step_factor(const MarchSettings& m, double lipschitz) {
+  return lipschitz > 1.0 ? m.step_scale / lipschitz : m.step_scale;
+}
 
 // Reads the render block (null: all defaults), reporting problems at /render/... pointers.
 bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, RenderSettings& out);

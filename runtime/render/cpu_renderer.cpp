@@ -37,10 +37,8 @@ class RowRenderer {
  public:
   RowRenderer(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
               const std::vector<std::vector<double>>& overrides)
-      : eval_(m, overrides), r_(r), mode_(mode), width_(width), height_(height), step_scale_(1.0f) {
-    double lipschitz = scene_lipschitz(m);
-    if (lipschitz > 1.0) step_scale_ = static_cast<float>(1.0 / lipschitz);
-  }
+      : eval_(m, overrides), r_(r), mode_(mode), width_(width), height_(height),
+        step_scale_(static_cast<float>(march_step_factor(r.march, scene_lipschitz(m)))) {}
 
   void render_rows(int y0, int y1, unsigned char* out, CpuRenderStats& stats) {
     V position = to_v(r_.camera_position), target = to_v(r_.camera_target);

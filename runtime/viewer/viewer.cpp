@@ -234,6 +234,11 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
       m.normals = static_cast<NormalMethod>(normals);
       r.recompile = true;
     }
+    float scale = static_cast<float>(m.step_scale);
+    if (ImGui::SliderFloat("step scale", &scale, 0.1f, 2.0f, "%.2f")) {
+      m.step_scale = std::clamp(static_cast<double>(scale), 0.01, 2.0);
+      r.recompile = true;
+    }
   }
 
   if (ImGui::CollapsingHeader("Camera")) {
