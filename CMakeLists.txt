@@ -22,7 +22,9 @@ add_subdirectory(runtime)
 
 # The CLI fronts both layers: it compiles (compiler/) and runs shaders headless (runtime/).
 add_executable(sdfc compiler/cli/main.cpp)
-target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_gl sdfc_render sdfc_viewer sdfc_physics)
+target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_gl sdfc_render sdfc_viewer sdfc_physics sdfc_bench)
+# `sdfc bench` reads the example scenes from the checkout unless --examples says otherwise.
+target_compile_definitions(sdfc PRIVATE SDFC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 option(SDFC_BUILD_TESTS "Build the Catch2 test suite" ON)
 if(SDFC_BUILD_TESTS)

@@ -1,8 +1,9 @@
-add_executable(sdfc_bench_compile compile_bench.cpp)
-target_link_libraries(sdfc_bench_compile PRIVATE sdfc_compiler)
-
-add_executable(sdfc_bench_interp interp_bench.cpp)
-target_link_libraries(sdfc_bench_interp PRIVATE sdfc_compiler)
-target_compile_definitions(sdfc_bench_interp PRIVATE SDFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The baseline is a plain -O2 build of the same arithmetic, no contraction (like the interpreter).
-target_compile_options(sdfc_bench_interp PRIVATE -O2 -ffp-contract=off)
+# The benchmarks behind `sdfc bench` (docs/benchmarks.md): a library the CLI links, one file per
+# section. Not built into the compiler or runtime: nothing there pays for it.
+add_library(sdfc_bench STATIC
+  bench.cpp bench_support.cpp image_metrics.cpp seed_shaders.cpp
+  frames.cpp accuracy.cpp interp.cpp compile.cpp)
+target_include_directories(sdfc_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sdfc_bench PUBLIC sdfc_compiler sdfc_gl sdfc_render sdfc_physics)
+# The native baseline is a plain -O2 build of the same arithmetic, no contraction (like the interpreter).
+set_source_files_properties(interp.cpp PROPERTIES COMPILE_OPTIONS "-O2;-ffp-contract=off")

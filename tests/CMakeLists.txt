@@ -24,6 +24,13 @@ target_compile_options(test_physics PRIVATE -ffp-contract=off)
 add_dependencies(test_physics sdfc)
 catch_discover_tests(test_physics TEST_PREFIX "physics.")
 
+# The CPU renderer on its own (geometry, double precision): no GL needed.
+add_executable(test_cpu_renderer cpu_renderer_test.cpp)
+target_link_libraries(test_cpu_renderer PRIVATE sdfc_test_support sdfc_render)
+target_compile_options(test_cpu_renderer PRIVATE -ffp-contract=off)
+add_dependencies(test_cpu_renderer sdfc)
+catch_discover_tests(test_cpu_renderer TEST_PREFIX "cpu_renderer.")
+
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
 foreach(suite gl differential numerics fuzz render)
   add_executable(test_${suite} ${suite}_test.cpp)

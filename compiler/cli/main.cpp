@@ -1,4 +1,5 @@
 // sdfc: the command-line front end. Parses arguments, runs the driver, maps outcomes to exit codes.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -6,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "bench.h"
 #include "catalogue/docs.h"
 #include "check/sample_points.h"
 #include "gl/shader_check.h"
@@ -57,6 +59,16 @@ Usage:
                                  The scene reloads when its file changes (an invalid edit shows its
                                  errors and keeps the last good scene). --frames N exits after N frames,
                                  --screenshot saves the last one, --stats prints frame work each second
+  sdfc bench [--quick] [--out DIR] [--only SECTIONS] [--no-plots] [--examples DIR]
+                                 measure what accuracy and scene size cost (docs/benchmarks.md): frame
+                                 time against ball count and fractal depth vs a hand-written seed-style
+                                 shader (frames), time against error over the march settings vs a
+                                 double-precision reference with its Pareto front (accuracy), interpreter
+                                 throughput vs native C++ (interp), compile time against graph size
+                                 (compile). Writes CSV files, gnuplot PNG plots and summary.md into DIR
+                                 (default bench-out); progress goes to standard error. --only takes a
+                                 comma-separated list of the sections; --quick takes about two minutes
+                                 on 2 cores, the full run about 25
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -410,6 +422,32 @@ int cmd_view(int argc, char** argv) {
   return viewer::run_viewer(o);
 }
 
+int cmd_bench(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--quick", "--no-plots"}, {"--out", "--only", "--examples"});
+  if (!a.positional.empty()) throw UsageError{"bench takes no scene file (it runs the examples)"};
+  bench::BenchOptions o;
+  o.quick = a.has("--quick");
+  o.plots = !a.has("--no-plots");
+  if (a.has("--out")) o.out_dir = a.get("--out");
+  o.examples_dir = a.has("--examples") ? a.get("--examples") : SDFC_EXAMPLES_DIR;
+  if (a.has("--only")) {
+    std::string list = a.get("--only");
+    std::size_t start = 0;
+    while (start <= list.size()) {
+      std::size_t comma = std::min(list.find(',', start), list.size());
+      std::string name = list.substr(start, comma - start);
+      if (std::find(bench::kSections.begin(), bench::kSections.end(), name) == bench::kSections.end()) {
+        std::string hint = did_you_mean(name, bench::kSections);
+        throw UsageError{"--only: unknown section '" + name + "' (frames, accuracy, interp, compile)" +
+                         (hint.empty() ? "" : "; did you mean '" + hint + "'?")};
+      }
+      o.sections.push_back(name);
+      start = comma + 1;
+    }
+  }
+  return bench::run_bench(o, std::cout, std::cerr);
+}
+
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
@@ -428,6 +466,7 @@ int run(int argc, char** argv) {
   if (cmd == "render") return cmd_render(argc, argv);
   if (cmd == "view") return cmd_view(argc, argv);
   if (cmd == "simulate") return cmd_simulate(argc, argv);
+  if (cmd == "bench") return cmd_bench(argc, argv);
   if (cmd == "catalogue") {
     Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
     if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
@@ -440,7 +479,7 @@ int run(int argc, char** argv) {
     std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
     return kExitOk;
   }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "simulate", "view", "catalogue", "schema"});
+  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "simulate", "view", "bench", "catalogue", "schema"});
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

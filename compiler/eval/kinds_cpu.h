@@ -105,15 +105,15 @@ template <typename T> T octahedron(V3<T> p, T s) {
   return length(V3<T>(q.x, q.y - s + k, q.z - k));
 }
 
+// As the GLSL helpers: branch-free, k below kMinBlend divides by kMinBlend instead (h stays below 1
+// and the correction below k, so the blend is the hard minimum up to less than kMinBlend).
 template <typename T> T smin_quadratic(T a, T b, T k) {
-  if (k < lit<T>(kMinBlend)) return min_(a, b);
-  T h = max_(k - abs_(a - b), T(0)) / k;
+  T h = max_(k - abs_(a - b), T(0)) / max_(k, lit<T>(kMinBlend));
   return min_(a, b) - h * h * k * lit<T>(0.25);
 }
 
 template <typename T> T smin_cubic(T a, T b, T k) {
-  if (k < lit<T>(kMinBlend)) return min_(a, b);
-  T h = max_(k - abs_(a - b), T(0)) / k;
+  T h = max_(k - abs_(a - b), T(0)) / max_(k, lit<T>(kMinBlend));
   return min_(a, b) - h * h * h * k * lit<T>(0.16666666666666666);
 }
 

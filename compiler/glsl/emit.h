@@ -52,8 +52,14 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
 GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name);
 
 // Heatmap: march steps per pixel instead of colour; HitMask: white where a ray hits, black elsewhere
-// (how the tests compare the GL and CPU renderers' silhouettes).
-enum class RenderMode { Shaded, Heatmap, HitMask };
+// (how the tests compare the GL and CPU renderers' silhouettes). Geometry, for a float render target
+// (the benchmarks' accuracy measurements): (octahedral-encoded normal x, y, hit distance t or -1 for
+// a miss, march steps) per pixel; decode the normal with decode_octahedral_normal.
+enum class RenderMode { Shaded, Heatmap, HitMask, Geometry };
+
+// Inverts the Geometry mode's encoding of a unit normal (Cigolle et al.'s octahedral map: uniform
+// precision over the sphere, unlike dropping z and recovering it from x and y).
+std::array<double, 3> decode_octahedral_normal(double ex, double ey);
 
 // A complete fragment shader: the snippet plus camera uniforms, the raymarcher with the scene's
 // march settings, and code for exactly the effects its render block enables.

@@ -2,6 +2,8 @@
 // scene's march settings, and only the effects the scene's render block enables — a scene without
 // shadows has no shadow function, one with normal shading has no lighting code. The CPU renderer
 // (runtime/render/cpu_renderer.cpp) is this file's twin, operation for operation.
+#include <cmath>
+
 #include "glsl/emit.h"
 #include "support/float_format.h"
 
@@ -28,6 +30,17 @@ void add_lines(GlslCode& c, const std::string& text) {
 }
 
 }  // namespace
+
+std::array<double, 3> decode_octahedral_normal(double ex, double ey) {
+  double z = 1.0 - std::abs(ex) - std::abs(ey);
+  double x = ex, y = ey;
+  if (z < 0.0) {
+    x = (1.0 - std::abs(ey)) * (ex >= 0.0 ? 1.0 : -1.0);
+    y = (1.0 - std::abs(ex)) * (ey >= 0.0 ? 1.0 : -1.0);
+  }
+  double l = std::sqrt(x * x + y * y + z * z);
+  return {x / l, y / l, z / l};
+}
 
 std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& r) {
   auto vec = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
@@ -105,7 +118,13 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   std::string text = march_function(r, s.lipschitz);
   bool shaded = mode == RenderMode::Shaded;
   bool lit = shaded && r.shading == Shading::Lit;
-  if (shaded) text += normal_function(r.march);
+  if (shaded || mode == RenderMode::Geometry) text += normal_function(r.march);
+  if (mode == RenderMode::Geometry)
+    text += "vec2 sdfc_octahedral(vec3 n) {\n"
+            "  n /= abs(n.x) + abs(n.y) + abs(n.z);\n"
+            "  vec2 s = vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);\n"
+            "  return n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * s;\n"
+            "}\n";
   if (lit && r.shadows == Shadows::Hard)
     text += "float sdfc_shadow(vec3 ro, vec3 rd) {\n"
             "  float t = 0.01;\n"
@@ -152,6 +171,12 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
           "  vec3 rd = normalize(uv.x * right + uv.y * up + focal * forward);\n"
           "  int steps;\n"
           "  float t = sdfc_march(u_camera_position, rd, steps);\n";
+  if (mode == RenderMode::Geometry) {
+    text += "  vec2 n = t >= 0.0 ? sdfc_octahedral(sdfc_normal(u_camera_position + rd * t)) : vec2(0.0);\n"
+            "  sdfc_frag_color = vec4(n, t, float(steps));\n}\n";
+    add_lines(c, text);
+    return c;
+  }
   if (mode == RenderMode::HitMask) {
     text += "  sdfc_frag_color = vec4(vec3(t >= 0.0 ? 1.0 : 0.0), 1.0);\n}\n";
     add_lines(c, text);

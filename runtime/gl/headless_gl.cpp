@@ -530,6 +530,8 @@ ImageRenderer::ImageRenderer(HeadlessContext& ctx, const std::string& fragment_s
 
 ImageRenderer::~ImageRenderer() {
   if (!ctx_.make_current()) return;
+  if (timing_framebuffer_) glDeleteFramebuffers(1, &timing_framebuffer_);
+  if (timing_texture_) glDeleteTextures(1, &timing_texture_);
   if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
   if (program_) glDeleteProgram(program_);
 }
@@ -544,25 +546,49 @@ bool ImageRenderer::set_uniform_values(const std::string& name, const std::vecto
   return true;
 }
 
-std::vector<unsigned char> ImageRenderer::render(int width, int height) {
+namespace {
+
+void check_image_size(int width, int height) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
     throw std::invalid_argument("sdfc::gl: image size " + std::to_string(width) + "x" + std::to_string(height) + " is out of range");
-  if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
-  clear_gl_errors();
+}
+
+void set_draw_state() {
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_FRAMEBUFFER_SRGB);
+}
+
+// GL's rows run bottom-up; images run top-down.
+template <typename Pixel>
+std::vector<Pixel> flip_rows(const std::vector<Pixel>& rows, int width, int height) {
+  std::vector<Pixel> image(rows.size());
+  const std::size_t stride = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(height - 1 - y) * stride), stride,
+                image.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * stride));
+  return image;
+}
+
+}  // namespace
+
+template <typename Pixel>
+std::vector<Pixel> ImageRenderer::draw_and_read(int width, int height, unsigned internal_format, unsigned type) {
+  check_image_size(width, height);
+  if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
+  clear_gl_errors();
+  set_draw_state();
   GLuint color = 0, fbo = 0;
   glGenTextures(1, &color);
   glBindTexture(GL_TEXTURE_2D, color);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_format), width, height, 0, GL_RGBA, type, nullptr);
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-  std::vector<unsigned char> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+  std::vector<Pixel> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
   if (status == GL_FRAMEBUFFER_COMPLETE) {
     GLint location = glGetUniformLocation(program_, "u_resolution");
     if (location >= 0) glProgramUniform2f(program_, location, static_cast<float>(width), static_cast<float>(height));
@@ -571,7 +597,7 @@ std::vector<unsigned char> ImageRenderer::render(int width, int height) {
     glBindVertexArray(vertex_array_);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    glReadPixels(0, 0, width, height, GL_RGBA, type, rows.data());
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDeleteFramebuffers(1, &fbo);
@@ -579,13 +605,47 @@ std::vector<unsigned char> ImageRenderer::render(int width, int height) {
   if (status != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("sdfc::gl: image framebuffer incomplete: " + framebuffer_status_name(status));
   check_gl("rendering an image");
-  // GL's rows run bottom-up; images run top-down.
-  std::vector<unsigned char> image(rows.size());
-  const std::size_t stride = static_cast<std::size_t>(width) * 4;
-  for (int y = 0; y < height; ++y)
-    std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(height - 1 - y) * stride), stride,
-                image.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * stride));
-  return image;
+  return flip_rows(rows, width, height);
+}
+
+std::vector<unsigned char> ImageRenderer::render(int width, int height) {
+  return draw_and_read<unsigned char>(width, height, GL_RGBA8, GL_UNSIGNED_BYTE);
+}
+
+std::vector<float> ImageRenderer::render_float(int width, int height) {
+  return draw_and_read<float>(width, height, GL_RGBA32F, GL_FLOAT);
+}
+
+void ImageRenderer::draw_and_finish(int width, int height) {
+  check_image_size(width, height);
+  if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
+  clear_gl_errors();
+  set_draw_state();
+  if (timing_framebuffer_ == 0 || timing_width_ != width || timing_height_ != height) {
+    if (timing_framebuffer_) glDeleteFramebuffers(1, &timing_framebuffer_);
+    if (timing_texture_) glDeleteTextures(1, &timing_texture_);
+    glGenTextures(1, &timing_texture_);
+    glBindTexture(GL_TEXTURE_2D, timing_texture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glGenFramebuffers(1, &timing_framebuffer_);
+    glBindFramebuffer(GL_FRAMEBUFFER, timing_framebuffer_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, timing_texture_, 0);
+    timing_width_ = width;
+    timing_height_ = height;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, timing_framebuffer_);
+  GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("sdfc::gl: timing framebuffer incomplete: " + framebuffer_status_name(status));
+  GLint location = glGetUniformLocation(program_, "u_resolution");
+  if (location >= 0) glProgramUniform2f(program_, location, static_cast<float>(width), static_cast<float>(height));
+  glViewport(0, 0, width, height);
+  glUseProgram(program_);
+  glBindVertexArray(vertex_array_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glFinish();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  check_gl("drawing a timed frame");
 }
 
 }  // namespace sdfc::gl

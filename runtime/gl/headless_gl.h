@@ -90,11 +90,22 @@ class ImageRenderer {
   bool set_uniform_values(const std::string& name, const std::vector<float>& values);
   // width*height*4 bytes, rows from the top of the image down; sets u_resolution.
   std::vector<unsigned char> render(int width, int height);
+  // The same into an RGBA32F target: width*height*4 floats exactly as the shader wrote them (for
+  // RenderMode::Geometry), rows from the top down.
+  std::vector<float> render_float(int width, int height);
+  // Draws into a target of the given format and waits for the GPU (glFinish) without reading the
+  // pixels back: what the benchmarks time. The target is kept between calls of the same size.
+  void draw_and_finish(int width, int height);
 
  private:
   HeadlessContext& ctx_;
   std::vector<UniformInfo> uniforms_;
   unsigned program_ = 0, vertex_array_ = 0;
+  unsigned timing_texture_ = 0, timing_framebuffer_ = 0;  // draw_and_finish's target, kept between calls
+  int timing_width_ = 0, timing_height_ = 0;
+  // Draws one frame into a fresh texture of `internal_format` and reads it back (rows bottom-up).
+  template <typename Pixel>
+  std::vector<Pixel> draw_and_read(int width, int height, unsigned internal_format, unsigned type);
 };
 
 }  // namespace sdfc::gl

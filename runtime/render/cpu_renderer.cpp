@@ -14,133 +14,171 @@ namespace sdfc::render {
 
 namespace {
 
-using V = cpu::V3<float>;
+// The shader's literals are written below as T(0.002) and so on: the decimal rounded once to T. For
+// float that is exactly the float literal (0.002f) the float-only renderer used, so the float path is
+// unchanged bit for bit; these checks hold that for every literal the renderer uses.
+static_assert(float(0.002) == 0.002f && float(0.01) == 0.01f && float(0.03) == 0.03f && float(0.95) == 0.95f);
+static_assert(float(0.001) == 0.001f && float(0.8) == 0.8f && float(0.4545) == 0.4545f && float(0.5) == 0.5f);
 
-V normalize(V v) {
-  float l = cpu::length(v);
+// Degrees to radians: GLSL's radians(), pi/180. Float keeps the float-rounded constant the shader
+// twin always used. Double uses pi/180 rounded to double, not that float constant widened: the float
+// constant is 7.7e-9 (relative) below pi/180, which would narrow the double field of view by that
+// much and move every off-centre ray, an error far above double rounding that the double reference
+// exists to be free of.
+template <typename T> constexpr T kDegree = T(0.017453292519943295);
+template <> constexpr float kDegree<float> = 0.0174532924f;
+
+template <typename T> cpu::V3<T> normalize(cpu::V3<T> v) {
+  T l = cpu::length(v);
   return v / l;
 }
-V cross(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-float clamp01(float x) { return std::min(std::max(x, 0.0f), 1.0f); }
-V to_v(const std::array<double, 3>& a) { return {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2])}; }
-V mix(V a, V b, float t) { return a * (1.0f - t) + b * t; }
+template <typename T> cpu::V3<T> cross(cpu::V3<T> a, cpu::V3<T> b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <typename T> T clamp01(T x) { return std::min(std::max(x, T(0)), T(1)); }
+template <typename T> cpu::V3<T> to_v(const std::array<double, 3>& a) {
+  return {static_cast<T>(a[0]), static_cast<T>(a[1]), static_cast<T>(a[2])};
+}
+template <typename T> cpu::V3<T> mix(cpu::V3<T> a, cpu::V3<T> b, T t) { return a * (T(1) - t) + b * t; }
 
+template <typename T>
 struct Ray {
-  std::size_t pixel;
-  V ro, rd;
-  float t = 0;
+  std::size_t pixel;  // within the band of rows being drawn
+  cpu::V3<T> ro, rd;
+  T t = 0;
   int steps = 0;
   bool hit = false;
 };
 
+template <typename T>
 class RowRenderer {
  public:
+  using V = cpu::V3<T>;
+
   RowRenderer(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
               const std::vector<std::vector<double>>& overrides)
       : eval_(m, overrides), r_(r), mode_(mode), width_(width), height_(height),
-        step_scale_(static_cast<float>(march_step_factor(r.march, scene_lipschitz(m)))) {}
+        step_scale_(static_cast<T>(march_step_factor(r.march, scene_lipschitz(m)))) {}
 
-  void render_rows(int y0, int y1, unsigned char* out, CpuRenderStats& stats) {
-    V position = to_v(r_.camera_position), target = to_v(r_.camera_target);
+  // Rows [y0, y1) into out (their first pixel) and, when non-null, geometry (the same pixel).
+  void render_rows(int y0, int y1, unsigned char* out, PixelGeometry* geometry, CpuRenderStats& stats) {
+    V position = to_v<T>(r_.camera_position), target = to_v<T>(r_.camera_target);
     V forward = normalize(target - position);
     V side = cross(forward, V(0, 1, 0));
-    V right = cpu::length(side) > 0.0f ? normalize(side) : V(1, 0, 0);
+    V right = cpu::length(side) > T(0) ? normalize(side) : V(1, 0, 0);
     V up = cross(right, forward);
-    float focal = 1.0f / std::tan(static_cast<float>(r_.fov) * 0.0174532924f * 0.5f);
-    std::vector<Ray> rays;
+    T focal = T(1) / std::tan(static_cast<T>(r_.fov) * kDegree<T> * T(0.5));
+    std::vector<Ray<T>> rays;
     for (int y = y0; y < y1; ++y)
       for (int x = 0; x < width_; ++x) {
         // gl_FragCoord: pixel centres, y from the bottom.
-        float fx = static_cast<float>(x) + 0.5f, fy = static_cast<float>(height_ - 1 - y) + 0.5f;
-        float ux = (2.0f * fx - static_cast<float>(width_)) / static_cast<float>(height_);
-        float uy = (2.0f * fy - static_cast<float>(height_)) / static_cast<float>(height_);
+        T fx = static_cast<T>(x) + T(0.5), fy = static_cast<T>(height_ - 1 - y) + T(0.5);
+        T ux = (T(2) * fx - static_cast<T>(width_)) / static_cast<T>(height_);
+        T uy = (T(2) * fy - static_cast<T>(height_)) / static_cast<T>(height_);
         V rd = normalize(right * ux + up * uy + forward * focal);
         rays.push_back({static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x), position, rd});
       }
     march(rays, stats);
-    for (const Ray& ray : rays) {
+    for (const Ray<T>& ray : rays) {
       stats.mean_steps += ray.steps;
       write(out, ray.pixel, shade_background(ray));
+      if (geometry) {
+        PixelGeometry& g = geometry[ray.pixel];
+        g = PixelGeometry{};
+        g.t = ray.hit ? static_cast<double>(ray.t) : -1.0;
+        g.steps = ray.steps;
+        g.evaluations = ray.steps;  // one evaluation per march step
+      }
     }
     if (mode_ == RenderMode::HitMask) {
-      for (const Ray& ray : rays) write(out, ray.pixel, V(ray.hit ? 1.0f : 0.0f), false);
+      for (const Ray<T>& ray : rays) write(out, ray.pixel, V(ray.hit ? T(1) : T(0)), false);
       return;
     }
     if (mode_ == RenderMode::Heatmap) {
-      for (const Ray& ray : rays) {
-        float s = static_cast<float>(ray.steps) / static_cast<float>(r_.march.max_steps);
-        write(out, ray.pixel, {std::min(1.0f, 2.0f * s), std::max(0.0f, 2.0f * s - 1.0f), 0.0f}, false);
+      for (const Ray<T>& ray : rays) {
+        T s = static_cast<T>(ray.steps) / static_cast<T>(r_.march.max_steps);
+        write(out, ray.pixel, {std::min(T(1), T(2) * s), std::max(T(0), T(2) * s - T(1)), T(0)}, false);
       }
       return;
     }
-    std::vector<Ray> hits;
-    for (const Ray& ray : rays)
+    std::vector<Ray<T>> hits;
+    for (const Ray<T>& ray : rays)
       if (ray.hit) hits.push_back(ray);
+    // Per hit: the evaluations its normal, shadow rays and occlusion took (added to its pixel below).
+    std::vector<int> evals(hits.size(), 0);
     std::vector<V> pos(hits.size()), n(hits.size());
     for (std::size_t i = 0; i < hits.size(); ++i) pos[i] = hits[i].ro + hits[i].rd * hits[i].t;
-    normals(pos, n, stats);
+    normals(pos, n, evals, stats);
     std::vector<V> color(hits.size());
     if (r_.shading == Shading::Normals) {
-      for (std::size_t i = 0; i < hits.size(); ++i) color[i] = V(0.5f) + n[i] * 0.5f;
+      for (std::size_t i = 0; i < hits.size(); ++i) color[i] = V(T(0.5)) + n[i] * T(0.5);
     } else {
-      std::vector<float> ambient(hits.size(), static_cast<float>(r_.ambient));
-      if (r_.ambient_occlusion) occlusion(pos, n, ambient, stats);
-      const V albedo(0.8f);
+      std::vector<T> ambient(hits.size(), static_cast<T>(r_.ambient));
+      if (r_.ambient_occlusion) occlusion(pos, n, ambient, evals, stats);
+      const V albedo(T(0.8));
       for (std::size_t i = 0; i < hits.size(); ++i) color[i] = albedo * ambient[i];
       for (const Light& l : r_.lights) {
         double len = std::sqrt(l.direction[0] * l.direction[0] + l.direction[1] * l.direction[1] + l.direction[2] * l.direction[2]);
-        V dir = to_v({l.direction[0] / len, l.direction[1] / len, l.direction[2] / len});
-        V light_color = to_v({l.color[0] * l.intensity, l.color[1] * l.intensity, l.color[2] * l.intensity});
-        std::vector<float> shadow(hits.size(), 1.0f);
-        if (r_.shadows != Shadows::None) shadows(pos, n, dir, shadow, stats);
+        V dir = to_v<T>({l.direction[0] / len, l.direction[1] / len, l.direction[2] / len});
+        V light_color = to_v<T>({l.color[0] * l.intensity, l.color[1] * l.intensity, l.color[2] * l.intensity});
+        std::vector<T> shadow(hits.size(), T(1));
+        if (r_.shadows != Shadows::None) shadows(pos, n, dir, shadow, evals, stats);
         for (std::size_t i = 0; i < hits.size(); ++i)
-          color[i] = color[i] + albedo * light_color * (std::max(cpu::dot(n[i], dir), 0.0f) * shadow[i]);
+          color[i] = color[i] + albedo * light_color * (std::max(cpu::dot(n[i], dir), T(0)) * shadow[i]);
       }
     }
     if (r_.fog)
       for (std::size_t i = 0; i < hits.size(); ++i)
-        color[i] = mix(color[i], to_v(r_.fog_color), 1.0f - std::exp(-static_cast<float>(r_.fog_density) * hits[i].t));
+        color[i] = mix(color[i], to_v<T>(r_.fog_color), T(1) - std::exp(-static_cast<T>(r_.fog_density) * hits[i].t));
     for (std::size_t i = 0; i < hits.size(); ++i) write(out, hits[i].pixel, color[i]);
+    if (geometry)
+      for (std::size_t i = 0; i < hits.size(); ++i) {
+        PixelGeometry& g = geometry[hits[i].pixel];
+        g.normal[0] = static_cast<double>(n[i].x);
+        g.normal[1] = static_cast<double>(n[i].y);
+        g.normal[2] = static_cast<double>(n[i].z);
+        g.evaluations += evals[i];
+      }
   }
 
  private:
-  Evaluator<float> eval_;
+  Evaluator<T> eval_;
   const RenderSettings& r_;
   RenderMode mode_;
   int width_, height_;
-  float step_scale_;
+  T step_scale_;
 
-  float epsilon(float t) const {
-    float e = static_cast<float>(r_.march.epsilon);
-    return r_.march.epsilon_mode == EpsilonMode::Relative ? e * std::max(t, 1.0f) : e;
+  T epsilon(T t) const {
+    T e = static_cast<T>(r_.march.epsilon);
+    return r_.march.epsilon_mode == EpsilonMode::Relative ? e * std::max(t, T(1)) : e;
   }
 
-  void distances(const std::vector<V>& p, std::vector<float>& d, CpuRenderStats& stats) {
+  void distances(const std::vector<V>& p, std::vector<T>& d, CpuRenderStats& stats) {
     d.resize(p.size());
     eval_.distances(p.data(), p.size(), d.data());
     stats.evaluations += static_cast<double>(p.size());
   }
 
   // The shader's loop, for all rays at once: each step evaluates every ray still marching.
-  void march(std::vector<Ray>& rays, CpuRenderStats& stats) {
+  void march(std::vector<Ray<T>>& rays, CpuRenderStats& stats) {
     std::vector<std::size_t> active(rays.size());
     for (std::size_t i = 0; i < rays.size(); ++i) active[i] = i;
     std::vector<V> p;
-    std::vector<float> d;
-    const float max_distance = static_cast<float>(r_.march.max_distance);
+    std::vector<T> d;
+    const T max_distance = static_cast<T>(r_.march.max_distance);
     for (int i = 0; i < r_.march.max_steps && !active.empty(); ++i) {
       p.resize(active.size());
       for (std::size_t k = 0; k < active.size(); ++k) p[k] = rays[active[k]].ro + rays[active[k]].rd * rays[active[k]].t;
       distances(p, d, stats);
       std::size_t kept = 0;
       for (std::size_t k = 0; k < active.size(); ++k) {
-        Ray& ray = rays[active[k]];
+        Ray<T>& ray = rays[active[k]];
         ray.steps = i + 1;
         if (d[k] < epsilon(ray.t)) {
           ray.hit = true;
           continue;
         }
-        ray.t += step_scale_ == 1.0f ? d[k] : d[k] * step_scale_;
+        ray.t += step_scale_ == T(1) ? d[k] : d[k] * step_scale_;
         if (ray.t > max_distance) continue;
         active[kept++] = active[k];
       }
@@ -148,10 +186,9 @@ class RowRenderer {
     }
   }
 
-  void normals(const std::vector<V>& pos, std::vector<V>& n, CpuRenderStats& stats) {
-    const float h = static_cast<float>(r_.march.normal_step);
+  void normals(const std::vector<V>& pos, std::vector<V>& n, std::vector<int>& evals, CpuRenderStats& stats) {
+    const T h = static_cast<T>(r_.march.normal_step);
     std::vector<V> offsets;
-    std::vector<float> w;  // per offset: which gradient component and weight
     switch (r_.march.normals) {
       case NormalMethod::Forward: offsets = {V(0), V(h, 0, 0), V(0, h, 0), V(0, 0, h)}; break;
       case NormalMethod::Central: offsets = {V(h, 0, 0), V(-h, 0, 0), V(0, h, 0), V(0, -h, 0), V(0, 0, h), V(0, 0, -h)}; break;
@@ -159,13 +196,14 @@ class RowRenderer {
         offsets = {V(1, -1, -1) * h, V(-1, -1, 1) * h, V(-1, 1, -1) * h, V(1, 1, 1) * h};
         break;
     }
-    std::vector<std::vector<float>> d(offsets.size());
+    std::vector<std::vector<T>> d(offsets.size());
     std::vector<V> p(pos.size());
     for (std::size_t o = 0; o < offsets.size(); ++o) {
       for (std::size_t i = 0; i < pos.size(); ++i) p[i] = pos[i] + offsets[o];
       distances(p, d[o], stats);
     }
     for (std::size_t i = 0; i < pos.size(); ++i) {
+      evals[i] += static_cast<int>(offsets.size());
       V g;
       switch (r_.march.normals) {
         case NormalMethod::Forward: g = V(d[1][i] - d[0][i], d[2][i] - d[0][i], d[3][i] - d[0][i]); break;
@@ -174,21 +212,22 @@ class RowRenderer {
           g = V(1, -1, -1) * d[0][i] + V(-1, -1, 1) * d[1][i] + V(-1, 1, -1) * d[2][i] + V(1, 1, 1) * d[3][i];
           break;
       }
-      float l = cpu::length(g);
-      n[i] = l > 0.0f ? g / l : V(0, 1, 0);
+      T l = cpu::length(g);
+      n[i] = l > T(0) ? g / l : V(0, 1, 0);
     }
   }
 
-  void shadows(const std::vector<V>& pos, const std::vector<V>& n, V dir, std::vector<float>& out, CpuRenderStats& stats) {
+  void shadows(const std::vector<V>& pos, const std::vector<V>& n, V dir, std::vector<T>& out, std::vector<int>& evals,
+               CpuRenderStats& stats) {
     std::vector<V> ro(pos.size());
-    for (std::size_t i = 0; i < pos.size(); ++i) ro[i] = pos[i] + n[i] * 0.002f;
-    std::vector<float> t(pos.size(), 0.01f), res(pos.size(), 1.0f);
+    for (std::size_t i = 0; i < pos.size(); ++i) ro[i] = pos[i] + n[i] * T(0.002);
+    std::vector<T> t(pos.size(), T(0.01)), res(pos.size(), T(1));
     std::vector<std::size_t> active(pos.size());
     for (std::size_t i = 0; i < pos.size(); ++i) active[i] = i;
     const bool soft = r_.shadows == Shadows::Soft;
-    const float k = static_cast<float>(r_.shadow_softness), max_distance = static_cast<float>(r_.march.max_distance);
+    const T k = static_cast<T>(r_.shadow_softness), max_distance = static_cast<T>(r_.march.max_distance);
     std::vector<V> p;
-    std::vector<float> h;
+    std::vector<T> h;
     for (int i = 0; i < 128 && !active.empty(); ++i) {
       p.resize(active.size());
       for (std::size_t a = 0; a < active.size(); ++a) p[a] = ro[active[a]] + dir * t[active[a]];
@@ -196,17 +235,18 @@ class RowRenderer {
       std::size_t kept = 0;
       for (std::size_t a = 0; a < active.size(); ++a) {
         std::size_t j = active[a];
+        ++evals[j];  // this hit's shadow ray took one evaluation this step
         if (!soft) {
-          if (h[a] < static_cast<float>(r_.march.epsilon)) {
-            res[j] = 0.0f;
+          if (h[a] < static_cast<T>(r_.march.epsilon)) {
+            res[j] = T(0);
             continue;
           }
           t[j] += h[a];
           if (t[j] > max_distance) continue;
         } else {
           res[j] = std::min(res[j], k * h[a] / t[j]);
-          t[j] += std::min(std::max(h[a], 0.01f), 0.5f);
-          if (res[j] < 0.001f || t[j] > max_distance) continue;
+          t[j] += std::min(std::max(h[a], T(0.01)), T(0.5));
+          if (res[j] < T(0.001) || t[j] > max_distance) continue;
         }
         active[kept++] = j;
       }
@@ -215,42 +255,45 @@ class RowRenderer {
     for (std::size_t i = 0; i < pos.size(); ++i) out[i] = soft ? clamp01(res[i]) : res[i];
   }
 
-  void occlusion(const std::vector<V>& pos, const std::vector<V>& n, std::vector<float>& ambient, CpuRenderStats& stats) {
-    std::vector<float> occ(pos.size(), 0.0f);
-    float sca = 1.0f;
+  void occlusion(const std::vector<V>& pos, const std::vector<V>& n, std::vector<T>& ambient, std::vector<int>& evals,
+                 CpuRenderStats& stats) {
+    std::vector<T> occ(pos.size(), T(0));
+    T sca = T(1);
     std::vector<V> p(pos.size());
-    std::vector<float> d;
+    std::vector<T> d;
     for (int i = 0; i < 5; ++i) {
-      float h = 0.01f + 0.03f * static_cast<float>(i);
+      T h = T(0.01) + T(0.03) * static_cast<T>(i);
       for (std::size_t j = 0; j < pos.size(); ++j) p[j] = pos[j] + n[j] * h;
       distances(p, d, stats);
       for (std::size_t j = 0; j < pos.size(); ++j) occ[j] += (h - d[j]) * sca;
-      sca *= 0.95f;
+      sca *= T(0.95);
     }
-    for (std::size_t j = 0; j < pos.size(); ++j) ambient[j] *= clamp01(1.0f - 3.0f * occ[j]);
+    for (std::size_t j = 0; j < pos.size(); ++j) {
+      ambient[j] *= clamp01(T(1) - T(3) * occ[j]);
+      evals[j] += 5;
+    }
   }
 
-  V shade_background(const Ray& ray) const {
-    return mix(to_v(r_.background_bottom), to_v(r_.background_top), 0.5f + 0.5f * ray.rd.y);
+  V shade_background(const Ray<T>& ray) const {
+    return mix(to_v<T>(r_.background_bottom), to_v<T>(r_.background_top), T(0.5) + T(0.5) * ray.rd.y);
   }
 
   static void write(unsigned char* out, std::size_t pixel, V c, bool gamma = true) {
-    float rgb[3] = {c.x, c.y, c.z};
+    T rgb[3] = {c.x, c.y, c.z};
     for (int k = 0; k < 3; ++k) {
-      float v = clamp01(rgb[k]);
-      if (gamma) v = std::pow(v, 0.4545f);
-      out[pixel * 4 + static_cast<std::size_t>(k)] = static_cast<unsigned char>(std::lround(v * 255.0f));
+      T v = clamp01(rgb[k]);
+      if (gamma) v = std::pow(v, T(0.4545));
+      out[pixel * 4 + static_cast<std::size_t>(k)] = static_cast<unsigned char>(std::lround(v * T(255)));
     }
     out[pixel * 4 + 3] = 255;
   }
 };
 
-}  // namespace
-
-std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
-                                      CpuRenderStats* stats, unsigned threads,
-                                      const std::vector<std::vector<double>>& param_overrides) {
-  std::vector<unsigned char> image(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+// Bands of rows over a pool of threads, each with its own evaluator.
+template <typename T>
+void render_bands(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
+                  const CpuRenderOptions& options, unsigned char* image, PixelGeometry* geometry, CpuRenderStats* stats) {
+  unsigned threads = options.threads;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(height));
   std::vector<CpuRenderStats> per(threads);
@@ -259,10 +302,11 @@ std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, 
   const int band = 8;  // rows per work item: small enough to balance, large enough to batch
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&, t] {
-      RowRenderer rr(m, r, mode, width, height, param_overrides);
+      RowRenderer<T> rr(m, r, mode, width, height, options.param_overrides);
       for (int y = next_row.fetch_add(band); y < height; y = next_row.fetch_add(band)) {
         int y1 = std::min(height, y + band);
-        rr.render_rows(y, y1, image.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width) * 4, per[t]);
+        std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+        rr.render_rows(y, y1, image + first * 4, geometry ? geometry + first : nullptr, per[t]);
       }
     });
   }
@@ -275,7 +319,33 @@ std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, 
     }
     stats->mean_steps /= static_cast<double>(width) * height;
   }
+}
+
+}  // namespace
+
+std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
+                                      const CpuRenderOptions& options, CpuRenderStats* stats) {
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  std::vector<unsigned char> image(pixels * 4);
+  PixelGeometry* geometry = nullptr;
+  if (options.geometry) {
+    options.geometry->assign(pixels, PixelGeometry{});
+    geometry = options.geometry->data();
+  }
+  if (options.precision == Precision::Double)
+    render_bands<double>(m, r, mode, width, height, options, image.data(), geometry, stats);
+  else
+    render_bands<float>(m, r, mode, width, height, options, image.data(), geometry, stats);
   return image;
+}
+
+std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
+                                      CpuRenderStats* stats, unsigned threads,
+                                      const std::vector<std::vector<double>>& param_overrides) {
+  CpuRenderOptions options;
+  options.threads = threads;
+  options.param_overrides = param_overrides;
+  return render_cpu(m, r, mode, width, height, options, stats);
 }
 
 bool write_png(const std::string& path, const std::vector<unsigned char>& rgba, int width, int height) {

@@ -1,20 +1,16 @@
-// Compile time against graph size: generated scenes of 10 to 100,000 nodes through every phase of
-// the pipeline (parse, validate, lower, optimize, emit, glslang), medians of repeated runs.
-// Not a test: run `build/sdfc_bench_compile [--quick]` and read the table (docs/benchmarks.md).
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstring>
-#include <string>
-#include <vector>
+// Section 4: compile time against graph size. Generated scenes of 10 to 100,000 nodes through every
+// phase of the pipeline (read and validate, lower, optimize, emit, glslang), medians of repeated
+// runs; the per-node time as a ratio against the 1,000-node scene measured in the same run.
+#include <sstream>
 
 #include "driver.h"
-#include "glsl/validate_glslang.h"
+#include "sections.h"
 
-using namespace sdfc;
-using Clock = std::chrono::steady_clock;
+namespace sdfc::bench {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 // A scene of about `n` nodes: groups of 8 translated primitives of varied kinds, blended and
 // nested in unions, so every layer sees realistic work (hash-consing finds few duplicates).
@@ -44,49 +40,39 @@ std::string make_scene(std::size_t n) {
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 }  // namespace
 
-int main(int argc, char** argv) {
-  bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+SectionReport run_compile(const BenchOptions& o, std::ostream& progress) {
   std::vector<std::size_t> sizes = {10, 100, 1000, 10000, 100000};
-  if (quick) sizes.pop_back();
-  std::string file_text;
-  if (argc > 2 && std::strcmp(argv[1], "--file") == 0) {
-    // Time one given scene instead of the generated ones.
-    DiagnosticSink sink(argv[2]);
-    if (!read_file_bytes(argv[2], file_text, sink)) return 1;
-    sizes = {0};
-  }
-  const char* phases[] = {"read+validate", "lower", "optimize", "emit", "glslang", "total"};
-  std::printf("compile time by phase, median of repeats, milliseconds (glsl410 snippet)\n");
-  std::printf("%8s %8s %6s", "nodes", "IR", "runs");
-  for (const char* p : phases) std::printf(" %13s", p);
-  std::printf(" %12s\n", "total/node");
+  if (o.quick) sizes.pop_back();
+  const char* phases[] = {"read_validate", "lower", "optimize", "emit", "glslang", "total"};
+  Progress p(progress, "compile", static_cast<int>(sizes.size()));
+  std::vector<std::string> header = {"nodes", "ir_nodes", "runs"};
+  for (const char* ph : phases) header.push_back(std::string(ph) + "_ms");
+  header.push_back("per_node_vs_1000");
+  CsvWriter csv(o.out_dir + "/compile.csv", header);
+  std::ostringstream md;
+  md << "Milliseconds per phase (medians), glsl410 snippet; the last column is the time per scene node over the 1,000-node "
+        "scene's (1.00x: linear).\n\n| nodes | IR nodes | read+validate | lower | optimize | emit | glslang | total | per node vs 1,000 |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   double base_per_node = 0;
   for (std::size_t n : sizes) {
-    std::string text = n ? make_scene(n) : file_text;
-    int runs = n >= 100000 ? 3 : n >= 10000 ? 5 : 15;
+    p.step(std::to_string(n) + " nodes");
+    std::string text = make_scene(n);
+    int runs = n >= 100000 ? 3 : n >= 10000 ? 5 : o.quick ? 7 : 15;
     std::vector<std::vector<double>> t(6);
     std::size_t ir_nodes = 0;
     for (int r = 0; r < runs; ++r) {
       auto t0 = Clock::now();
       DiagnosticSink sink("bench.json");
       Scene scene;
-      if (!load_scene_text(text, sink, scene)) {
-        std::fprintf(stderr, "%s", sink.format_all().c_str());
-        return 1;
-      }
+      if (!load_scene_text(text, sink, scene)) throw std::runtime_error("internal error: a generated bench scene does not load:\n" + sink.format_all());
       auto t1 = Clock::now();
       Module m = lower_scene(scene);
       auto t2 = Clock::now();
-      Module o = optimize(m);
+      Module opt = optimize(m);
       auto t3 = Clock::now();
-      SceneGlsl parts = emit_scene(o, Target::Glsl410);
+      SceneGlsl parts = emit_scene(opt, Target::Glsl410);
       GlslCode snippet = assemble_snippet(parts, Target::Glsl410, "bench.json");
       GlslCode harness;
       for (const auto& l : target_preamble(Target::Glsl410)) harness.add(l);
@@ -94,9 +80,9 @@ int main(int argc, char** argv) {
       harness.add(target_frag_output(Target::Glsl410, "c"));
       harness.add("void main() { c = vec4(sceneSDF(vec3(0.0))); }");
       auto t4 = Clock::now();
-      validate_generated(harness, Target::Glsl410, o, nullptr);
+      validate_generated(harness, Target::Glsl410, opt, nullptr);
       auto t5 = Clock::now();
-      ir_nodes = o.size();
+      ir_nodes = opt.size();
       t[0].push_back(ms(t1 - t0));
       t[1].push_back(ms(t2 - t1));
       t[2].push_back(ms(t3 - t2));
@@ -104,14 +90,21 @@ int main(int argc, char** argv) {
       t[4].push_back(ms(t5 - t4));
       t[5].push_back(ms(t5 - t0));
     }
-    std::printf("%8zu %8zu %6d", n, ir_nodes, runs);
-    for (auto& v : t) std::printf(" %13.2f", median(v));
-    double per_node = median(t[5]) / static_cast<double>(std::max<std::size_t>(n, 1));
+    double per_node = summarize(t[5]).median / static_cast<double>(n);
     if (n == 1000) base_per_node = per_node;
-    std::printf(" %9.4f ms", per_node);
-    if (base_per_node > 0) std::printf(" (%.2fx of 1000-node)", per_node / base_per_node);
-    std::printf("\n");
-    std::fflush(stdout);
+    std::vector<std::string> cells = {std::to_string(n), std::to_string(ir_nodes), std::to_string(runs)};
+    md << "| " << n << " | " << ir_nodes;
+    for (auto& v : t) {
+      cells.push_back(num(summarize(v).median));
+      md << " | " << num(summarize(v).median, 4);
+    }
+    std::string ratio = base_per_node > 0 ? num(per_node / base_per_node, 3) : "";
+    cells.push_back(ratio);
+    csv.row(cells);
+    md << " | " << (ratio.empty() ? "" : ratio + "x") << " |\n";
+    p.done(num(summarize(t[5]).median, 4) + " ms");
   }
-  return 0;
+  return {md.str() + "\n", {}};
 }
+
+}  // namespace sdfc::bench
