@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages sdfc needs to build and test, and nothing when all are present.
+# Installs the Debian 12 packages sdfc needs to build (and, with --with-tests, to test; with
+# --with-bench, to draw the benchmark plots), and nothing when all are present.
 # Idempotent: it asks dpkg what is missing first, and runs apt-get (after apt-get update) only then.
 set -euo pipefail
 
@@ -9,10 +10,16 @@ build_packages=(
   libglfw3-dev libbullet-dev libimgui-dev libepoxy-dev libstb-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 )
-test_packages=(catch2 xvfb xauth)
+test_packages=(catch2 xvfb xauth gnuplot-nox)
+bench_packages=(gnuplot-nox)  # `sdfc bench` draws its plots with gnuplot
 
 want=("${build_packages[@]}")
-if [[ "${1:-}" == "--with-tests" ]]; then want+=("${test_packages[@]}"); fi
+case "${1:-}" in
+  "") ;;
+  --with-tests) want+=("${test_packages[@]}") ;;
+  --with-bench) want+=("${bench_packages[@]}") ;;
+  *) echo "usage: install-deps.sh [--with-tests | --with-bench]" >&2; exit 2 ;;
+esac
 
 missing=()
 for pkg in "${want[@]}"; do

@@ -40,6 +40,12 @@ foreach(suite gl differential numerics fuzz render)
   catch_discover_tests(test_${suite} TEST_PREFIX "${suite}.")
 endforeach()
 
+# The benchmark harness (bench/): its metrics, its baselines, and `sdfc bench --quick` end to end.
+add_executable(test_bench bench_test.cpp)
+target_link_libraries(test_bench PRIVATE sdfc_test_support sdfc_bench)
+add_dependencies(test_bench sdfc)
+catch_discover_tests(test_bench TEST_PREFIX "bench.")
+
 # The viewer: sdfc_viewer_demo in a window under Xvfb (xvfb-run), its screenshots read back with
 # stb_image; and the viewer library's GL-free scene state.
 find_package(PkgConfig REQUIRED)

@@ -74,7 +74,10 @@ TEST_CASE("uniforms are declared per target") {
   CHECK(gl.find("uniform float u_r = 1.5;") != std::string::npos);
   CHECK(gl.find("uniform vec3 u_pts[8];") != std::string::npos);
   CHECK(gl.find("uniform int u_pts_count = 2;") != std::string::npos);
-  CHECK(gl.find("i0 < min(u_pts_count, 8)") != std::string::npos);
+  // The runtime may set more active entries than the array holds: the count is clamped.
+  CHECK(gl.find("int n0 = min(u_pts_count, 8);") != std::string::npos);
+  CHECK(gl.find("if (n0 > 0) {") != std::string::npos);  // no instances: the far distance
+  CHECK(gl.find("i0 < n0;") != std::string::npos);
   std::string es = compile_text(scene, Target::Glsl300es);
   CHECK(es.find("uniform float u_r;") != std::string::npos);  // ES has no uniform initializers
   std::string vk = compile_text(scene, Target::Vulkan450);

@@ -206,11 +206,13 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
       T k = a1();
       bool smooth = n.attrs[attr::kCombine] == 1;
       int kernel = n.attrs[attr::kInstancesKernel];
+      // As the GLSL: the first instance seeds the result, the rest are combined into it in order.
       std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
       std::vector<T> di(count);
       for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
         vec3 o(T(pos[j]), T(pos[j + 1]), T(pos[j + 2]));
-        child_at(0, [&](const vec3& q) { return q - o; }, di.data());
+        child_at(0, [&](const vec3& q) { return q - o; }, j == 0 ? out : di.data());
+        if (j == 0) continue;
         for (std::size_t i = 0; i < count; ++i) out[i] = smooth ? cpu::smin(kernel, out[i], di[i], k) : cpu::min_(out[i], di[i]);
       }
       return;

@@ -218,12 +218,28 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
       std::string k = smooth ? w.value(n.args[1]) : "";
       const char* smin = kSminHelpers[n.attrs[attr::kInstancesKernel]];
       if (smooth) w.use_helper(smin);
+      // The first instance seeds the accumulator and the loop combines the rest; combining into
+      // 1e+30 first would give the same values, but llvmpipe runs this form about 10% faster on
+      // the bouncy balls (docs/benchmarks.md). The child's code appears twice: it is usually a
+      // primitive. The evaluator (eval.cpp) folds in the same order.
+      // A constant array has at least one entry here, so it needs neither the count nor the branch.
       std::string acc = w.dist("1e+30", id);
-      std::string i = w.fresh("i");
-      w.open_block("for (int " + i + " = 0; " + i + " < " + bound + "; ++" + i + ")", id);
-      std::string di = w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
-      w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
-      w.close_block(id);
+      if (!positions.is_const()) {
+        std::string n_active = w.fresh("n");
+        w.statement("int " + n_active + " = " + bound + ";", id);
+        w.open_block("if (" + n_active + " > 0)", id);
+        bound = n_active;
+      }
+      std::string first = w.shape(n.kids[0], w.point(p + " - " + arr + "[0]", id));
+      w.statement(acc + " = " + first + ";", id);
+      if (bound != "1") {
+        std::string i = w.fresh("i");
+        w.open_block("for (int " + i + " = 1; " + i + " < " + bound + "; ++" + i + ")", id);
+        std::string di = w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
+        w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+        w.close_block(id);
+      }
+      if (!positions.is_const()) w.close_block(id);
       return acc;
     }
     case KindId::Iterate:

@@ -20,17 +20,26 @@ float sdfc_smin_exponential(float a, float b, float k) {
 }
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;
-  for (int i0 = 0; i0 < min(u_balls_count, 16); ++i0) {
-    vec3 p0 = p - u_balls[i0];
+  int n0 = min(u_balls_count, 16);
+  if (n0 > 0) {
+    vec3 p0 = p - u_balls[0];
     float d1 = sdfc_sphere(p0, 0.5);
-    d0 = min(d0, d1);
+    d0 = d1;
+    for (int i0 = 1; i0 < n0; ++i0) {
+      vec3 p1 = p - u_balls[i0];
+      float d2 = sdfc_sphere(p1, 0.5);
+      d0 = min(d0, d2);
+    }
   }
-  float d2 = 1e+30;
-  for (int i1 = 0; i1 < 3; ++i1) {
-    vec3 p1 = p - sdfc_points0[i1];
-    float d3 = sdfc_box(p1, vec3(0.3));
-    d2 = sdfc_smin_exponential(d2, d3, 0.4);
+  float d3 = 1e+30;
+  vec3 p2 = p - sdfc_points0[0];
+  float d4 = sdfc_box(p2, vec3(0.3));
+  d3 = d4;
+  for (int i1 = 1; i1 < 3; ++i1) {
+    vec3 p3 = p - sdfc_points0[i1];
+    float d5 = sdfc_box(p3, vec3(0.3));
+    d3 = sdfc_smin_exponential(d3, d5, 0.4);
   }
-  float d4 = min(d0, d2);
-  return d4;
+  float d6 = min(d0, d3);
+  return d6;
 }

@@ -15,10 +15,16 @@ float sdfc_smin_quadratic(float a, float b, float k) {
 }
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;
-  for (int i0 = 0; i0 < min(u_balls_count, 64); ++i0) {
-    vec3 p0 = p - u_balls[i0];
+  int n0 = min(u_balls_count, 64);
+  if (n0 > 0) {
+    vec3 p0 = p - u_balls[0];
     float d1 = sdfc_sphere(p0, u_visible_size);
-    d0 = sdfc_smin_quadratic(d0, d1, u_blending);
+    d0 = d1;
+    for (int i0 = 1; i0 < n0; ++i0) {
+      vec3 p1 = p - u_balls[i0];
+      float d2 = sdfc_sphere(p1, u_visible_size);
+      d0 = sdfc_smin_quadratic(d0, d2, u_blending);
+    }
   }
   return d0;
 }
