@@ -111,7 +111,7 @@ std::string plot_script(const std::string& scene) {
     << "set output 'accuracy_" << scene << ".png'\n"
     << "set datafile separator ','\n"
     << "set multiplot layout 1,2 title 'sdfc bench: " << scene << ", GL frame time against error vs a double-precision reference'\n"
-    << "set grid\nset logscale y\nset key bottom left font ',9'\n"
+    << "set grid\nset logscale y\nset key top right font ',9'\n"
     << "set xlabel 'frame time, ms (median)'\n";
   auto panel = [&](const std::string& ylabel, int col) {
     s << "set ylabel '" << ylabel << "'\n"
@@ -153,7 +153,7 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
      << "from the CPU twin at " << count_size << "x" << count_size << ". ★: on the Pareto front of GL time against colour error.\n\n";
   std::size_t total = 0;
   for (const auto& name : scenes) total += sweep(load_example(o, name).render_settings.march, o.quick).size();
-  Progress p(progress, "accuracy", static_cast<int>(total + scenes.size()));
+  Progress p(progress, "accuracy", static_cast<int>(total + 2 * scenes.size()));
 
   for (const auto& name : scenes) {
     Scene scene = load_example(o, name);
@@ -175,7 +175,16 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
     GeometryImage ref = from_cpu(ref_geometry, size, size);
     p.done(num(ref_seconds, 3) + " s");
 
+    // The GL configurations' shaders stay alive for a second timing round: a shared machine has
+    // slow spells that last seconds, and the lower of two medians taken minutes apart is the
+    // honest one. Before the first, the default shader warms the driver up (shader caches,
+    // llvmpipe's threads) for a while, untimed.
     std::vector<Result> results;
+    std::vector<std::unique_ptr<gl::ImageRenderer>> timed;  // per result; null for CPU rows
+    {
+      gl::ImageRenderer warm(ctx, compiled.glsl, compiled.uniforms);
+      time_repeated([&] { warm.draw_and_finish(size, size); }, 0, 3, 100, 0.5);
+    }
     for (const Config& c : sweep(base.march, o.quick)) {
       p.step(name + ": " + c.name + " (" + backend_name(c.backend) + ")");
       Scene variant = scene;
@@ -188,12 +197,14 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
         CompileOptions go = co;
         go.mode = RenderMode::Geometry;
         CompileOutput geo = compile_scene(variant, go, name + ".json");
-        gl::ImageRenderer shaded_renderer(ctx, shaded.glsl, shaded.uniforms);
+        auto shaded_renderer = std::make_unique<gl::ImageRenderer>(ctx, shaded.glsl, shaded.uniforms);
         gl::ImageRenderer geometry_renderer(ctx, geo.glsl, geo.uniforms);
-        r.time = time_repeated([&] { shaded_renderer.draw_and_finish(size, size); }, 1, 3, max_runs, budget);
-        rgba = shaded_renderer.render(size, size);
+        r.time = time_repeated([&] { shaded_renderer->draw_and_finish(size, size); }, 1, 3, max_runs, budget);
+        rgba = shaded_renderer->render(size, size);
         geometry = from_gl(geometry_renderer.render_float(size, size), size, size);
+        timed.push_back(std::move(shaded_renderer));
       } else {
+        timed.push_back(nullptr);
         std::vector<render::PixelGeometry> g;
         render::CpuRenderOptions options;
         options.precision = c.backend == Backend::CpuDouble ? render::Precision::Double : render::Precision::Float;
@@ -210,6 +221,15 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
       p.done(num(r.time.median * 1e3, 3) + " ms, colour error " + num(r.errors.color_mean, 3) + ", mask " +
              num(r.errors.mask_mismatch * 100, 3) + "%");
     }
+
+    p.step(name + ": second timing round of the GL configurations");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (!timed[i]) continue;
+      Sample again = time_repeated([&] { timed[i]->draw_and_finish(size, size); }, 1, 3, max_runs, budget);
+      if (again.median < results[i].time.median) results[i].time = again;
+    }
+    timed.clear();
+    p.done("done");
 
     std::vector<std::pair<double, double>> points;
     std::vector<std::size_t> gl_rows;

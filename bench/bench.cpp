@@ -46,7 +46,8 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   }
 
   std::string md = "# sdfc bench" + std::string(options.quick ? " --quick" : "") + "\n\n" + "Run " + today() + " on " +
-                   machine_description() + "; renderer " + renderer + ".\n\n";
+                   machine_description() + "; renderer " + renderer + ".\n\n" +
+                   (options.command_line.empty() ? "" : "Command: `" + options.command_line + "`.\n\n");
   std::vector<std::string> scripts;
   auto add = [&](const char* title, const SectionReport& r) {
     md += std::string("## ") + title + "\n\n" + r.markdown;

@@ -37,6 +37,28 @@ Sample time_repeated(const std::function<void()>& once, int warmup, int min_runs
   return summarize(std::move(t));
 }
 
+std::pair<Sample, Sample> time_interleaved(const std::function<void()>& a, const std::function<void()>& b, int warmup,
+                                           int min_runs, int max_runs, double budget_seconds) {
+  using Clock = std::chrono::steady_clock;
+  for (int i = 0; i < warmup; ++i) {
+    a();
+    b();
+  }
+  std::vector<double> ta, tb;
+  double total = 0;
+  auto timed = [](const std::function<void()>& f) {
+    auto start = Clock::now();
+    f();
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  while (static_cast<int>(ta.size()) < max_runs && (static_cast<int>(ta.size()) < min_runs || total < budget_seconds)) {
+    ta.push_back(timed(a));
+    tb.push_back(timed(b));
+    total += ta.back() + tb.back();
+  }
+  return {summarize(std::move(ta)), summarize(std::move(tb))};
+}
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header) : path_(path), columns_(header.size()) {
   std::ofstream f(path_, std::ios::trunc);
   if (!f) throw std::runtime_error("cannot write " + path_);

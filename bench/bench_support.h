@@ -6,6 +6,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +21,7 @@ struct BenchOptions {
   std::vector<std::string> sections;  // empty: all of kSections
   bool plots = true;                // draw PNG plots with gnuplot (when it is installed)
   std::string examples_dir;         // where examples/*.json are read from
+  std::string command_line;         // how the run was started, for the summary
 };
 
 inline const std::vector<std::string> kSections = {"frames", "accuracy", "interp", "compile"};
@@ -35,6 +37,11 @@ Sample summarize(std::vector<double> values);
 // the timed total stays under `budget_seconds`: slow configurations get fewer repeats, never fewer
 // than min_runs.
 Sample time_repeated(const std::function<void()>& once, int warmup, int min_runs, int max_runs, double budget_seconds);
+
+// Times two alternatives alternately (a, b, a, b, ...), so a slow spell of a shared machine hits
+// both alike and their ratio stays honest; the same repeat rules as time_repeated, on the pair.
+std::pair<Sample, Sample> time_interleaved(const std::function<void()>& a, const std::function<void()>& b, int warmup,
+                                           int min_runs, int max_runs, double budget_seconds);
 
 // A CSV file written row by row (values are written as given; text cells must not hold commas).
 class CsvWriter {

@@ -3,9 +3,11 @@
 // shader and the hand-written seed-style baseline (bench/seed_shaders.cpp), drawn headless through
 // the same GL path as `sdfc render`. Steps and evaluations per pixel come from the CPU twin of the
 // shader at a smaller size (the two shaders march the same way, so they take the same steps).
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "driver.h"
 #include "physics/world.h"
@@ -42,28 +44,31 @@ struct FrameRow {
   double steps = 0, evaluations = 0, difference = 0;
 };
 
+// One panel per image size (their frame times differ ninefold), generated and baseline in each.
+// frames.csv is sorted by scene, size and count, so each curve's rows are contiguous and gnuplot
+// draws them as one line.
 std::string gnuplot_script(const std::string& csv, const std::string& png, const std::string& scene, const std::string& xlabel,
                            const std::vector<int>& sizes) {
   std::ostringstream s;
   s << "# Frame time against " << xlabel << " (written by sdfc bench; run gnuplot on it to redraw)\n"
-    << "set terminal pngcairo size 900,560 font ',11' noenhanced\n"
+    << "set terminal pngcairo size " << 520 * sizes.size() + 80 << ",520 font ',11' noenhanced\n"
     << "set output '" << png << "'\n"
     << "set datafile separator ','\n"
-    << "set key top left\nset grid\n"
+    << "set key top left\nset grid\nset yrange [0:*]\n"
     << "set xlabel '" << xlabel << "'\nset ylabel 'frame time, ms (median; bars: min to max)'\n"
-    << "set title 'sdfc bench: " << scene << ", generated shader vs hand-written seed-style baseline'\n";
-  s << "plot ";
-  bool first = true;
+    << "set multiplot layout 1," << sizes.size() << " title 'sdfc bench: " << scene
+    << ", generated shader vs hand-written seed-style baseline'\n";
   for (int size : sizes) {
+    s << "set title '" << size << "x" << size << "'\nplot ";
     for (const char* shader : {"generated", "baseline"}) {
       int col = std::string(shader) == "generated" ? 4 : 7;
-      if (!first) s << ", \\\n     ";
-      first = false;
+      if (std::string(shader) == "baseline") s << ", \\\n     ";
       s << "'" << csv << "' every ::1 using (strcol(1) eq '" << scene << "' && $2 == " << size << " ? $3 : 1/0):" << col << ":"
-        << col + 1 << ":" << col + 2 << " with yerrorlines title '" << shader << " " << size << "x" << size << "'";
+        << col + 1 << ":" << col + 2 << " with yerrorlines lw 2 title '" << shader << "'";
     }
+    s << "\n";
   }
-  s << "\n";
+  s << "unset multiplot\n";
   return s.str();
 }
 
@@ -76,7 +81,7 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   const std::vector<int> depths = o.quick ? std::vector<int>{0, 2, 4, 6, 8} : std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8};
   const int count_size = o.quick ? 64 : 150;  // CPU twin's image for steps and evaluations per pixel
   const int min_runs = 3, max_runs = o.quick ? 5 : 9;
-  const double budget = o.quick ? 0.4 : 2.0;  // seconds of timed frames per configuration beyond min_runs
+  const double budget = o.quick ? 0.8 : 4.0;  // seconds of timed frame pairs per configuration beyond min_runs
 
   std::vector<FrameRow> rows;
   Progress p(progress, "frames", static_cast<int>((counts.size() + depths.size()) * sizes.size()));
@@ -113,8 +118,9 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
       p.step("balls " + std::to_string(n) + " at " + std::to_string(size) + "x" + std::to_string(size));
       FrameRow row{"balls", size, n, {}, {}};
       row.difference = image_difference(balls_shaders.generated->render(size, size), balls_shaders.baseline->render(size, size));
-      row.generated = time_repeated([&] { balls_shaders.generated->draw_and_finish(size, size); }, 1, min_runs, max_runs, budget);
-      row.baseline = time_repeated([&] { balls_shaders.baseline->draw_and_finish(size, size); }, 1, min_runs, max_runs, budget);
+      std::tie(row.generated, row.baseline) =
+          time_interleaved([&] { balls_shaders.generated->draw_and_finish(size, size); },
+                           [&] { balls_shaders.baseline->draw_and_finish(size, size); }, 1, min_runs, max_runs, budget);
       row.steps = stats.mean_steps;
       row.evaluations = stats.evaluations / (double(count_size) * count_size);
       rows.push_back(row);
@@ -138,8 +144,9 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
       p.step("fractal depth " + std::to_string(depth) + " at " + std::to_string(size) + "x" + std::to_string(size));
       FrameRow row{"fractal", size, depth, {}, {}};
       row.difference = image_difference(generated.render(size, size), fractal_baseline.render(size, size));
-      row.generated = time_repeated([&] { generated.draw_and_finish(size, size); }, 1, min_runs, max_runs, budget);
-      row.baseline = time_repeated([&] { fractal_baseline.draw_and_finish(size, size); }, 1, min_runs, max_runs, budget);
+      std::tie(row.generated, row.baseline) = time_interleaved([&] { generated.draw_and_finish(size, size); },
+                                                               [&] { fractal_baseline.draw_and_finish(size, size); }, 1,
+                                                               min_runs, max_runs, budget);
       row.steps = stats.mean_steps;
       row.evaluations = stats.evaluations / (double(count_size) * count_size);
       rows.push_back(row);
@@ -147,6 +154,9 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
     }
   }
 
+  std::stable_sort(rows.begin(), rows.end(), [](const FrameRow& a, const FrameRow& b) {
+    return std::tie(a.scene, b.size, a.count) < std::tie(b.scene, a.size, b.count);  // larger images first
+  });
   CsvWriter csv(o.out_dir + "/frames.csv",
                 {"scene", "size", "count", "generated_ms", "generated_min_ms", "generated_max_ms", "baseline_ms", "baseline_min_ms",
                  "baseline_max_ms", "runs", "baseline_over_generated", "generated_fps", "steps_per_pixel", "evaluations_per_pixel",

@@ -67,8 +67,9 @@ Usage:
                                  throughput vs native C++ (interp), compile time against graph size
                                  (compile). Writes CSV files, gnuplot PNG plots and summary.md into DIR
                                  (default bench-out); progress goes to standard error. --only takes a
-                                 comma-separated list of the sections; --quick takes about two minutes
-                                 on 2 cores, the full run about 25
+                                 comma-separated list of the sections; --quick takes about 20 seconds
+                                 on 2 cores (llvmpipe), the full run about 7 minutes. Exit 4 when the
+                                 frames or accuracy section cannot get an OpenGL context
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -430,6 +431,8 @@ int cmd_bench(int argc, char** argv) {
   o.plots = !a.has("--no-plots");
   if (a.has("--out")) o.out_dir = a.get("--out");
   o.examples_dir = a.has("--examples") ? a.get("--examples") : SDFC_EXAMPLES_DIR;
+  o.command_line = "sdfc";
+  for (int i = 1; i < argc; ++i) o.command_line += std::string(" ") + argv[i];
   if (a.has("--only")) {
     std::string list = a.get("--only");
     std::size_t start = 0;

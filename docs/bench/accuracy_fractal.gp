@@ -5,7 +5,7 @@ set datafile separator ','
 set multiplot layout 1,2 title 'sdfc bench: fractal, GL frame time against error vs a double-precision reference'
 set grid
 set logscale y
-set key bottom left font ',9'
+set key top right font ',9'
 set xlabel 'frame time, ms (median)'
 set ylabel 'mean colour error (0-1)'
 plot for [g in 'default epsilon max_steps normals step_scale grid'] 'accuracy.csv' every ::1 using (strcol(1) eq 'fractal' && strcol(4) eq 'gl' && strcol(3) eq g ? $9 : 1/0):(column(18) > 1e-7 ? column(18) : 1e-7) with points pointsize 1.3 title g, \
