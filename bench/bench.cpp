@@ -29,7 +29,9 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   for (const auto& s : sections)
     if (std::find(kSections.begin(), kSections.end(), s) == kSections.end())
       throw std::invalid_argument("unknown bench section '" + s + "' (frames, accuracy, interp, compile)");
-  std::filesystem::create_directories(options.out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(options.out_dir, ec);
+  if (ec) throw BenchInputError("cannot create the output folder " + options.out_dir + ": " + ec.message());
   auto start = std::chrono::steady_clock::now();
   auto wants = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
 

@@ -61,7 +61,7 @@ std::pair<Sample, Sample> time_interleaved(const std::function<void()>& a, const
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header) : path_(path), columns_(header.size()) {
   std::ofstream f(path_, std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot write " + path_);
+  if (!f) throw BenchInputError("cannot write " + path_);
   for (std::size_t i = 0; i < header.size(); ++i) f << (i ? "," : "") << header[i];
   f << "\n";
 }
@@ -99,9 +99,9 @@ Scene load_example(const BenchOptions& o, const std::string& name, const std::fu
   nlohmann::json doc;
   Scene scene;
   if (!read_file_bytes(path, bytes, sink) || !read_scene_json(bytes, sink, doc))
-    throw std::runtime_error("cannot read the example " + path + ":\n" + sink.format_all());
+    throw BenchInputError("cannot read the example " + path + ":\n" + sink.format_all());
   if (edit) edit(doc);
-  if (!validate_scene(doc, sink, scene)) throw std::runtime_error("the example " + path + " does not validate:\n" + sink.format_all());
+  if (!validate_scene(doc, sink, scene)) throw BenchInputError("the example " + path + " does not validate:\n" + sink.format_all());
   scene.file = path;
   return scene;
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,12 @@ struct BenchOptions {
   bool plots = true;                // draw PNG plots with gnuplot (when it is installed)
   std::string examples_dir;         // where examples/*.json are read from
   std::string command_line;         // how the run was started, for the summary
+};
+
+// A problem with what the user gave (an --examples folder without the examples, an --out folder
+// that cannot be written), as opposed to a bug: the CLI reports it as bad input (exit 1).
+struct BenchInputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 inline const std::vector<std::string> kSections = {"frames", "accuracy", "interp", "compile"};
@@ -72,7 +79,7 @@ class Progress {
 };
 
 // Reads examples/NAME.json from o.examples_dir, applies `edit` to its JSON, validates it. Throws
-// std::runtime_error with the diagnostics when it does not load (a broken checkout, not a benchmark).
+// BenchInputError with the diagnostics when it does not load.
 Scene load_example(const BenchOptions& o, const std::string& name, const std::function<void(nlohmann::json&)>& edit = {});
 
 // One line describing the machine: CPU model and hardware threads (for the report's header).

@@ -285,4 +285,11 @@ TEST_CASE("sdfc bench rejects unknown sections and arguments") {
   CHECK(r.err.find("unknown section 'frams'") != std::string::npos);
   CHECK(r.err.find("did you mean 'frames'") != std::string::npos);
   CHECK(run_sdfc("bench scene.json").exit_code == 2);
+  // Bad input, not a crash: a folder without the examples, an output path under a file.
+  auto missing = run_sdfc("bench --only interp --examples /nonexistent-sdfc-examples --no-plots");
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.err.find("cannot read the example /nonexistent-sdfc-examples/fractal.json") != std::string::npos);
+  auto unwritable = run_sdfc("bench --only compile --out " + source_dir() + "/README.md/sub --no-plots");
+  CHECK(unwritable.exit_code == 1);
+  CHECK(unwritable.err.find("cannot create the output folder") != std::string::npos);
 }

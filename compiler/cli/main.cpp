@@ -448,7 +448,12 @@ int cmd_bench(int argc, char** argv) {
       start = comma + 1;
     }
   }
-  return bench::run_bench(o, std::cout, std::cerr);
+  try {
+    return bench::run_bench(o, std::cout, std::cerr);
+  } catch (const bench::BenchInputError& e) {
+    std::fprintf(stderr, "sdfc: error: %s\n", e.what());
+    return kExitBadInput;
+  }
 }
 
 int run(int argc, char** argv) {

@@ -1,13 +1,17 @@
 # Frame time against ball count (written by sdfc bench; run gnuplot on it to redraw)
-set terminal pngcairo size 900,560 font ',11' noenhanced
+set terminal pngcairo size 1120,520 font ',11' noenhanced
 set output 'frames_balls.png'
 set datafile separator ','
 set key top left
 set grid
+set yrange [0:*]
 set xlabel 'ball count'
 set ylabel 'frame time, ms (median; bars: min to max)'
-set title 'sdfc bench: balls, generated shader vs hand-written seed-style baseline'
-plot 'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 900 ? $3 : 1/0):4:5:6 with yerrorlines title 'generated 900x900', \
-     'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 900 ? $3 : 1/0):7:8:9 with yerrorlines title 'baseline 900x900', \
-     'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 300 ? $3 : 1/0):4:5:6 with yerrorlines title 'generated 300x300', \
-     'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 300 ? $3 : 1/0):7:8:9 with yerrorlines title 'baseline 300x300'
+set multiplot layout 1,2 title 'sdfc bench: balls, generated shader vs hand-written seed-style baseline'
+set title '900x900'
+plot 'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 900 ? $3 : 1/0):4:5:6 with yerrorlines lw 2 title 'generated', \
+     'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 900 ? $3 : 1/0):7:8:9 with yerrorlines lw 2 title 'baseline'
+set title '300x300'
+plot 'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 300 ? $3 : 1/0):4:5:6 with yerrorlines lw 2 title 'generated', \
+     'frames.csv' every ::1 using (strcol(1) eq 'balls' && $2 == 300 ? $3 : 1/0):7:8:9 with yerrorlines lw 2 title 'baseline'
+unset multiplot
