@@ -561,6 +561,16 @@ void set_draw_state() {
   glDisable(GL_FRAMEBUFFER_SRGB);
 }
 
+// One full-screen triangle into the bound framebuffer, with u_resolution set to its size.
+void draw_full_screen(GLuint program, GLuint vertex_array, int width, int height) {
+  GLint location = glGetUniformLocation(program, "u_resolution");
+  if (location >= 0) glProgramUniform2f(program, location, static_cast<float>(width), static_cast<float>(height));
+  glViewport(0, 0, width, height);
+  glUseProgram(program);
+  glBindVertexArray(vertex_array);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
 // GL's rows run bottom-up; images run top-down.
 template <typename Pixel>
 std::vector<Pixel> flip_rows(const std::vector<Pixel>& rows, int width, int height) {
@@ -590,12 +600,7 @@ std::vector<Pixel> ImageRenderer::draw_and_read(int width, int height, unsigned 
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   std::vector<Pixel> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
   if (status == GL_FRAMEBUFFER_COMPLETE) {
-    GLint location = glGetUniformLocation(program_, "u_resolution");
-    if (location >= 0) glProgramUniform2f(program_, location, static_cast<float>(width), static_cast<float>(height));
-    glViewport(0, 0, width, height);
-    glUseProgram(program_);
-    glBindVertexArray(vertex_array_);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    draw_full_screen(program_, vertex_array_, width, height);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, type, rows.data());
   }
@@ -637,12 +642,7 @@ void ImageRenderer::draw_and_finish(int width, int height) {
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("sdfc::gl: timing framebuffer incomplete: " + framebuffer_status_name(status));
-  GLint location = glGetUniformLocation(program_, "u_resolution");
-  if (location >= 0) glProgramUniform2f(program_, location, static_cast<float>(width), static_cast<float>(height));
-  glViewport(0, 0, width, height);
-  glUseProgram(program_);
-  glBindVertexArray(vertex_array_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  draw_full_screen(program_, vertex_array_, width, height);
   glFinish();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   check_gl("drawing a timed frame");
