@@ -269,7 +269,7 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
     for (const Result* r : front_rows)
       front_csv.row({r->config.name, num(r->time.median * 1e3), num(r->errors.mask_mismatch), num(r->errors.color_mean)});
     std::string gp = o.out_dir + "/accuracy_" + name + ".gp";
-    std::ofstream(gp) << plot_script(name);
+    write_text_file(gp, plot_script(name));
     report.gnuplot_scripts.push_back(gp);
   }
   report.markdown = md.str();

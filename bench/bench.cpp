@@ -13,6 +13,13 @@ namespace sdfc::bench {
 
 namespace {
 
+// A path as one word for /bin/sh: inside single quotes, each ' written as '\''.
+std::string shell_quoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
 
 std::string today() {
@@ -60,26 +67,29 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   if (wants("interp")) add("Interpreter throughput", run_interp(options, progress));
   if (wants("compile")) add("Compile time against graph size", run_compile(options, progress));
 
-  std::vector<std::string> plots;
+  // The measurements are written before anything can go wrong with plotting: a missing or failing
+  // gnuplot costs the plots (with a warning), never the run.
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  md += "Whole run: " + num(seconds, 3) + " s.\n";
+  write_text_file(options.out_dir + "/summary.md", md);
+  int plots = 0;
   if (options.plots && !scripts.empty()) {
     if (!gnuplot_available()) {
-      progress << "bench: gnuplot is not installed, so no plots were drawn (the .gp scripts are written; "
+      progress << "bench: warning: gnuplot is not installed, so no plots were drawn (the .gp scripts are written; "
                   "scripts/install-deps.sh --with-bench installs it)\n";
     } else {
       for (const auto& gp : scripts) {
         std::filesystem::path path(gp);
-        std::string cmd = "cd '" + path.parent_path().string() + "' && gnuplot '" + path.filename().string() + "'";
-        if (std::system(cmd.c_str()) != 0) throw std::runtime_error("internal error: gnuplot failed on " + gp);
-        std::string png = path.replace_extension(".png").string();
-        plots.push_back(png);
+        std::string cmd = "cd " + shell_quoted(path.parent_path().string()) + " && gnuplot " + shell_quoted(path.filename().string());
+        if (std::system(cmd.c_str()) == 0)
+          ++plots;
+        else
+          progress << "bench: warning: gnuplot failed on " << gp << "; its data is in the CSV files\n";
       }
     }
   }
-  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  md += "Whole run: " + num(seconds, 3) + " s.\n";
-  std::ofstream(options.out_dir + "/summary.md") << md;
   out << "bench: wrote " << options.out_dir << "/summary.md, the CSV files";
-  if (!plots.empty()) out << " and " << plots.size() << " plots";
+  if (plots) out << " and " << plots << " plots";
   out << " in " << num(seconds, 3) << " s\n";
   return 0;
 }

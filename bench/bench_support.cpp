@@ -70,9 +70,13 @@ void CsvWriter::row(const std::vector<std::string>& cells) {
   if (cells.size() != columns_)
     throw std::logic_error("internal error: CSV row of " + std::to_string(cells.size()) + " cells for " +
                            std::to_string(columns_) + " columns in " + path_);
+  for (const auto& c : cells)
+    if (c.find_first_of(",\n\"") != std::string::npos)
+      throw std::logic_error("internal error: CSV cell '" + c + "' for " + path_ + " holds a comma, quote or newline");
   std::ofstream f(path_, std::ios::app);
   for (std::size_t i = 0; i < cells.size(); ++i) f << (i ? "," : "") << cells[i];
   f << "\n";
+  if (!f) throw BenchInputError("cannot write " + path_);
 }
 
 std::string num(double v, int significant) {
@@ -80,6 +84,13 @@ std::string num(double v, int significant) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", significant, v);
   return buf;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::trunc);
+  f << text;
+  f.close();
+  if (!f) throw BenchInputError("cannot write " + path);
 }
 
 void Progress::step(const std::string& what) {

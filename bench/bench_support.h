@@ -17,7 +17,7 @@
 namespace sdfc::bench {
 
 struct BenchOptions {
-  bool quick = false;               // about a minute on 2 cores: fewer sizes, counts and repeats
+  bool quick = false;               // about 20 seconds on 2 cores: fewer sizes, counts and repeats
   std::string out_dir = "bench-out";
   std::vector<std::string> sections;  // empty: all of kSections
   bool plots = true;                // draw PNG plots with gnuplot (when it is installed)
@@ -50,7 +50,8 @@ Sample time_repeated(const std::function<void()>& once, int warmup, int min_runs
 std::pair<Sample, Sample> time_interleaved(const std::function<void()>& a, const std::function<void()>& b, int warmup,
                                            int min_runs, int max_runs, double budget_seconds);
 
-// A CSV file written row by row (values are written as given; text cells must not hold commas).
+// A CSV file written row by row (values are written as given; a cell holding a comma, a quote or a
+// newline is refused as an internal error, since nothing here quotes).
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
@@ -62,7 +63,10 @@ class CsvWriter {
   std::size_t columns_;
 };
 
-std::string num(double v, int significant = 6);  // shortest readable form for tables and CSV
+std::string num(double v, int significant = 6);
+
+// Writes a whole text file; throws BenchInputError when it cannot.
+void write_text_file(const std::string& path, const std::string& text);  // shortest readable form for tables and CSV
 
 // Progress for long runs: "[section i/n] what ... result", flushed at once.
 class Progress {

@@ -1,6 +1,7 @@
 // Section 4: compile time against graph size. Generated scenes of 10 to 100,000 nodes through every
 // phase of the pipeline (read and validate, lower, optimize, emit, glslang), medians of repeated
-// runs; the per-node time as a ratio against the 1,000-node scene measured in the same run.
+// runs; the time per IR node as a ratio against the 1,000-node scene measured in the same run.
+#include <cstdio>
 #include <sstream>
 
 #include "driver.h"
@@ -26,7 +27,11 @@ std::string make_scene(std::size_t n) {
     ++nodes;
     for (int j = 0; j < 8 && nodes < n; ++j) {
       std::string prim = prims[(i + static_cast<std::size_t>(j)) % 4];
-      prim.replace(prim.find('R'), 1, std::to_string(0.1 + 0.001 * static_cast<double>(i % 100) + 0.0001 * j));
+      // Every radius distinct (up to 12,500 groups of 8: steps of 1e-6 stay distinct in float), so
+      // the IR grows with the scene at every size and per-node ratios compare like with like.
+      char radius[32];
+      std::snprintf(radius, sizeof radius, "%.7f", 0.1 + 1e-6 * static_cast<double>(i * 8 + static_cast<std::size_t>(j)));
+      prim.replace(prim.find('R'), 1, radius);
       if (j) s += ",";
       s += R"({"op": "translate", "offset": [)" + std::to_string(static_cast<double>(i) * 0.7) + ", " +
            std::to_string(j * 0.3) + R"(, 0], "child": )" + prim + "}";
@@ -49,11 +54,11 @@ SectionReport run_compile(const BenchOptions& o, std::ostream& progress) {
   Progress p(progress, "compile", static_cast<int>(sizes.size()));
   std::vector<std::string> header = {"nodes", "ir_nodes", "runs"};
   for (const char* ph : phases) header.push_back(std::string(ph) + "_ms");
-  header.push_back("per_node_vs_1000");
+  header.push_back("per_ir_node_vs_1000");
   CsvWriter csv(o.out_dir + "/compile.csv", header);
   std::ostringstream md;
-  md << "Milliseconds per phase (medians), glsl410 snippet; the last column is the time per scene node over the 1,000-node "
-        "scene's (1.00x: linear).\n\n| nodes | IR nodes | read+validate | lower | optimize | emit | glslang | total | per node vs 1,000 |\n"
+  md << "Milliseconds per phase (medians), glsl410 snippet; the last column is the time per IR node over the 1,000-node "
+        "scene's (nodes of the optimized IR; 1.00x: linear).\n\n| nodes | IR nodes | read+validate | lower | optimize | emit | glslang | total | per IR node vs 1,000 |\n"
         "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   double base_per_node = 0;
   for (std::size_t n : sizes) {
@@ -90,7 +95,7 @@ SectionReport run_compile(const BenchOptions& o, std::ostream& progress) {
       t[4].push_back(ms(t5 - t4));
       t[5].push_back(ms(t5 - t0));
     }
-    double per_node = summarize(t[5]).median / static_cast<double>(n);
+    double per_node = summarize(t[5]).median / static_cast<double>(ir_nodes);
     if (n == 1000) base_per_node = per_node;
     std::vector<std::string> cells = {std::to_string(n), std::to_string(ir_nodes), std::to_string(runs)};
     md << "| " << n << " | " << ir_nodes;

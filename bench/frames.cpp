@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "driver.h"
+#include "passes/pass.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
 #include "sections.h"
@@ -94,10 +95,18 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   CompileOutput compiled = compile_scene(balls, co, "bouncy_balls.json");
   Shaders balls_shaders;
   balls_shaders.generated = std::make_unique<gl::ImageRenderer>(ctx, compiled.glsl, compiled.uniforms);
-  BaselineShader seed = seed_balls_shader(balls.render_settings, kMaxBalls);
+  BaselineShader seed = seed_balls_shader(balls.render_settings, kMaxBalls,
+                                          march_step_factor(balls.render_settings.march, scene_lipschitz(compiled.module)));
   balls_shaders.baseline = std::make_unique<gl::ImageRenderer>(ctx, seed.fragment, seed.uniforms);
-  const Param& size_param = balls.params[static_cast<std::size_t>(balls.find_param("visible_size"))];
-  const Param& blend_param = balls.params[static_cast<std::size_t>(balls.find_param("blending"))];
+  auto param = [&](const char* name) -> const Param& {
+    int i = balls.find_param(name);
+    if (i < 0) throw BenchInputError(balls.file + " has no param \"" + name + "\" (the bench needs the bouncy balls example)");
+    return balls.params[static_cast<std::size_t>(i)];
+  };
+  const Param& size_param = param("visible_size");
+  const Param& blend_param = param("blending");
+  if (!physics::World::create(balls, 1))
+    throw BenchInputError(balls.file + " has no physics balls (the bench needs the bouncy balls example)");
   balls_shaders.baseline->set_uniform_values("visibleSize", {static_cast<float>(size_param.default_value.at(0))});
   balls_shaders.baseline->set_uniform_values("blending", {static_cast<float>(blend_param.default_value.at(0))});
   for (int n : counts) {
@@ -131,7 +140,8 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   // Fractal: depth is structural (a static param), so the generated shader is compiled per depth
   // with the iterations unrolled; the baseline loops over a uniform, as the report's GUI did.
   Scene fractal0 = load_example(o, "fractal");
-  BaselineShader seed_fractal = seed_fractal_shader(fractal0.render_settings);
+  BaselineShader seed_fractal = seed_fractal_shader(
+      fractal0.render_settings, march_step_factor(fractal0.render_settings.march, scene_lipschitz(compile_scene(fractal0, co, "fractal.json").module)));
   gl::ImageRenderer fractal_baseline(ctx, seed_fractal.fragment, seed_fractal.uniforms);
   for (int depth : depths) {
     Scene fractal = load_example(o, "fractal", [&](nlohmann::json& doc) { doc["params"]["iterations"]["default"] = depth; });
@@ -189,7 +199,7 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   report.markdown = md.str();
   for (const auto& [scene, label] : {std::pair<std::string, std::string>{"balls", "ball count"}, {"fractal", "fractal iterations"}}) {
     std::string gp = o.out_dir + "/frames_" + scene + ".gp";
-    std::ofstream(gp) << gnuplot_script("frames.csv", "frames_" + scene + ".png", scene, label, sizes);
+    write_text_file(gp, gnuplot_script("frames.csv", "frames_" + scene + ".png", scene, label, sizes));
     report.gnuplot_scripts.push_back(gp);
   }
   return report;

@@ -1,7 +1,7 @@
 // Section 3: interpreter throughput on the seed report's fractal, in points per second: scalar calls,
 // batched single-threaded, batched over all cores (float), and batched in double, against a
-// hand-written native C++ function of the same scene compiled at -O2 without contraction (the
-// physical limit for the CPU path). Medians of repeated runs, ratios against the native function
+// hand-written native C++ function of the same scene compiled at -O2 without contraction (what a
+// straightforward compiled function of the scene achieves on one core). Medians of repeated runs, ratios against the native function
 // measured in the same run.
 #include <algorithm>
 #include <cmath>
@@ -23,14 +23,18 @@ float box(float x, float y, float z, float b) {
   return std::sqrt(ox * ox + oy * oy + oz * oz) + std::min(std::max(qx, std::max(qy, qz)), 0.0f);
 }
 float rep(float x, float c) { return x + 0.5f * c - c * std::floor((x + 0.5f * c) / c) - 0.5f * c; }
+// Level i is scaled by s = 0.5^i: the point is multiplied by the exact reciprocal 2^i (what the
+// optimized IR does with the folded constants; a division would be extra work the interpreter
+// does not do), and the distance by s.
 float native_fractal(float x, float y, float z) {
   float d = box(x, y - 4.0f, z, 4.0f);
-  float s = 1.0f;
+  float s = 1.0f, inv = 1.0f;
   for (int i = 0; i < 4; ++i) {
     float c = 4.0f;
-    float px = x / s, py = y / s, pz = z / s;
+    float px = x * inv, py = y * inv, pz = z * inv;
     d = std::max(d, -box(rep(px, c), rep(py, c), rep(pz, c), 1.0f) * s);
     s *= 0.5f;
+    inv *= 2.0f;
   }
   return std::min(d, y + 1.1f);
 }
@@ -73,14 +77,14 @@ SectionReport run_interp(const BenchOptions& o, std::ostream& progress) {
     for (std::size_t i = 0; i < n; ++i) out[i] = native_fractal(pts[i].x, pts[i].y, pts[i].z);
     sink_value = out[n / 2];
   });
-  measure("interpreter, scalar calls", [&] {
+  measure("interpreter scalar calls", [&] {
     for (std::size_t i = 0; i < n; ++i) out[i] = e.distance(pts[i]);
     sink_value = out[n / 2];
   });
-  measure("interpreter, batched (double)", [&] { ed.distances(pts_d.data(), n, out_d.data()); });
-  measure("interpreter, batched, threads", [&] { e.distances_parallel(pts.data(), n, out.data()); });
+  measure("interpreter batched double", [&] { ed.distances(pts_d.data(), n, out_d.data()); });
+  measure("interpreter batched threads", [&] { e.distances_parallel(pts.data(), n, out.data()); });
   // Last, so `out` holds the batched float results for the check below.
-  measure("interpreter, batched", [&] { e.distances(pts.data(), n, out.data()); });
+  measure("interpreter batched", [&] { e.distances(pts.data(), n, out.data()); });
   // The interpreter and the native function compute the same field: check before reporting.
   double worst = 0;
   for (std::size_t i = 0; i < n; i += 97) worst = std::max(worst, double(std::fabs(out[i] - native_fractal(pts[i].x, pts[i].y, pts[i].z))));

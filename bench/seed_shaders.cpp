@@ -10,7 +10,7 @@ std::string f(double v) { return glsl_float(static_cast<float>(v)); }
 
 // The camera, ray and march of the generated shader written the seed report's way (its Listing 1,
 // with the scene's epsilon rule and constants instead of its own, so both do the same steps).
-std::string common_head(const RenderSettings& r) {
+std::string common_head(const RenderSettings& r, double step_factor) {
   const MarchSettings& m = r.march;
   std::string eps = m.epsilon_mode == EpsilonMode::Relative ? "SURFACE_DIST * max(dist, 1.0)" : "SURFACE_DIST";
   return "#version 410 core\n"
@@ -30,7 +30,7 @@ std::string common_head(const RenderSettings& r) {
          "    vec3 point = origin + direction * dist;\n"
          "    float distanceToClosest = sceneSDF(point);\n"
          "    if (distanceToClosest < " + eps + ") return dist;\n"
-         "    dist += distanceToClosest;\n"
+         "    dist += distanceToClosest" + (step_factor != 1.0 ? " * " + f(step_factor) : std::string()) + ";\n"
          "    if (dist > MAX_DIST) break;\n"
          "  }\n"
          "  return -1.0;\n"
@@ -61,9 +61,9 @@ std::vector<UniformInfo> camera_uniforms(const RenderSettings& r) { return full_
 
 }  // namespace
 
-BaselineShader seed_balls_shader(const RenderSettings& r, int max_balls) {
+BaselineShader seed_balls_shader(const RenderSettings& r, int max_balls, double step_factor) {
   BaselineShader s;
-  s.fragment = common_head(r) +
+  s.fragment = common_head(r, step_factor) +
                "uniform vec3 ballPos[" + std::to_string(max_balls) + "];\n"
                "uniform int ballCount;\n"
                "uniform float visibleSize;\n"
@@ -98,7 +98,7 @@ BaselineShader seed_balls_shader(const RenderSettings& r, int max_balls) {
   return s;
 }
 
-BaselineShader seed_fractal_shader(const RenderSettings& r) {
+BaselineShader seed_fractal_shader(const RenderSettings& r, double step_factor) {
   // The report's Listing 8, with its light, soft shadow and fog written out as the example scene
   // sets them (one light, soft shadows, fog).
   std::string light = "vec3(0.0)";
@@ -109,7 +109,7 @@ BaselineShader seed_fractal_shader(const RenderSettings& r) {
     light_color = "vec3(" + f(l.color[0] * l.intensity) + ", " + f(l.color[1] * l.intensity) + ", " + f(l.color[2] * l.intensity) + ")";
   }
   BaselineShader s;
-  s.fragment = common_head(r) +
+  s.fragment = common_head(r, step_factor) +
                "uniform int fractalIteration;\n"
                "float sdBox(vec3 p, vec3 b, vec3 position) {\n"
                "  vec3 q = abs(p - position) - b;\n"

@@ -19,8 +19,10 @@ struct BaselineShader {
 };
 
 // Balls: uniforms ballPos[max_balls], ballCount, visibleSize, blending (set them per frame).
-BaselineShader seed_balls_shader(const RenderSettings& render, int max_balls);
+// `step_factor` is march_step_factor(render.march, the scene's Lipschitz bound): the generated
+// shader's step, so both march alike.
+BaselineShader seed_balls_shader(const RenderSettings& render, int max_balls, double step_factor = 1.0);
 // Fractal: uniform int fractalIteration (set it per frame).
-BaselineShader seed_fractal_shader(const RenderSettings& render);
+BaselineShader seed_fractal_shader(const RenderSettings& render, double step_factor = 1.0);
 
 }  // namespace sdfc::bench

@@ -270,6 +270,14 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   }
   CHECK(defaults == 2 * 3);  // per quick scene: GL default, CPU float, CPU double
   CHECK(on_front >= 2);      // each scene's front has at least its fastest configuration
+  // Every CSV row has as many cells as its header (a comma inside a cell would break that).
+  for (const char* f : {"frames.csv", "accuracy.csv", "interp.csv", "compile.csv"}) {
+    auto rows = read_csv((dir / f).string());
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      INFO(f << " row " << i);
+      CHECK(rows[i].size() == rows[0].size());
+    }
+  }
   auto interp = read_csv((dir / "interp.csv").string());
   REQUIRE(interp.size() == 6);
   CHECK(interp[1][0] == "native C++ -O2 (baseline)");

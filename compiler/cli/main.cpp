@@ -97,11 +97,12 @@ eval options:
 Exit codes:
   0  success
   1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...);
-     for check and fuzz: a comparison outside the tolerance policy
+     for check and fuzz: a comparison outside the tolerance policy; for bench: an --examples
+     folder without the example scenes, or an --out folder that cannot be written
   2  bad usage: unknown command or option, missing argument
   3  internal error: a bug in sdfc (please report it with the scene)
-  4  no OpenGL: check, fuzz and render could not create a headless OpenGL context, or view
-     could not open a window
+  4  no OpenGL: check, fuzz, render and bench (frames, accuracy) could not create a headless
+     OpenGL context, or view could not open a window
 
 The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.
 )";

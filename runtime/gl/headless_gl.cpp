@@ -520,12 +520,19 @@ ImageRenderer::ImageRenderer(HeadlessContext& ctx, const std::string& fragment_s
   if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
   clear_gl_errors();
   program_ = link_full_screen_program(fragment_shader);
-  glGenVertexArrays(1, &vertex_array_);
-  for (const auto& u : uniforms_) {
-    GLint location = glGetUniformLocation(program_, u.name.c_str());
-    if (location >= 0 && !u.default_value.empty()) upload_uniform(program_, location, u, u.default_value);
+  try {
+    glGenVertexArrays(1, &vertex_array_);
+    for (const auto& u : uniforms_) {
+      GLint location = glGetUniformLocation(program_, u.name.c_str());
+      if (location >= 0 && !u.default_value.empty()) upload_uniform(program_, location, u, u.default_value);
+    }
+    check_gl("creating the image renderer");
+  } catch (...) {
+    // The destructor does not run for a constructor that throws.
+    if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
+    glDeleteProgram(program_);
+    throw;
   }
-  check_gl("creating the image renderer");
 }
 
 ImageRenderer::~ImageRenderer() {
@@ -603,6 +610,7 @@ std::vector<Pixel> ImageRenderer::draw_and_read(int width, int height, unsigned 
     draw_full_screen(program_, vertex_array_, width, height);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, type, rows.data());
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);  // GL's default, for whoever reads pixels next
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDeleteFramebuffers(1, &fbo);
@@ -640,8 +648,10 @@ void ImageRenderer::draw_and_finish(int width, int height) {
   }
   glBindFramebuffer(GL_FRAMEBUFFER, timing_framebuffer_);
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-  if (status != GL_FRAMEBUFFER_COMPLETE)
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
     throw std::runtime_error("sdfc::gl: timing framebuffer incomplete: " + framebuffer_status_name(status));
+  }
   draw_full_screen(program_, vertex_array_, width, height);
   glFinish();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
