@@ -147,8 +147,8 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
   std::ostringstream md;
   SectionReport report;
   md << "Each scene at " << size << "x" << size << " against a reference rendered by the double interpreter (epsilon 1e-6 relative, "
-     << "20000 steps, central differences with step 1e-5). time vs default: this configuration's time over the default's, "
-     << "same backend. mask: share of pixels whose hit differs; depth: median |t - t_ref| / t_ref; normal: 95th percentile "
+     << "20000 steps, central differences with step 1e-5). time vs default: GL rows over the GL default's time, CPU rows "
+     << "over the CPU float render's. mask: share of pixels whose hit differs; depth: median |t - t_ref| / t_ref; normal: 95th percentile "
      << "angle, degrees; colour: mean channel error (0-1) and share of pixels more than 8 levels off. Evaluations per pixel "
      << "from the CPU twin at " << count_size << "x" << count_size << ". ★: on the Pareto front of GL time against colour error.\n\n";
   std::size_t total = 0;

@@ -68,7 +68,7 @@ Usage:
                                  (compile). Writes CSV files, gnuplot PNG plots and summary.md into DIR
                                  (default bench-out); progress goes to standard error. --only takes a
                                  comma-separated list of the sections; --quick takes about 20 seconds
-                                 on 2 cores (llvmpipe), the full run about 7 minutes. Exit 4 when the
+                                 on 2 cores (llvmpipe), the full run about 6.5 minutes. Exit 4 when the
                                  frames or accuracy section cannot get an OpenGL context
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
