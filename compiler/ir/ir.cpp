@@ -62,10 +62,12 @@ NodeId Module::add(Node n, const std::string& pointer) {
     if (a >= nodes_.size()) throw InternalError("node operand %" + std::to_string(a) + " does not exist yet");
   for (NodeId k : n.kids)
     if (k >= nodes_.size()) throw InternalError("node child %" + std::to_string(k) + " does not exist yet");
-  auto it = index_.find(n);
-  if (it != index_.end()) return it->second;
+  const std::size_t hash = NodeHash{}(n);
+  auto [first, last] = index_.equal_range(hash);
+  for (auto it = first; it != last; ++it)
+    if (nodes_[it->second] == n) return it->second;
   NodeId id = static_cast<NodeId>(nodes_.size());
-  index_.emplace(n, id);
+  index_.emplace(hash, id);
   nodes_.push_back(std::move(n));
   provenance_.push_back(pointer);
   return id;
@@ -98,6 +100,12 @@ Module Module::fresh() const {
   m.file = file;
   m.params = params;
   return m;
+}
+
+void Module::reserve(std::size_t n) {
+  nodes_.reserve(n);
+  provenance_.reserve(n);
+  index_.reserve(n);
 }
 
 const std::vector<std::string>& shape_arg_names(KindId k) {

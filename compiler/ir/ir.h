@@ -82,11 +82,16 @@ class Module {
 
   // An empty module with the same file and params, for passes that rebuild.
   Module fresh() const;
+  // Room for n nodes without rehashing or regrowing (passes rebuild modules of known size).
+  void reserve(std::size_t n);
 
  private:
   std::vector<Node> nodes_;
   std::vector<std::string> provenance_;
-  std::unordered_map<Node, NodeId, NodeHash> index_;
+  // Hash-consing: a node's NodeHash → the ids with that hash (compared in full on lookup). Keyed by
+  // the hash rather than a copy of the node, so each node is stored once and the module copies and
+  // moves as plain data.
+  std::unordered_multimap<std::size_t, NodeId> index_;
 };
 
 // Names of a shape node's args, for the printer and for emitters (e.g. {"offset"} for translate).

@@ -13,6 +13,7 @@ Module eliminate_dead_nodes(const Module& m) {
     for (NodeId k : m.node(id).kids) live[k] = true;
   }
   Module out = m.fresh();
+  out.reserve(m.size());
   std::vector<NodeId> map(m.size(), kNoNode);
   for (NodeId id = 0; id < m.size(); ++id) {
     if (!live[id]) continue;

@@ -4,6 +4,7 @@ namespace sdfc {
 
 Module rebuild(const Module& m, const RewriteFn& rewrite) {
   Module out = m.fresh();
+  out.reserve(m.size());
   std::vector<NodeId> map(m.size(), kNoNode);
   for (NodeId id = 0; id < m.size(); ++id) {
     Node n = m.node(id);
