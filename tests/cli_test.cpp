@@ -53,12 +53,22 @@ TEST_CASE("bad usage exits 2") {
   CHECK(run_sdfc("eval " + example("fractal.json") + " 1 2 nan").exit_code == 2);
 }
 
+TEST_CASE("COMMAND --help prints the help and exits 0") {
+  for (const char* cmd : {"bench --help", "render -h", "compile scene.json --help"}) {
+    INFO(cmd);
+    auto r = run_sdfc(cmd);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("sdfc bench [--quick]") != std::string::npos);
+  }
+}
+
 TEST_CASE("help documents every command, option and exit code") {
   auto r = run_sdfc("--help");
   CHECK(r.exit_code == 0);
   for (const char* s : {"compile", "eval", "catalogue", "schema", "--target", "glsl410", "glsl300es", "vulkan450",
                         "--output", "--full-shader", "--uniforms", "--spirv", "--no-opt", "--stats", "--dump-ir",
-                        "--double", "0  success", "1  bad input", "2  bad usage", "3  internal error"})
+                        "--double", "0  success", "1  bad input", "2  bad usage", "3  internal error",
+                        "bench", "--quick", "--only", "--no-plots", "--examples", "4  no OpenGL"})
     CHECK(r.out.find(s) != std::string::npos);
 }
 

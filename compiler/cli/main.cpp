@@ -460,7 +460,10 @@ int cmd_bench(int argc, char** argv) {
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
-  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+  // `sdfc COMMAND --help` too: one help text covers every command.
+  bool help_anywhere = false;
+  for (int i = 2; i < argc; ++i) help_anywhere |= std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0;
+  if (cmd == "--help" || cmd == "-h" || cmd == "help" || help_anywhere) {
     std::fputs(kHelp, stdout);
     return kExitOk;
   }
