@@ -287,6 +287,19 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("without OpenGL the GL sections exit 4 and say why; the CPU sections still run") {
+  // No EGL vendor library: as on a machine without Mesa's EGL.
+  const std::string no_gl = "env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent-sdfc.json ";
+  fs::path dir = fs::temp_directory_path() / ("sdfc-bench-nogl-" + std::to_string(::getpid()));
+  auto r = run_sdfc("bench --quick --only frames --no-plots --out " + dir.string(), "", no_gl);
+  CHECK(r.exit_code == 4);
+  CHECK(r.err.find("the frames and accuracy sections need OpenGL 4.1 through EGL") != std::string::npos);
+  auto cpu = run_sdfc("bench --quick --only interp --no-plots --out " + dir.string(), "", no_gl);
+  CHECK(cpu.exit_code == 0);
+  CHECK(fs::exists(dir / "interp.csv"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("sdfc bench rejects unknown sections and arguments") {
   auto r = run_sdfc("bench --only frams");
   CHECK(r.exit_code == 2);
