@@ -54,8 +54,12 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
     GlslCode harness;
     for (const auto& line : target_preamble(options.target)) harness.add(line);
     harness.append(snippet);
-    harness.add(target_frag_output(options.target, "sdfc_harness_color"));
-    harness.add("void main() { sdfc_harness_color = vec4(sceneSDF(vec3(gl_FragCoord.xy, 0.0))); }");
+    if (options.target == Target::Shadertoy) {
+      harness.add("void mainImage(out vec4 c, in vec2 f) { c = vec4(sceneSDF(vec3(f, 0.0))); }");
+    } else {
+      harness.add(target_frag_output(options.target, "sdfc_harness_color"));
+      harness.add("void main() { sdfc_harness_color = vec4(sceneSDF(vec3(gl_FragCoord.xy, 0.0))); }");
+    }
     validate_generated(harness, options.target, out.module, nullptr);
   }
   const GlslCode& chosen = options.full_shader ? full : snippet;
@@ -97,6 +101,8 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
   }
   json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"uniforms", list}};
   if (target == Target::Vulkan450) doc["block"] = {{"name", "SdfcParams"}, {"layout", "std140"}, {"set", 0}, {"binding", 0}};
+  if (target == Target::Shadertoy)
+    doc["note"] = "Shadertoy sets no custom uniforms: these are constants in the code (u_resolution is iResolution.xy)";
   return doc;
 }
 

@@ -68,7 +68,7 @@ TEST_CASE("help documents every command, option and exit code") {
   for (const char* s : {"compile", "eval", "catalogue", "schema", "--target", "glsl410", "glsl300es", "vulkan450",
                         "--output", "--full-shader", "--uniforms", "--spirv", "--no-opt", "--stats", "--dump-ir",
                         "--double", "0  success", "1  bad input", "2  bad usage", "3  internal error",
-                        "bench", "--quick", "--only", "--no-plots", "--examples", "4  no OpenGL"})
+                        "bench", "--quick", "--only", "--no-plots", "--examples", "4  no OpenGL", "shadertoy"})
     CHECK(r.out.find(s) != std::string::npos);
 }
 

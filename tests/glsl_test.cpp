@@ -41,7 +41,7 @@ TEST_CASE("helpers pull in the helpers they call") {
 TEST_CASE("every sample of every node kind compiles for every target") {
   for (const auto& kind : catalogue()) {
     for (int v = 0; v < variant_count(kind); ++v) {
-      for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450}) {
+      for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450, Target::Shadertoy}) {
         INFO(kind.op << " variant " << v << " " << target_name(t));
         CHECK_NOTHROW(compile_text(sample_scene(kind, v).dump(), t));
       }
@@ -110,6 +110,45 @@ TEST_CASE("full shaders validate and carry camera uniforms") {
     CHECK(s.find("void main()") != std::string::npos);
     CHECK(glslang_check(s, t).ok);
   }
+}
+
+TEST_CASE("shadertoy: no version, precision or uniforms; params are constants; a mainImage to paste") {
+  const char* scene = R"({"version": 1, "params": {"r": {"type": "float", "default": 1.5, "min": 0, "max": 3},
+      "pts": {"type": "vec3_array", "default": [[0, 0, 0], [1, 0, 0]], "max_count": 4}},
+      "root": {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": {"param": "r"}}}})";
+  for (bool full : {false, true}) {
+    INFO((full ? "full shader" : "snippet"));
+    std::string s = compile_text(scene, Target::Shadertoy, full);
+    CHECK(s.find("#version") == std::string::npos);
+    CHECK(s.find("precision ") == std::string::npos);
+    CHECK(s.find("uniform ") == std::string::npos);
+    CHECK(s.find("const float u_r = 1.5;") != std::string::npos);
+    // The array is padded to max_count; the active count is a constant too.
+    CHECK(s.find("const vec3 u_pts[4] = vec3[4](vec3(0.0), vec3(1.0, 0.0, 0.0), vec3(0.0), vec3(0.0));") != std::string::npos);
+    CHECK(s.find("const int u_pts_count = 2;") != std::string::npos);
+    CHECK((s.find("void mainImage(out vec4 sdfc_frag_color, in vec2 frag)") != std::string::npos) == full);
+    CHECK(s.find("void main()") == std::string::npos);
+    // It is valid as Shadertoy compiles it (inside its prelude and main) ...
+    CHECK(glslang_check(s, Target::Shadertoy).ok);
+    // ... and not as a stand-alone shader: the check would catch a missing wrapper.
+    CHECK_FALSE(glslang_check(s, Target::Glsl300es).ok);
+  }
+  std::string full = compile_text(scene, Target::Shadertoy, true);
+  CHECK(full.find("#define u_resolution iResolution.xy") != std::string::npos);
+  CHECK(full.find("const vec3 u_camera_position = ") != std::string::npos);
+  // The raymarcher itself is the ES shader's, line for line, from sceneSDF to the end.
+  std::string es = compile_text(scene, Target::Glsl300es, true);
+  auto from_scene = [](const std::string& t) { return t.substr(t.find("float sceneSDF(vec3 p)")); };
+  std::string es_body = from_scene(es), st_body = from_scene(full);
+  es_body.replace(es_body.find("void main() {\n  vec2 frag = gl_FragCoord.xy;\n"), 45, "void mainImage(out vec4 sdfc_frag_color, in vec2 frag) {\n");
+  CHECK(st_body == es_body);
+}
+
+TEST_CASE("a Shadertoy rejection keeps the pasted code's line numbers") {
+  auto r = glslang_check("float f() { return 1.0; }\nvoid mainImage(out vec4 c, in vec2 p) { c = vec4(nope); }\n", Target::Shadertoy);
+  REQUIRE_FALSE(r.ok);
+  REQUIRE_FALSE(r.errors.empty());
+  CHECK(r.errors[0].line == 2);
 }
 
 TEST_CASE("SPIR-V comes out for vulkan450 with the SPIR-V magic number") {

@@ -16,7 +16,7 @@ namespace {
 
 void check_golden(const fs::path& input, const fs::path& expected_dir) {
   bool update = std::getenv("SDFC_UPDATE_GOLDEN") != nullptr;
-  for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450}) {
+  for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450, Target::Shadertoy}) {
     CompileOptions o;
     o.target = t;
     std::string glsl = compile_scene(scene_from(read_text(input.string())), o, input.filename().string()).glsl;

@@ -142,3 +142,42 @@ TEST_CASE("render block errors are reported with pointers") {
   CHECK(has_error(e, "/render/fogg", "did you mean \"fog\"?"));
   CHECK(has_error(e, "/render", "shadows and ambient occlusion need \"shading\": \"lit\""));
 }
+
+TEST_CASE("the Shadertoy and WebGL2 full shaders draw what the glsl410 one draws") {
+  // The Shadertoy code runs inside Shadertoy's prelude and main, iResolution set as Shadertoy sets
+  // it. Same float arithmetic on the same driver, so the images should agree as GL and CPU do: at
+  // most 1% of pixels flip between hit and miss, at most 2% are more than 8 levels apart.
+  // GLSL ES 3.00 on a desktop context needs OpenGL 4.3 (ARB_ES3_compatibility); llvmpipe gives 4.5.
+  REQUIRE(gl_context().major_version() * 10 + gl_context().minor_version() >= 43);
+  const int w = 120, h = 90;
+  for (const char* name : {"fractal.json", "bouncy_balls.json"}) {
+    INFO(name);
+    Scene s = scene_from(read_text(source_dir() + "/examples/" + name));
+    CompileOptions o;
+    o.full_shader = true;
+    CompileOutput desktop = compile_scene(s, o, name);
+    std::vector<unsigned char> reference = gl::ImageRenderer(gl_context(), desktop.glsl, desktop.uniforms).render(w, h);
+    o.target = Target::Glsl300es;
+    CompileOutput es = compile_scene(s, o, name);
+    o.target = Target::Shadertoy;
+    CompileOutput toy = compile_scene(s, o, name);
+    std::vector<UniformInfo> toy_uniforms = {{"iResolution", "vec3", 0, "", "viewport", {double(w), double(h), 1.0}, {}, {}}};
+    gl::ImageRenderer toy_renderer(gl_context(), shadertoy_prelude() + toy.glsl + shadertoy_main(), toy_uniforms);
+    std::vector<unsigned char> es_image = gl::ImageRenderer(gl_context(), es.glsl, es.uniforms).render(w, h);
+    std::vector<unsigned char> toy_image = toy_renderer.render(w, h);
+    for (const auto* image : {&es_image, &toy_image}) {
+      std::size_t far_off = 0;
+      for (std::size_t i = 0; i < image->size(); i += 4) {
+        bool far = false;
+        for (std::size_t c = 0; c < 3; ++c) far |= std::abs(int((*image)[i + c]) - int(reference[i + c])) > 8;
+        far_off += far;
+      }
+      CHECK(far_off <= reference.size() / 4 / 50);
+    }
+    // And the picture is the scene, not a blank: some pixels differ from the corner's background.
+    std::size_t differs = 0;
+    for (std::size_t i = 0; i < toy_image.size(); i += 4) differs += toy_image[i] != toy_image[0] || toy_image[i + 1] != toy_image[1];
+    CHECK(differs > toy_image.size() / 4 / 10);
+  }
+}
+

@@ -75,8 +75,10 @@ Usage:
   sdfc --help | --version
 
 compile options:
-  --target T         glsl410 (default; OpenGL 4.1 core), glsl300es (WebGL2, Shadertoy),
-                     vulkan450 (Vulkan GLSL; params in a std140 block at set 0, binding 0)
+  --target T         glsl410 (default; OpenGL 4.1 core), glsl300es (WebGL2),
+                     vulkan450 (Vulkan GLSL; params in a std140 block at set 0, binding 0),
+                     shadertoy (no uniforms: params become constants; with --full-shader a
+                     mainImage to paste into Shadertoy's Image tab)
   -o, --output FILE  write the GLSL to FILE instead of standard output
   --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)
                      instead of the snippet that defines float sceneSDF(vec3 p)

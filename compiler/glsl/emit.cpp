@@ -206,6 +206,26 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
              glsl_float(static_cast<float>(u.default_value[1])) + ")";
     return "";
   };
+  if (target == Target::Shadertoy) {
+    // Shadertoy has no custom uniforms: each param is a constant with its default (edit the value
+    // there), and the viewport is Shadertoy's own iResolution.
+    for (const auto& u : uniforms) {
+      if (u.role == "viewport") {
+        c.add("#define " + u.name + " iResolution.xy");
+      } else if (u.array_size) {
+        std::string list;
+        for (std::size_t i = 0; i < u.array_size; ++i) {
+          double zero[3] = {0, 0, 0};
+          const double* v = 3 * i + 2 < u.default_value.size() ? u.default_value.data() + 3 * i : zero;
+          list += (i ? ", " : "") + vec3_literal(v);
+        }
+        c.add("const " + decl(u) + " = " + u.type + "[" + std::to_string(u.array_size) + "](" + list + ");");
+      } else {
+        c.add("const " + decl(u) + initializer(u) + ";");
+      }
+    }
+    return c;
+  }
   if (target == Target::Vulkan450) {
     // Vulkan GLSL has no loose uniforms: one std140 block, members read by their plain names.
     c.add("layout(std140, set = 0, binding = 0) uniform SdfcParams {");

@@ -43,7 +43,9 @@ GlslangResult glslang_check(const std::string& source, Target target, std::vecto
 
   GlslangResult result;
   glslang::TShader shader(EShLangFragment);
-  const char* text = source.c_str();
+  // Shadertoy code is checked the way Shadertoy compiles it: inside its prelude and main.
+  const std::string wrapped = target == Target::Shadertoy ? shadertoy_prelude() + source + shadertoy_main() : source;
+  const char* text = wrapped.c_str();
   shader.setStrings(&text, 1);
   auto messages = static_cast<EShMessages>(EShMsgDefault);
   if (target == Target::Vulkan450) {

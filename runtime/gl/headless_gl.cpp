@@ -166,8 +166,18 @@ void main() {
 
 // The full-screen-triangle vertex shader linked with `fragment_source`; throws with the info log
 // and the numbered fragment source when compiling or linking fails.
+// The same for GLSL ES 3.00 fragment shaders (glsl300es and Shadertoy output): a program cannot mix
+// ES and desktop shaders, and an OpenGL 4.3+ context compiles ES 3.00 (ARB_ES3_compatibility).
+const char* const kVertexShaderEs = R"(#version 300 es
+void main() {
+  vec2 corner = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1));
+  gl_Position = vec4(corner - 1.0, 0.0, 1.0);
+}
+)";
+
 GLuint link_full_screen_program(const std::string& fragment_source) {
-  GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
+  const bool es = fragment_source.rfind("#version 300 es", 0) == 0;
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, es ? kVertexShaderEs : kVertexShader);
   GLuint fs = 0;
   try {
     fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source);

@@ -75,7 +75,9 @@ class DistanceEvaluator {
   void release() noexcept;
 };
 
-// Renders a complete fragment shader (compile_scene with full_shader, glsl410) into an RGBA8 image,
+// Renders a complete fragment shader (compile_scene with full_shader, glsl410; a "#version 300 es"
+// shader, such as glsl300es output or Shadertoy code inside its prelude, gets an ES vertex shader
+// on contexts of OpenGL 4.3 and later) into an RGBA8 image,
 // offscreen: the same shader the viewer draws, for `sdfc render` and the image tests.
 class ImageRenderer {
  public:
