@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "driver.h"
+#include "image_metrics.h"
 #include "passes/pass.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
@@ -21,22 +22,6 @@ namespace sdfc::bench {
 namespace {
 
 constexpr int kMaxBalls = 128;
-
-struct Shaders {
-  std::unique_ptr<gl::ImageRenderer> generated, baseline;
-};
-
-// Fraction of pixels whose colours differ by more than 16 levels in a channel: the baseline must draw
-// the same picture (normals by another difference rule shift colours by a few levels, never 16).
-double image_difference(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
-  std::size_t off = 0;
-  for (std::size_t i = 0; i < a.size(); i += 4) {
-    bool far = false;
-    for (std::size_t k = 0; k < 3; ++k) far |= std::abs(int(a[i + k]) - int(b[i + k])) > 16;
-    off += far;
-  }
-  return static_cast<double>(off) / static_cast<double>(a.size() / 4);
-}
 
 struct FrameRow {
   std::string scene;
@@ -87,17 +72,35 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   std::vector<FrameRow> rows;
   Progress p(progress, "frames", static_cast<int>((counts.size() + depths.size()) * sizes.size()));
 
+  // One configuration at every size: the two images are compared (more than 16 levels apart in a
+  // channel counts as different: normals by another difference rule shift colours by a few levels,
+  // never 16), then the frames are timed in pairs; the CPU twin counted the steps and evaluations.
+  auto measure = [&](const std::string& scene, const std::string& label, int count, gl::ImageRenderer& generated,
+                     gl::ImageRenderer& baseline, const render::CpuRenderStats& stats) {
+    for (int size : sizes) {
+      p.step(label + " " + std::to_string(count) + " at " + std::to_string(size) + "x" + std::to_string(size));
+      FrameRow row{scene, size, count, {}, {}};
+      row.difference = far_pixel_share(generated.render(size, size), baseline.render(size, size), 16);
+      std::tie(row.generated, row.baseline) = time_interleaved([&] { generated.draw_and_finish(size, size); },
+                                                               [&] { baseline.draw_and_finish(size, size); }, 1, min_runs,
+                                                               max_runs, budget);
+      row.steps = stats.mean_steps;
+      row.evaluations = stats.evaluations / (double(count_size) * count_size);
+      rows.push_back(row);
+      p.done(num(row.generated.median * 1e3, 3) + " ms vs " + num(row.baseline.median * 1e3, 3) + " ms");
+    }
+  };
+
   // Balls: the example with room for kMaxBalls; the generated shader is compiled once, as the
   // viewer does, and the count is a uniform in both shaders.
   Scene balls = load_example(o, "bouncy_balls", [](nlohmann::json& doc) { doc["params"]["balls"]["max_count"] = kMaxBalls; });
   CompileOptions co;
   co.full_shader = true;
   CompileOutput compiled = compile_scene(balls, co, "bouncy_balls.json");
-  Shaders balls_shaders;
-  balls_shaders.generated = std::make_unique<gl::ImageRenderer>(ctx, compiled.glsl, compiled.uniforms);
+  gl::ImageRenderer balls_generated(ctx, compiled.glsl, compiled.uniforms);
   BaselineShader seed = seed_balls_shader(balls.render_settings, kMaxBalls,
                                           march_step_factor(balls.render_settings.march, scene_lipschitz(compiled.module)));
-  balls_shaders.baseline = std::make_unique<gl::ImageRenderer>(ctx, seed.fragment, seed.uniforms);
+  gl::ImageRenderer balls_baseline(ctx, seed.fragment, seed.uniforms);
   auto param = [&](const char* name) -> const Param& {
     int i = balls.find_param(name);
     if (i < 0) throw BenchInputError(balls.file + " has no param \"" + name + "\" (the bench needs the bouncy balls example)");
@@ -107,41 +110,30 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   const Param& blend_param = param("blending");
   if (!physics::World::create(balls, 1))
     throw BenchInputError(balls.file + " has no physics balls (the bench needs the bouncy balls example)");
-  balls_shaders.baseline->set_uniform_values("visibleSize", {static_cast<float>(size_param.default_value.at(0))});
-  balls_shaders.baseline->set_uniform_values("blending", {static_cast<float>(blend_param.default_value.at(0))});
+  balls_baseline.set_uniform_values("visibleSize", {static_cast<float>(size_param.default_value.at(0))});
+  balls_baseline.set_uniform_values("blending", {static_cast<float>(blend_param.default_value.at(0))});
   for (int n : counts) {
     auto world = physics::World::create(balls, 1);
     world->set_ball_count(n);
     world->run_steps(120, 0);  // one second at the scene's 120 Hz step: a settling, bouncing pile
     std::vector<float> pos = world->positions_floats();
     pos.resize(static_cast<std::size_t>(kMaxBalls) * 3, 0.0f);
-    balls_shaders.generated->set_uniform_values("u_balls", pos);
-    balls_shaders.generated->set_uniform_values("u_balls_count", {static_cast<float>(n)});
-    balls_shaders.baseline->set_uniform_values("ballPos", pos);
-    balls_shaders.baseline->set_uniform_values("ballCount", {static_cast<float>(n)});
+    balls_generated.set_uniform_values("u_balls", pos);
+    balls_generated.set_uniform_values("u_balls_count", {static_cast<float>(n)});
+    balls_baseline.set_uniform_values("ballPos", pos);
+    balls_baseline.set_uniform_values("ballCount", {static_cast<float>(n)});
     std::vector<std::vector<double>> overrides(balls.params.size());
     overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
     render::CpuRenderStats stats;
     render::render_cpu(compiled.module, balls.render_settings, RenderMode::Shaded, count_size, count_size, &stats, 0, overrides);
-    for (int size : sizes) {
-      p.step("balls " + std::to_string(n) + " at " + std::to_string(size) + "x" + std::to_string(size));
-      FrameRow row{"balls", size, n, {}, {}};
-      row.difference = image_difference(balls_shaders.generated->render(size, size), balls_shaders.baseline->render(size, size));
-      std::tie(row.generated, row.baseline) =
-          time_interleaved([&] { balls_shaders.generated->draw_and_finish(size, size); },
-                           [&] { balls_shaders.baseline->draw_and_finish(size, size); }, 1, min_runs, max_runs, budget);
-      row.steps = stats.mean_steps;
-      row.evaluations = stats.evaluations / (double(count_size) * count_size);
-      rows.push_back(row);
-      p.done(num(row.generated.median * 1e3, 3) + " ms vs " + num(row.baseline.median * 1e3, 3) + " ms");
-    }
+    measure("balls", "balls", n, balls_generated, balls_baseline, stats);
   }
 
   // Fractal: depth is structural (a static param), so the generated shader is compiled per depth
   // with the iterations unrolled; the baseline loops over a uniform, as the report's GUI did.
   Scene fractal0 = load_example(o, "fractal");
   BaselineShader seed_fractal = seed_fractal_shader(
-      fractal0.render_settings, march_step_factor(fractal0.render_settings.march, scene_lipschitz(compile_scene(fractal0, co, "fractal.json").module)));
+      fractal0.render_settings, march_step_factor(fractal0.render_settings.march, scene_lipschitz(optimize(lower_scene(fractal0)))));
   gl::ImageRenderer fractal_baseline(ctx, seed_fractal.fragment, seed_fractal.uniforms);
   for (int depth : depths) {
     Scene fractal = load_example(o, "fractal", [&](nlohmann::json& doc) { doc["params"]["iterations"]["default"] = depth; });
@@ -150,18 +142,7 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
     fractal_baseline.set_uniform_values("fractalIteration", {static_cast<float>(depth)});
     render::CpuRenderStats stats;
     render::render_cpu(fc.module, fractal.render_settings, RenderMode::Shaded, count_size, count_size, &stats);
-    for (int size : sizes) {
-      p.step("fractal depth " + std::to_string(depth) + " at " + std::to_string(size) + "x" + std::to_string(size));
-      FrameRow row{"fractal", size, depth, {}, {}};
-      row.difference = image_difference(generated.render(size, size), fractal_baseline.render(size, size));
-      std::tie(row.generated, row.baseline) = time_interleaved([&] { generated.draw_and_finish(size, size); },
-                                                               [&] { fractal_baseline.draw_and_finish(size, size); }, 1,
-                                                               min_runs, max_runs, budget);
-      row.steps = stats.mean_steps;
-      row.evaluations = stats.evaluations / (double(count_size) * count_size);
-      rows.push_back(row);
-      p.done(num(row.generated.median * 1e3, 3) + " ms vs " + num(row.baseline.median * 1e3, 3) + " ms");
-    }
+    measure("fractal", "fractal depth", depth, generated, fractal_baseline, stats);
   }
 
   std::stable_sort(rows.begin(), rows.end(), [](const FrameRow& a, const FrameRow& b) {

@@ -27,6 +27,9 @@ struct AccuracyErrors {
   double steps_mean = 0;        // mean march steps per pixel of the tested render
 };
 
+// The share of pixels of two RGBA8 images (same size) with an RGB channel more than `levels` apart.
+double far_pixel_share(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b, int levels);
+
 // Throws std::invalid_argument when the images' sizes differ.
 AccuracyErrors compare_to_reference(const GeometryImage& reference, const GeometryImage& test,
                                     const std::vector<unsigned char>& reference_rgba, const std::vector<unsigned char>& test_rgba);

@@ -53,17 +53,6 @@ std::size_t column(const std::vector<std::string>& header, const std::string& na
   return static_cast<std::size_t>(it - header.begin());
 }
 
-// The fraction of pixels more than `levels` apart in some channel.
-double far_pixels(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b, int levels) {
-  std::size_t off = 0;
-  for (std::size_t i = 0; i < a.size(); i += 4) {
-    bool far = false;
-    for (std::size_t k = 0; k < 3; ++k) far |= std::abs(int(a[i + k]) - int(b[i + k])) > levels;
-    off += far;
-  }
-  return static_cast<double>(off) / static_cast<double>(a.size() / 4);
-}
-
 }  // namespace
 
 TEST_CASE("accuracy metrics: identical renders have no error") {
@@ -97,6 +86,8 @@ TEST_CASE("accuracy metrics: known errors are measured as such") {
   CHECK(e.normal_mean_deg == Approx(1.0).epsilon(1e-9));
   CHECK(e.normal_p95_deg == Approx(1.0).epsilon(1e-9));
   CHECK(e.color_far == Approx(0.1));
+  CHECK(bench::far_pixel_share(a, b, 9) == Approx(0.1));
+  CHECK(bench::far_pixel_share(a, b, 10) == 0);  // "more than": exactly 10 levels off is not far
   CHECK(e.color_mean == Approx(10.0 * 10.0 / 255.0 / 300.0));
   CHECK_THROWS_AS(bench::compare_to_reference(ref, flat_image(5, 5, 1, {0, 0, 1}), a, b), std::invalid_argument);
 }
@@ -204,10 +195,10 @@ TEST_CASE("the seed-style baselines draw the same pictures as the generated shad
     baseline.set_uniform_values("visibleSize", {0.5f});
     baseline.set_uniform_values("blending", {0.6f});
     std::vector<unsigned char> a = generated.render(w, h), b = baseline.render(w, h);
-    CHECK(far_pixels(a, b, 16) <= 0.02);
+    CHECK(bench::far_pixel_share(a, b, 16) <= 0.02);
     // And the check can fail: a baseline with other ball sizes is told apart.
     baseline.set_uniform_values("visibleSize", {0.3f});
-    CHECK(far_pixels(a, baseline.render(w, h), 16) > 0.02);
+    CHECK(bench::far_pixel_share(a, baseline.render(w, h), 16) > 0.02);
   }
   for (int depth : {0, 3, 6}) {
     INFO("fractal depth " << depth);
@@ -217,7 +208,7 @@ TEST_CASE("the seed-style baselines draw the same pictures as the generated shad
     bench::BaselineShader seed = bench::seed_fractal_shader(fractal.render_settings);
     gl::ImageRenderer baseline(gl_context(), seed.fragment, seed.uniforms);
     baseline.set_uniform_values("fractalIteration", {static_cast<float>(depth)});
-    CHECK(far_pixels(generated.render(w, h), baseline.render(w, h), 16) <= 0.02);
+    CHECK(bench::far_pixel_share(generated.render(w, h), baseline.render(w, h), 16) <= 0.02);
   }
 }
 
