@@ -35,7 +35,7 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   std::vector<std::string> sections = options.sections.empty() ? kSections : options.sections;
   for (const auto& s : sections)
     if (std::find(kSections.begin(), kSections.end(), s) == kSections.end())
-      throw std::invalid_argument("unknown bench section '" + s + "' (frames, accuracy, interp, compile)");
+      throw std::invalid_argument("unknown bench section '" + s + "' (frames, accuracy, interp, compile, culling)");
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) throw BenchInputError("cannot create the output folder " + options.out_dir + ": " + ec.message());
@@ -44,11 +44,11 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
 
   std::unique_ptr<gl::HeadlessContext> ctx;
   std::string renderer = "none (no GL section run)";
-  if (wants("frames") || wants("accuracy")) {
+  if (wants("frames") || wants("accuracy") || wants("culling")) {
     std::string error;
     ctx = gl::HeadlessContext::create(&error);
     if (!ctx) {
-      progress << "sdfc: error: the frames and accuracy sections need OpenGL 4.1 through EGL: " << error << "\n";
+      progress << "sdfc: error: the frames, accuracy and culling sections need OpenGL 4.1 through EGL: " << error << "\n";
       return 4;
     }
     renderer = ctx->renderer() + ", OpenGL " + ctx->version();
@@ -66,6 +66,7 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   if (wants("accuracy")) add("Accuracy against time", run_accuracy(options, *ctx, progress));
   if (wants("interp")) add("Interpreter throughput", run_interp(options, progress));
   if (wants("compile")) add("Compile time against graph size", run_compile(options, progress));
+  if (wants("culling")) add("Culling: the city and the balls, culled and unculled", run_culling(options, *ctx, progress));
 
   // The measurements are written before anything can go wrong with plotting: a missing or failing
   // gnuplot costs the plots (with a warning), never the run.

@@ -59,6 +59,28 @@ std::pair<Sample, Sample> time_interleaved(const std::function<void()>& a, const
   return {summarize(std::move(ta)), summarize(std::move(tb))};
 }
 
+std::vector<Sample> time_interleaved_all(const std::vector<std::function<void()>>& alternatives, int warmup, int min_runs,
+                                         int max_runs, double budget_seconds) {
+  using Clock = std::chrono::steady_clock;
+  for (int i = 0; i < warmup; ++i)
+    for (const auto& f : alternatives) f();
+  std::vector<std::vector<double>> t(alternatives.size());
+  double total = 0;
+  int runs = 0;
+  while (runs < max_runs && (runs < min_runs || total < budget_seconds)) {
+    for (std::size_t k = 0; k < alternatives.size(); ++k) {
+      auto start = Clock::now();
+      alternatives[k]();
+      t[k].push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      total += t[k].back();
+    }
+    ++runs;
+  }
+  std::vector<Sample> out;
+  for (auto& v : t) out.push_back(summarize(std::move(v)));
+  return out;
+}
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header) : path_(path), columns_(header.size()) {
   std::ofstream f(path_, std::ios::trunc);
   if (!f) throw BenchInputError("cannot write " + path_);

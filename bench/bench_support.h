@@ -31,7 +31,7 @@ struct BenchInputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline const std::vector<std::string> kSections = {"frames", "accuracy", "interp", "compile"};
+inline const std::vector<std::string> kSections = {"frames", "accuracy", "interp", "compile", "culling"};
 
 // Median and spread of repeated measurements (seconds, or whatever was measured).
 struct Sample {
@@ -49,6 +49,10 @@ Sample time_repeated(const std::function<void()>& once, int warmup, int min_runs
 // both alike and their ratio stays honest; the same repeat rules as time_repeated, on the pair.
 std::pair<Sample, Sample> time_interleaved(const std::function<void()>& a, const std::function<void()>& b, int warmup,
                                            int min_runs, int max_runs, double budget_seconds);
+
+// The same for any number of alternatives, timed round-robin (a, b, c, a, b, c, ...).
+std::vector<Sample> time_interleaved_all(const std::vector<std::function<void()>>& alternatives, int warmup, int min_runs,
+                                         int max_runs, double budget_seconds);
 
 // A CSV file written row by row (values are written as given; a cell holding a comma, a quote or a
 // newline is refused as an internal error, since nothing here quotes).

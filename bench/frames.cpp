@@ -117,9 +117,11 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
     world->set_ball_count(n);
     world->run_steps(120, 0);  // one second at the scene's 120 Hz step: a settling, bouncing pile
     std::vector<float> pos = world->positions_floats();
+    std::vector<float> groups = instance_groups_for(compiled.uniforms, "balls", pos);  // of the active ones
     pos.resize(static_cast<std::size_t>(kMaxBalls) * 3, 0.0f);
-    balls_generated.set_uniform_values("u_balls", pos);
-    balls_generated.set_uniform_values("u_balls_count", {static_cast<float>(n)});
+    balls_generated.set_uniform_values(param_uniform_name("balls"), pos);
+    balls_generated.set_uniform_values(param_count_uniform_name("balls"), {static_cast<float>(n)});
+    if (!groups.empty()) balls_generated.set_uniform_values(param_groups_uniform_name("balls"), groups);
     balls_baseline.set_uniform_values("ballPos", pos);
     balls_baseline.set_uniform_values("ballCount", {static_cast<float>(n)});
     std::vector<std::vector<double>> overrides(balls.params.size());

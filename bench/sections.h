@@ -23,5 +23,9 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
 SectionReport run_interp(const BenchOptions& o, std::ostream& progress);
 // 4. Compile time against graph size.
 SectionReport run_compile(const BenchOptions& o, std::ostream& progress);
+// 5. What bounds culling buys: the generated city (10 to 10,000 objects) and the balls (1 to 1024),
+// culled vs unculled (and vs the hand-written balls shader): frame, link and whole-render time,
+// steps and evaluations per pixel, interpreter throughput.
+SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::ostream& progress);
 
 }  // namespace sdfc::bench

@@ -14,10 +14,10 @@ std::string common_head(const RenderSettings& r, double step_factor) {
   const MarchSettings& m = r.march;
   std::string eps = m.epsilon_mode == EpsilonMode::Relative ? "SURFACE_DIST * max(dist, 1.0)" : "SURFACE_DIST";
   return "#version 410 core\n"
-         "uniform vec2 u_resolution;\n"
-         "uniform vec3 u_camera_position;\n"
-         "uniform vec3 u_camera_target;\n"
-         "uniform float u_camera_fov;\n"
+         "uniform vec2 sdfc_resolution;\n"
+         "uniform vec3 sdfc_camera_position;\n"
+         "uniform vec3 sdfc_camera_target;\n"
+         "uniform float sdfc_camera_fov;\n"
          "out vec4 fragColor;\n"
          "#define MAX_MARCHING_STEPS " + std::to_string(m.max_steps) + "\n"
          "#define SURFACE_DIST " + f(m.epsilon) + "\n"
@@ -44,11 +44,11 @@ std::string common_head(const RenderSettings& r, double step_factor) {
          "  return normalize(n);\n"
          "}\n"
          "vec3 CameraRay() {\n"
-         "  vec2 uv = (2.0 * gl_FragCoord.xy - u_resolution) / u_resolution.y;\n"
-         "  vec3 forward = normalize(u_camera_target - u_camera_position);\n"
+         "  vec2 uv = (2.0 * gl_FragCoord.xy - sdfc_resolution) / sdfc_resolution.y;\n"
+         "  vec3 forward = normalize(sdfc_camera_target - sdfc_camera_position);\n"
          "  vec3 right = normalize(cross(forward, vec3(0, 1, 0)));\n"
          "  vec3 up = cross(right, forward);\n"
-         "  return normalize(uv.x * right + uv.y * up + forward / tan(radians(u_camera_fov) * 0.5));\n"
+         "  return normalize(uv.x * right + uv.y * up + forward / tan(radians(sdfc_camera_fov) * 0.5));\n"
          "}\n";
 }
 
@@ -84,9 +84,9 @@ BaselineShader seed_balls_shader(const RenderSettings& r, int max_balls, double 
                "}\n"
                "void main() {\n"
                "  vec3 rd = CameraRay();\n"
-               "  float dist = RayMarch(u_camera_position, rd);\n"
+               "  float dist = RayMarch(sdfc_camera_position, rd);\n"
                "  vec3 color = " + background(r) + ";\n"
-               "  if (dist >= 0.0) color = 0.5 + 0.5 * GetNormal(u_camera_position + rd * dist);\n"
+               "  if (dist >= 0.0) color = 0.5 + 0.5 * GetNormal(sdfc_camera_position + rd * dist);\n"
                "  fragColor = vec4(pow(clamp(color, 0.0, 1.0), vec3(0.4545)), 1.0);\n"
                "}\n";
   s.uniforms = camera_uniforms(r);
@@ -141,10 +141,10 @@ BaselineShader seed_fractal_shader(const RenderSettings& r, double step_factor) 
                "}\n"
                "void main() {\n"
                "  vec3 rd = CameraRay();\n"
-               "  float dist = RayMarch(u_camera_position, rd);\n"
+               "  float dist = RayMarch(sdfc_camera_position, rd);\n"
                "  vec3 color = " + background(r) + ";\n"
                "  if (dist >= 0.0) {\n"
-               "    vec3 pos = u_camera_position + rd * dist;\n"
+               "    vec3 pos = sdfc_camera_position + rd * dist;\n"
                "    vec3 n = GetNormal(pos);\n"
                "    vec3 lightDir = " + light + ";\n"
                "    color = vec3(0.8) * " + f(r.ambient) + " + vec3(0.8) * " + light_color +

@@ -5,6 +5,7 @@ add_library(sdfc_compiler STATIC
   support/float_format.cpp
   catalogue/catalogue.cpp
   catalogue/docs.cpp
+  catalogue/bounds_rules.cpp
   scene/read_json.cpp
   scene/validate.cpp
   scene/render_settings.cpp
@@ -17,6 +18,8 @@ add_library(sdfc_compiler STATIC
   passes/simplify.cpp
   passes/dead_nodes.cpp
   passes/lipschitz.cpp
+  passes/bounds.cpp
+  passes/culling.cpp
   passes/pipeline.cpp
   eval/eval.cpp
   check/tolerance.cpp

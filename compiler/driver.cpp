@@ -45,8 +45,10 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   CompileOutput out;
   out.lowered = lower_scene(scene);
   out.module = options.optimize ? optimize(out.lowered, &out.stats) : out.lowered;
-  SceneGlsl parts = emit_scene(out.module, options.target);
-  GlslCode full = assemble_full_shader(parts, options.target, source_name, scene.render_settings, options.mode);
+  RenderSettings render = scene.render_settings;
+  render.cull = render.cull && options.cull;
+  SceneGlsl parts = emit_scene(out.module, options.target, render.cull);
+  GlslCode full = assemble_full_shader(parts, options.target, source_name, render, options.mode);
   GlslCode snippet = assemble_snippet(parts, options.target, source_name);
   if (options.full_shader || options.spirv) validate_generated(full, options.target, out.module, options.spirv ? &out.spirv : nullptr);
   if (!options.full_shader) {
@@ -70,7 +72,33 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   return out;
 }
 
-nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz) {
+std::vector<float> instance_groups_for(const std::vector<UniformInfo>& uniforms, const std::string& param,
+                                       const std::vector<float>& positions) {
+  const UniformInfo* groups = nullptr;
+  const UniformInfo* array = nullptr;
+  for (const auto& u : uniforms) {
+    if (u.param != param) continue;
+    if (u.role == "groups") groups = &u;
+    if (u.role == "param" && u.array_size) array = &u;
+  }
+  if (!groups || !array) return {};
+  std::size_t size = instance_group_size(array->array_size), count = groups->array_size / 2;
+  std::size_t active = std::min(positions.size() / 3, array->array_size);
+  return instance_group_boxes(positions.data(), active, size, count);
+}
+
+nlohmann::json bounds_json(const Bounds& b) {
+  using nlohmann::json;
+  if (b.empty) return {{"empty", true}};
+  auto side = [](const std::array<double, 3>& v) {
+    json a = json::array();
+    for (double d : v) a.push_back(std::isfinite(d) ? json(d) : json(nullptr));
+    return a;
+  };
+  return {{"min", side(b.lo)}, {"max", side(b.hi)}, {"growth", b.growth}};
+}
+
+nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz, const Bounds& bounds) {
   using nlohmann::json;
   json list = json::array();
   auto numbers = [](const std::vector<double>& v) {
@@ -99,10 +127,10 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
     if (!u.max.empty()) e["max"] = u.max.size() == 1 ? json(numbers(u.max)[0]) : numbers(u.max);
     list.push_back(e);
   }
-  json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"uniforms", list}};
+  json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"bounds", bounds_json(bounds)}, {"uniforms", list}};
   if (target == Target::Vulkan450) doc["block"] = {{"name", "SdfcParams"}, {"layout", "std140"}, {"set", 0}, {"binding", 0}};
   if (target == Target::Shadertoy)
-    doc["note"] = "Shadertoy sets no custom uniforms: these are constants in the code (u_resolution is iResolution.xy)";
+    doc["note"] = "Shadertoy sets no custom uniforms: these are constants in the code (sdfc_resolution is iResolution.xy)";
   return doc;
 }
 

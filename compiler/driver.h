@@ -18,6 +18,7 @@ struct CompileOptions {
   bool full_shader = false;  // write the complete fragment shader instead of the snippet
   bool spirv = false;        // also produce SPIR-V of the full shader (vulkan450 only)
   RenderMode mode = RenderMode::Shaded;  // full shader: shaded, or the steps-per-pixel heat map
+  bool cull = true;  // bounds culling and ray clipping (also off when the render block says "cull": false)
 };
 
 struct CompileOutput {
@@ -43,7 +44,18 @@ void validate_generated(const GlslCode& code, Target target, const Module& m, st
 
 // The uniform list for engine integration (--uniforms FILE).
 // `lipschitz` is the scene's bound: an engine's own raymarcher should step distance / lipschitz.
-nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz);
+// `bounds` is the scene's box (null sides where unbounded), for proxy geometry and engines' own culling.
+nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz,
+                             const Bounds& bounds = Bounds::unbounded());
+// The box as JSON: {"min": [x, y, z], "max": [...], "growth": g} with null for an unbounded side,
+// or {"empty": true}.
+nlohmann::json bounds_json(const Bounds& b);
+
+// The values of the groups uniform (sdfc_groups_PARAM) of a shader that culls the instances over
+// `param`, for these active positions (x, y, z each); empty when the shader has no such uniform.
+// Whoever sets an array param's positions sets this with them (spec/nodes.md, "Culled instances").
+std::vector<float> instance_groups_for(const std::vector<UniformInfo>& uniforms, const std::string& param,
+                                       const std::vector<float>& positions);
 
 std::string base_name(const std::string& path);
 

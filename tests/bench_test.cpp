@@ -10,6 +10,9 @@
 #include <sstream>
 
 #include "bench_support.h"
+#include "city_scene.h"
+#include "driver.h"
+#include "passes/pass.h"
 #include "image_metrics.h"
 #include "render/cpu_renderer.h"
 #include "seed_shaders.h"
@@ -92,7 +95,7 @@ TEST_CASE("accuracy metrics: known errors are measured as such") {
   CHECK_THROWS_AS(bench::compare_to_reference(ref, flat_image(5, 5, 1, {0, 0, 1}), a, b), std::invalid_argument);
 }
 
-TEST_CASE("Pareto front: dominated points are off it, ties and extremes on it") {
+TEST_CASE("Pareto front: dominated points are off it and ties and extremes on it") {
   // (time, error): (1, 5) and (5, 1) are extremes; (3, 3) is on it; (4, 4) is dominated by (3, 3);
   // (3, 3) twice: neither beats the other, both stay; (6, 1) is dominated by (5, 1).
   std::vector<std::pair<double, double>> p = {{1, 5}, {5, 1}, {3, 3}, {4, 4}, {3, 3}, {6, 1}};
@@ -219,8 +222,9 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("[frames 1/") != std::string::npos);  // progress is shown
-  for (const char* f : {"summary.md", "frames.csv", "accuracy.csv", "interp.csv", "compile.csv", "frames_balls.png",
-                        "frames_fractal.png", "accuracy_fractal.png", "accuracy_bouncy_balls.png", "accuracy_fractal.gp"}) {
+  for (const char* f : {"summary.md", "frames.csv", "accuracy.csv", "interp.csv", "compile.csv", "culling_city.csv",
+                        "culling_balls.csv", "frames_balls.png", "frames_fractal.png", "accuracy_fractal.png",
+                        "accuracy_bouncy_balls.png", "accuracy_fractal.gp", "culling_city.png", "culling_balls.png"}) {
     INFO(f);
     CHECK(fs::exists(dir / f));
     if (fs::exists(dir / f)) CHECK(fs::file_size(dir / f) > 100);
@@ -262,7 +266,7 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   CHECK(defaults == 2 * 3);  // per quick scene: GL default, CPU float, CPU double
   CHECK(on_front >= 2);      // each scene's front has at least its fastest configuration
   // Every CSV row has as many cells as its header (a comma inside a cell would break that).
-  for (const char* f : {"frames.csv", "accuracy.csv", "interp.csv", "compile.csv"}) {
+  for (const char* f : {"frames.csv", "accuracy.csv", "interp.csv", "compile.csv", "culling_city.csv", "culling_balls.csv"}) {
     auto rows = read_csv((dir / f).string());
     for (std::size_t i = 1; i < rows.size(); ++i) {
       INFO(f << " row " << i);
@@ -275,16 +279,105 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   CHECK(std::stod(interp[1][column(interp[0], "vs_native")]) == 1.0);
   auto compile = read_csv((dir / "compile.csv").string());
   CHECK(compile.size() == 1 + 4);
+
+  // Culling, quick: the city at 10 and 40 objects, culled and unculled, all drawn; balls 1, 40, 256.
+  auto city = read_csv((dir / "culling_city.csv").string());
+  REQUIRE(city.size() == 1 + 2 * 2);
+  const auto& ch = city[0];
+  for (std::size_t i = 1; i < city.size(); ++i) {
+    const auto& row = city[i];
+    auto v = [&](const char* name) { return std::stod(row[column(ch, name)]); };
+    bool culled = row[column(ch, "variant")] == "culled";
+    INFO(row[column(ch, "objects")] << " " << row[column(ch, "variant")]);
+    CHECK((culled || row[column(ch, "variant")] == "unculled"));
+    CHECK(v("glsl_bytes") > 0);
+    CHECK((culled ? v("box_tests") > 0 : v("box_tests") == 0));
+    CHECK(v("compile_ms") > 0);
+    CHECK(v("link_ms") > 0);
+    CHECK(v("first_frame_ms") > 0);
+    CHECK(v("whole_render_ms") == Approx(v("compile_ms") + v("link_ms") + v("first_frame_ms")).epsilon(1e-3));
+    CHECK(v("frame_ms") > 0);
+    CHECK(v("frame_min_ms") <= v("frame_ms"));
+    CHECK(v("frame_ms") <= v("frame_max_ms"));
+    if (row[column(ch, "objects")] == "10") {
+      CHECK(v("frame_vs_10") == 1);
+      CHECK(v("whole_render_vs_10") == 1);
+      CHECK(v("interp_vs_10") == 1);
+    }
+    CHECK(v("unculled_over_culled_frame") > 0);
+    CHECK(v("steps_per_pixel") >= 1);
+    CHECK(v("evaluations_per_pixel") >= v("steps_per_pixel"));
+    CHECK(v("ns_per_evaluation") > 0);
+    CHECK(v("interp_mpoints_per_s") > 0);
+    // A hard union of exact children: the culled values are the unculled ones, so the pictures match
+    // (ray clipping may move a silhouette pixel).
+    CHECK(v("image_difference") <= 0.01);
+  }
+  auto cb = read_csv((dir / "culling_balls.csv").string());
+  REQUIRE(cb.size() == 1 + 3);
+  const auto& bh = cb[0];
+  for (std::size_t i = 1; i < cb.size(); ++i) {
+    const auto& row = cb[i];
+    auto v = [&](const char* name) { return std::stod(row[column(bh, name)]); };
+    INFO("balls " << row[column(bh, "balls")]);
+    CHECK(v("culled_ms") > 0);
+    CHECK(v("unculled_ms") > 0);
+    CHECK(v("handwritten_ms") > 0);
+    CHECK(v("handwritten_over_culled") == Approx(v("handwritten_ms") / v("culled_ms")).epsilon(1e-3));
+    CHECK(v("steps_per_pixel") >= 1);
+    CHECK(v("evaluations_per_pixel") >= v("steps_per_pixel"));
+    CHECK(v("difference_vs_handwritten") <= 0.02);  // the hand-written shader draws the same balls
+    CHECK(v("difference_vs_unculled") <= 0.01);
+  }
   fs::remove_all(dir);
 }
 
-TEST_CASE("without OpenGL the GL sections exit 4 and say why; the CPU sections still run") {
+TEST_CASE("the bench's city is scripts/gen-city.py's byte for byte and examples/city.json is its 100") {
+  // 100 objects: every suite that loops over the examples draws it on llvmpipe, whose compile time
+  // grows with the code (docs/benchmarks.md, "Culling"); the bench generates the larger ones.
+  CHECK(read_text(source_dir() + "/examples/city.json") == bench::city_scene_json(100, 1));
+  CHECK_THROWS_AS(bench::city_scene_json(0), std::invalid_argument);
+  CHECK_THROWS_AS(bench::city_scene_json(bench::kCityMaxCount + 1), std::invalid_argument);
+  if (std::system("python3 --version >/dev/null 2>&1") != 0) {
+    WARN("python3 is not installed: the script is not run");
+    return;
+  }
+  fs::path out = fs::temp_directory_path() / ("sdfc-city-" + std::to_string(::getpid()) + ".json");
+  for (int count : {1, 2, 7, 30})
+    for (int seed : {0, 1, 9}) {
+      INFO("count " << count << ", seed " << seed);
+      std::string cmd = "python3 '" + source_dir() + "/scripts/gen-city.py' --count " + std::to_string(count) + " --seed " +
+                        std::to_string(seed) + " --out '" + out.string() + "'";
+      REQUIRE(std::system(cmd.c_str()) == 0);
+      CHECK(read_text(out.string()) == bench::city_scene_json(count, static_cast<std::uint64_t>(seed)));
+    }
+  fs::remove(out);
+}
+
+TEST_CASE("the generated city validates and is bounded above and culls its one union") {
+  for (int count : {1, 10, 100}) {
+    INFO(count << " objects");
+    Scene s = scene_from(bench::city_scene_json(count));
+    CompileOutput out = compile_scene(s, CompileOptions{}, "city.json");
+    Bounds b = scene_bounds(out.module);
+    // The floor plane leaves x, z and the depth unbounded; the buildings' tops bound y.
+    CHECK(!b.bounded(0));
+    CHECK(!b.bounded(2));
+    CHECK(b.lo[1] == -kInf);
+    CHECK(std::isfinite(b.hi[1]));
+    CHECK(b.hi[1] > 0.5);
+    CHECK(b.hi[1] < 13);
+  }
+}
+
+TEST_CASE("without OpenGL the GL sections exit 4 and say why while the CPU sections still run") {
   // No EGL vendor library: as on a machine without Mesa's EGL.
   const std::string no_gl = "env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent-sdfc.json ";
   fs::path dir = fs::temp_directory_path() / ("sdfc-bench-nogl-" + std::to_string(::getpid()));
   auto r = run_sdfc("bench --quick --only frames --no-plots --out " + dir.string(), "", no_gl);
   CHECK(r.exit_code == 4);
-  CHECK(r.err.find("the frames and accuracy sections need OpenGL 4.1 through EGL") != std::string::npos);
+  CHECK(run_sdfc("bench --quick --only culling --no-plots --out " + dir.string(), "", no_gl).exit_code == 4);
+  CHECK(r.err.find("the frames, accuracy and culling sections need OpenGL 4.1 through EGL") != std::string::npos);
   auto cpu = run_sdfc("bench --quick --only interp --no-plots --out " + dir.string(), "", no_gl);
   CHECK(cpu.exit_code == 0);
   CHECK(fs::exists(dir / "interp.csv"));

@@ -9,7 +9,7 @@
 using namespace sdfc;
 using namespace sdfc::test;
 
-TEST_CASE("the catalogue lists every kind once, in id order") {
+TEST_CASE("the catalogue lists every kind once in id order") {
   REQUIRE(catalogue().size() == kKindCount);
   for (std::size_t i = 0; i < kKindCount; ++i) {
     CHECK(static_cast<std::size_t>(catalogue()[i].id) == i);

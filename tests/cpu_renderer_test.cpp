@@ -258,7 +258,8 @@ TEST_CASE("per-pixel evaluations and steps add up to the render's statistics") {
             int expected = g.steps;
             if (mode == RenderMode::Shaded && g.t >= 0) expected += normal_evals + (occlusion ? 5 : 0);
             bool shadowed = mode == RenderMode::Shaded && g.t >= 0 && std::string(shadows) != "none";
-            wrong += g.steps < 1 || (shadowed ? g.evaluations < expected + 2 : g.evaluations != expected);
+            // A ray that misses the scene's box takes no step (rays are clipped to it); a hit took one.
+            wrong += (g.t >= 0 && g.steps < 1) || (shadowed ? g.evaluations < expected + 2 : g.evaluations != expected);
             if (mode != RenderMode::Shaded) wrong += g.normal[0] != 0 || g.normal[1] != 0 || g.normal[2] != 0;
           }
           CHECK(wrong == 0);
@@ -269,7 +270,7 @@ TEST_CASE("per-pixel evaluations and steps add up to the render's statistics") {
     }
 }
 
-TEST_CASE("float through the options overload is the original render, byte for byte") {
+TEST_CASE("float through the options overload is the original render byte for byte") {
   // Same scenes, modes and overrides through both entry points: images and statistics identical, and
   // asking for geometry or a thread count changes neither.
   const int w = 96, h = 72;

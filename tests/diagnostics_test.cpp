@@ -2,6 +2,7 @@
 // (or line:column), a message and what is allowed — never a crash, a hang or a silent acceptance.
 #include <catch2/catch.hpp>
 
+#include "support/float_format.h"
 #include "support/test_util.h"
 
 using namespace sdfc;
@@ -30,17 +31,17 @@ TEST_CASE("an empty file is rejected") {
 }
 
 TEST_CASE("a scene that is not an object is rejected") {
-  CHECK(has_error(errors_of("[1, 2]"), "", "the scene is an array"));
-  CHECK(has_error(errors_of("42"), "", "the scene is a number"));
+  CHECK(has_error(errors_of("[1, 2]"), "/", "the scene is an array"));
+  CHECK(has_error(errors_of("42"), "/", "the scene is a number"));
 }
 
 TEST_CASE("a missing or wrong version is rejected") {
-  CHECK(has_error(errors_of(R"({"root": {"op": "sphere", "radius": 1}})"), "", "missing \"version\""));
+  CHECK(has_error(errors_of(R"({"root": {"op": "sphere", "radius": 1}})"), "/", "missing \"version\""));
   CHECK(has_error(errors_of(R"({"version": 2, "root": {"op": "sphere", "radius": 1}})"), "/version", "unsupported version 2"));
 }
 
 TEST_CASE("a missing root is rejected") {
-  CHECK(has_error(errors_of(R"({"version": 1})"), "", "missing \"root\""));
+  CHECK(has_error(errors_of(R"({"version": 1})"), "/", "missing \"root\""));
 }
 
 TEST_CASE("wrong types name the field and the expected type") {
@@ -112,7 +113,7 @@ TEST_CASE("cycles through named nodes are named") {
 TEST_CASE("values out of range say what is allowed") {
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": -1})")), "/root/radius", "radius must be >= 0"));
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "scale", "factor": 0, "child": {"op": "sphere", "radius": 1}})")),
-                  "/root/factor", "factor must be >= 1e-06 and <= 1e+06"));
+                  "/root/factor", "factor must be >= 0.000001 and <= 1000000"));
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "box", "half_size": [1, -2, 1]})")), "/root/half_size/1",
                   "half_size must be >= 0"));
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "ellipsoid", "radii": [1, 0, 1]})")), "/root/radii/1", "radii must be > 0"));
@@ -157,7 +158,7 @@ TEST_CASE("numbers that are not finite floats are rejected") {
   CHECK(errors_of(scene_with_root(R"({"op": "sphere", "radius": NaN})"))[0].message.find("invalid JSON") != std::string::npos);
 }
 
-TEST_CASE("nesting 100,000 levels deep is rejected cleanly") {
+TEST_CASE("nesting 100000 levels deep is rejected cleanly") {
   std::string deep;
   const int levels = 100000;
   for (int i = 0; i < levels; ++i) deep += R"({"op": "round", "radius": 0, "child": )";
@@ -206,7 +207,7 @@ TEST_CASE("duplicate keys are rejected instead of silently keeping the last") {
   CHECK(has_error(nested, "/root/children/1/op", "duplicate key"));
 }
 
-TEST_CASE("all errors in a file are reported, up to the limit") {
+TEST_CASE("all errors in a file are reported up to the limit") {
   auto e = errors_of(scene_with_root(R"({"op": "union", "children": [
       {"op": "sphere", "radius": -1}, {"op": "box"}, {"op": "nope"}, {"op": "torus", "major_radius": "x", "minor_radius": 1}]})"));
   CHECK(e.size() == 4);
@@ -245,4 +246,112 @@ TEST_CASE("round_box radius is checked against every value its params can take")
   CHECK(has_error(e, "/root/radius", "radius (up to) 1 is larger than the smallest half size 0.5"));
   CHECK_NOTHROW(scene_from(R"({"version": 1, "params": {"r": {"type": "float", "default": 0.1, "min": 0, "max": 0.5}},
                               "root": {"op": "round_box", "half_size": [0.5, 0.5, 0.5], "radius": {"param": "r"}}})"));
+}
+
+TEST_CASE("a description that is not a string is rejected for the scene and nodes and params") {
+  auto e = errors_of(R"({"version": 1, "description": 3, "params": {"r": {"type": "float", "default": 1, "min": 0, "max": 2,
+      "description": [1]}},
+      "root": {"op": "sphere", "radius": {"param": "r"}, "description": {"a": 1}}})");
+  CHECK(has_error(e, "/description", "\"description\" is a number (a string)"));
+  CHECK(has_error(e, "/params/r/description", "\"description\" is an array (a string)"));
+  CHECK(has_error(e, "/root/description", "\"description\" is an object (a string)"));
+  CHECK(e.size() == 3);
+  Scene ok = scene_from(R"({"version": 1, "params": {"r": {"type": "float", "default": 1, "min": 0, "max": 2,
+      "description": "size"}}, "root": {"op": "sphere", "radius": {"param": "r"}, "description": "ball"}})");
+  CHECK(ok.params.size() == 1);
+}
+
+TEST_CASE("a physics block without balls or bodies is rejected") {
+  const std::string root = R"("root": {"op": "sphere", "radius": 1})";
+  CHECK(has_error(errors_of(R"({"version": 1, "physics": {}, )" + root + "}"), "/physics",
+                  "the physics block has no balls and no bodies"));
+  CHECK(has_error(errors_of(R"({"version": 1, "physics": {"gravity": [0, -9.8, 0], "bodies": []}, )" + root + "}"),
+                  "/physics", "no balls and no bodies"));
+}
+
+TEST_CASE("the extreme float literals the spec names are accepted") {
+  CHECK(scene_from(scene_with_root(R"({"op": "sphere", "radius": 1.17549435e-38})")).nodes.size() == 1);
+  CHECK(scene_from(scene_with_root(R"({"op": "sphere", "radius": 3.4028235e38})")).nodes.size() == 1);
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": 1.1754942e-38})")), "/root/radius",
+                  "radius 1.1754942e-38 underflows a float (0, or a magnitude of at least 1.17549435e-38)"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": 3.4028236e38})")), "/root/radius",
+                  "radius 3.4028236e38 is not a finite float (magnitudes up to 3.4028235e38)"));
+}
+
+TEST_CASE("a number beyond a double is not a finite float rather than a parser message") {
+  auto e = errors_of(scene_with_root(R"({"op": "sphere", "radius": 1e400})"));
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].location == "/root/radius");
+  CHECK(e[0].message == "number 1e400 is not a finite float");
+  auto a = errors_of(scene_with_root(R"({"op": "box", "half_size": [1, -1e999, 1]})"));
+  REQUIRE(a.size() == 1);
+  CHECK(a[0].location == "/root/half_size/1");
+}
+
+TEST_CASE("numbers in messages print in shortest round-trip form") {
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": 1e39})")), "/root/radius",
+                  "radius 1e39 is not a finite float"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "scale", "factor": 2e6, "child": {"op": "sphere", "radius": 1}})")),
+                  "/root/factor", "factor 2000000 is out of range (factor must be >= 0.000001 and <= 1000000)"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "repeat_finite", "period": 1, "count": 1.5e5,
+      "child": {"op": "sphere", "radius": 1}})")), "/root/count",
+                  "count 150000 is out of range (count must be >= 1 and <= 100000)"));
+  CHECK(has_error(errors_of(R"({"version": 1, "params": {"r": {"type": "float", "default": 1000, "min": 0, "max": 10}},
+      "root": {"op": "sphere", "radius": {"param": "r"}}})"), "/params/r/default", "default 1000 is outside [0, 10]"));
+  CHECK(shortest_double(1000) == "1000");
+  CHECK(shortest_double(1e6) == "1000000");
+  CHECK(shortest_double(0.1) == "0.1");
+  CHECK(shortest_double(-2.5) == "-2.5");
+  CHECK(shortest_double(1e-7) == "0.0000001");
+  CHECK(shortest_double(1.5e-8) == "1.5e-8");
+  CHECK(shortest_double(1e21) == "1e21");
+  CHECK(shortest_double(123456789012345680000.0) == "123456789012345680000");
+  CHECK(shortest_double(0.0) == "0");
+  for (double v : {1000.0, 1e6, 0.1, 1e-7, 1.5e-8, 1e21, 3.4028234663852886e38, 2.2250738585072014e-308, 1.7976931348623157e308, 12.5e-3})
+    CHECK(std::stod(shortest_double(v)) == v);
+}
+
+TEST_CASE("a did-you-mean never suggests the name itself") {
+  CHECK(did_you_mean("ball", {"ball", "balls"}) == "balls");
+  CHECK(did_you_mean("ball", {"ball"}).empty());
+  // A param that exists but is not a vec3_array: named as such, with no suggestion of itself.
+  auto e = errors_of(R"({"version": 1, "params": {"pts": {"type": "vec3", "default": [0, 0, 0]}},
+      "root": {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": 1}}})");
+  REQUIRE(!e.empty());
+  for (const auto& d : e) CHECK(d.message.find("did you mean \"pts\"") == std::string::npos);
+  // A body driving a static vec3 param: that param is not suggested as the fix for itself.
+  e = errors_of(R"({"version": 1, "params": {"ball": {"type": "vec3", "default": [0, 0, 0], "static": true}},
+      "physics": {"bodies": [{"drives": "ball"}]},
+      "root": {"op": "translate", "offset": {"param": "ball"}, "child": {"op": "sphere", "radius": 1}}})");
+  CHECK(has_error(e, "/physics/bodies/0/drives", "\"ball\" is not a vec3 param that can be driven"));
+  for (const auto& d : e) CHECK(d.message.find("did you mean") == std::string::npos);
+}
+
+TEST_CASE("an invalid param is reported once and not again where it is used") {
+  auto e = errors_of(R"({"version": 1, "params": {"r": {"type": "flaot", "default": 1}, "pts": {"default": []},
+      "2bad": {"type": "float", "default": 1}},
+      "physics": {"balls": {"positions": "pts"}},
+      "root": {"op": "union", "children": [{"op": "sphere", "radius": {"param": "r"}},
+        {"op": "sphere", "radius": {"param": "2bad"}},
+        {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": 1}}]}})");
+  CHECK(has_error(e, "/params/r/type", "unknown param type \"flaot\""));
+  CHECK(has_error(e, "/params/pts", "param needs a \"type\""));
+  CHECK(has_error(e, "/params/2bad", "is not an identifier"));
+  for (const auto& d : e) CHECK(d.message.find("no param named") == std::string::npos);
+  CHECK(e.size() == 3);
+  // A name that is defined nowhere is still reported.
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": {"param": "nothing"}})")), "/root/radius/param",
+                  "no param named \"nothing\""));
+}
+
+TEST_CASE("whole-file errors carry the document pointer") {
+  for (const char* doc : {R"({"root": {"op": "sphere", "radius": 1}})", R"({"version": 1})", "[1]"}) {
+    auto e = errors_of(doc);
+    REQUIRE(!e.empty());
+    CHECK(e[0].location == "/");
+    CHECK(e[0].format().rfind(e[0].file + ":/: error: ", 0) == 0);
+  }
+  auto deep = errors_of(std::string(1000, '[') + std::string(1000, ']'));
+  REQUIRE(deep.size() == 1);
+  CHECK(deep[0].location == "/");
 }

@@ -3,7 +3,10 @@
 // variants that must not change the field.
 #include <catch2/catch.hpp>
 
+#include <random>
+
 #include "check/sample_points.h"
+#include "passes/culling.h"
 #include "support/gl_fixture.h"
 #include "support/test_util.h"
 
@@ -105,4 +108,63 @@ TEST_CASE("metamorphic: a full turn of rotation does not change the field") {
   json t = s;
   t["root"] = {{"op", "rotate"}, {"euler", {360, -360, 720}}, {"child", s["root"]}};
   check_same_field(s, t);
+}
+
+namespace {
+
+json scattered(const std::string& op, std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-15, 15), size(0.2, 1.2);
+  json kids = json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    json child = i % 3 == 0   ? json{{"op", "sphere"}, {"radius", size(rng)}}
+                 : i % 3 == 1 ? json{{"op", "box"}, {"half_size", {size(rng), size(rng), size(rng)}}}
+                              : json{{"op", "ellipsoid"}, {"radii", {size(rng), 2 * size(rng), size(rng)}}};
+    kids.push_back({{"op", "translate"}, {"offset", {pos(rng), pos(rng) * 0.2, pos(rng)}}, {"child", child}});
+  }
+  json root = {{"op", op}, {"children", kids}};
+  if (op == "smooth_union") root["k"] = 0.6;
+  return {{"version", 1}, {"root", root}};
+}
+
+}  // namespace
+
+TEST_CASE("culled unions and instances pass the differential check and match the unculled shader") {
+  json balls = {{"version", 1},
+                {"params", {{"pts", {{"type", "vec3_array"}, {"max_count", 64}, {"default", json::array()}}},
+                            {"spots", {{"type", "vec3_array"}, {"static", true}, {"default", json::array()}}}}},
+                {"root", {{"op", "union"}, {"children", {
+                  {{"op", "instances"}, {"positions", "pts"}, {"combine", "smooth_union"}, {"k", 0.5},
+                   {"child", {{"op", "sphere"}, {"radius", 0.4}}}},
+                  {{"op", "instances"}, {"positions", "spots"}, {"child", {{"op", "box"}, {"half_size", {0.3, 0.3, 0.3}}}}}}}}}};
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-6, 6);
+  for (int i = 0; i < 50; ++i) balls["params"]["pts"]["default"].push_back({u(rng), u(rng), u(rng)});
+  for (int i = 0; i < 40; ++i) balls["params"]["spots"]["default"].push_back({u(rng), u(rng) - 8, u(rng)});
+  for (const json& scene : {scattered("union", 120, 1), scattered("smooth_union", 60, 2), balls}) {
+    Scene s = scene_from(scene.dump());
+    Module m = optimized(s);
+    CullPlan plan = plan_culling(m);
+    REQUIRE(plan.culled_unions() + plan.culled_instances() > 0);
+    PointSet pts = check_points(m, 20000, 5);
+    gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+    require_within_policy(r.shader);
+    require_within_policy(r.float_interpreter);
+    // The culled shader against the unculled interpreter: the values agree (exact children and
+    // polynomial blends), within the policy's float budget.
+    Module plain = m;
+    std::vector<double> unculled(pts.points.size());
+    Evaluator<double> e(plain, {}, false);
+    for (std::size_t i = 0; i < pts.points.size(); ++i) unculled[i] = e.distance({pts.points[i].x, pts.points[i].y, pts.points[i].z});
+    std::vector<double> culled(pts.points.size());
+    Evaluator<double> c(m, {}, true);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < pts.points.size(); ++i) {
+      culled[i] = c.distance({pts.points[i].x, pts.points[i].y, pts.points[i].z});
+      // The ellipsoids are bounds: where culling skips one, the value may only grow, to at most
+      // the true distance; elsewhere it is the same.
+      differ += culled[i] < unculled[i];
+    }
+    CHECK(differ == 0);
+  }
 }

@@ -9,7 +9,7 @@ using namespace sdfc::test;
 
 TEST_CASE("every example compiles and validates for every target") {
   auto paths = example_paths();
-  REQUIRE(paths.size() == 5);
+  REQUIRE(paths.size() == 6);
   for (const auto& path : paths) {
     DiagnosticSink sink(path);
     Scene s;

@@ -30,8 +30,12 @@ TEST_CASE("300 random graphs pass the differential check") {
 TEST_CASE("regressions found by fuzzing stay fixed") {
   // seed 6: an ellipsoid radius of 1e-30 overflowed p / r to inf in float.
   // seed 164: a plane normal of (0, -1e-30, 0) underflowed to length 0 in float and flipped to +y.
+  // seed 53: a capped cone of half height 1.2e-38 and no radii was NaN in float (below).
   for (const char* json : {R"({"version": 1, "root": {"op": "ellipsoid", "radii": [1, 1e-30, 1]}})",
                            R"({"version": 1, "root": {"op": "plane", "normal": [0, -1e-30, 0]}})",
+                           // seed 53 (with long lists and arrays): dot(k2, k2) of a point-like cone
+                           // underflowed to 0 in float, and 0 / 0 gave NaN at the origin.
+                           R"({"version": 1, "root": {"op": "capped_cone", "half_height": 1.2e-38, "bottom_radius": 0, "top_radius": 0}})",
                            R"({"version": 1, "params": {"n": {"type": "vec3", "default": [0, -1e-30, 0]}},
                                "root": {"op": "plane", "normal": {"param": "n"}}})"}) {
     INFO(json);
@@ -45,7 +49,7 @@ TEST_CASE("regressions found by fuzzing stay fixed") {
   CHECK(has_error(errors_of(R"({"version": 1, "root": {"op": "repeat", "period": [0, 1.2e-38, 0], "child": {"op": "sphere", "radius": 1}}})"),
                   "/root/period/1", "must be 0 or >= 0.001"));
   CHECK(has_error(errors_of(R"({"version": 1, "root": {"op": "scale", "factor": 1.2e-38, "child": {"op": "sphere", "radius": 1}}})"),
-                  "/root/factor", "must be >= 1e-06 and <= 1e+06"));
+                  "/root/factor", "must be >= 0.000001 and <= 1000000"));
   CHECK(has_error(errors_of(R"({"version": 1, "params": {"c": {"type": "float", "default": 1, "min": 0, "max": 2}},
                                "root": {"op": "repeat", "period": {"param": "c"}, "child": {"op": "sphere", "radius": 1}}})"),
                   "/root/period", "can take values outside the range of period"));

@@ -148,7 +148,7 @@ TEST_CASE("the bouncy balls array is uploaded from the defaults") {
   }
   // With one ball active the smooth union meets only the 1e30 start value, which it leaves alone:
   // the distance at ball 0's centre is exactly minus its radius.
-  REQUIRE(gpu.set_uniform_values("u_balls_count", {1.0f}));
+  REQUIRE(gpu.set_uniform_values("sdfc_count_balls", {1.0f}));
   CHECK(gpu.evaluate({points[0]})[0] == -0.5f);
 }
 
@@ -180,7 +180,7 @@ TEST_CASE("batches larger than one draw come back in order") {
   CHECK(std::vector<float>(whole.end() - 7, whole.end()) == tail_only);
 }
 
-TEST_CASE("distances come back bit-exact, NaN and Inf included") {
+TEST_CASE("distances come back bit-exact with NaN and Inf included") {
   DistanceEvaluator gpu(context(), "float sceneSDF(vec3 p) { return p.x; }\n", {});
   const float inf = std::numeric_limits<float>::infinity();
   // Subnormals are left out: a driver may flush them to zero (llvmpipe sets FTZ/DAZ), which is the

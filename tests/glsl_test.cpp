@@ -2,6 +2,9 @@
 // back to scene nodes.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+#include <set>
+
 #include "glsl/validate_glslang.h"
 #include "support/scene_samples.h"
 #include "support/test_util.h"
@@ -73,9 +76,9 @@ TEST_CASE("uniforms are declared per target") {
   std::string gl = compile_text(scene, Target::Glsl410);
   CHECK(gl.find("uniform float u_r = 1.5;") != std::string::npos);
   CHECK(gl.find("uniform vec3 u_pts[8];") != std::string::npos);
-  CHECK(gl.find("uniform int u_pts_count = 2;") != std::string::npos);
+  CHECK(gl.find("uniform int sdfc_count_pts = 2;") != std::string::npos);
   // The runtime may set more active entries than the array holds: the count is clamped.
-  CHECK(gl.find("int n0 = min(u_pts_count, 8);") != std::string::npos);
+  CHECK(gl.find("int n0 = min(sdfc_count_pts, 8);") != std::string::npos);
   CHECK(gl.find("if (n0 > 0) {") != std::string::npos);  // no instances: the far distance
   CHECK(gl.find("i0 < n0;") != std::string::npos);
   std::string es = compile_text(scene, Target::Glsl300es);
@@ -106,13 +109,13 @@ TEST_CASE("full shaders validate and carry camera uniforms") {
   for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450}) {
     std::string s = compile_text(kSphere, t, true);
     CHECK(s.rfind("#version", 0) == 0);
-    CHECK(s.find("u_camera_position") != std::string::npos);
+    CHECK(s.find("sdfc_camera_position") != std::string::npos);
     CHECK(s.find("void main()") != std::string::npos);
     CHECK(glslang_check(s, t).ok);
   }
 }
 
-TEST_CASE("shadertoy: no version, precision or uniforms; params are constants; a mainImage to paste") {
+TEST_CASE("shadertoy: no version or precision or uniforms and params are constants and a mainImage to paste") {
   const char* scene = R"({"version": 1, "params": {"r": {"type": "float", "default": 1.5, "min": 0, "max": 3},
       "pts": {"type": "vec3_array", "default": [[0, 0, 0], [1, 0, 0]], "max_count": 4}},
       "root": {"op": "instances", "positions": "pts", "child": {"op": "sphere", "radius": {"param": "r"}}}})";
@@ -125,17 +128,21 @@ TEST_CASE("shadertoy: no version, precision or uniforms; params are constants; a
     CHECK(s.find("const float u_r = 1.5;") != std::string::npos);
     // The array is padded to max_count; the active count is a constant too.
     CHECK(s.find("const vec3 u_pts[4] = vec3[4](vec3(0.0), vec3(1.0, 0.0, 0.0), vec3(0.0), vec3(0.0));") != std::string::npos);
-    CHECK(s.find("const int u_pts_count = 2;") != std::string::npos);
+    CHECK(s.find("const int sdfc_count_pts = 2;") != std::string::npos);
     CHECK((s.find("void mainImage(out vec4 sdfc_frag_color, in vec2 frag)") != std::string::npos) == full);
     CHECK(s.find("void main()") == std::string::npos);
-    // It is valid as Shadertoy compiles it (inside its prelude and main) ...
-    CHECK(glslang_check(s, Target::Shadertoy).ok);
-    // ... and not as a stand-alone shader: the check would catch a missing wrapper.
-    CHECK_FALSE(glslang_check(s, Target::Glsl300es).ok);
+    // It is valid as Shadertoy compiles it (inside its prelude and main): the full shader as it is,
+    // the snippet below a mainImage of the user's own, as the README says to paste it ...
+    const std::string pasted = full ? s : s + "\nvoid mainImage(out vec4 c, in vec2 f) { c = vec4(sceneSDF(vec3(f, 0.0))); }\n";
+    CHECK(glslang_check(pasted, Target::Shadertoy).ok);
+    // ... the snippet alone defines no mainImage for Shadertoy's main to call ...
+    if (!full) CHECK_FALSE(glslang_check(s, Target::Shadertoy).ok);
+    // ... and it is not a stand-alone shader: the check would catch a missing wrapper.
+    CHECK_FALSE(glslang_check(pasted, Target::Glsl300es).ok);
   }
   std::string full = compile_text(scene, Target::Shadertoy, true);
-  CHECK(full.find("#define u_resolution iResolution.xy") != std::string::npos);
-  CHECK(full.find("const vec3 u_camera_position = ") != std::string::npos);
+  CHECK(full.find("#define sdfc_resolution iResolution.xy") != std::string::npos);
+  CHECK(full.find("const vec3 sdfc_camera_position = ") != std::string::npos);
   // The raymarcher itself is the ES shader's, line for line, from sceneSDF to the end.
   std::string es = compile_text(scene, Target::Glsl300es, true);
   auto from_scene = [](const std::string& t) { return t.substr(t.find("float sceneSDF(vec3 p)")); };
@@ -190,4 +197,91 @@ TEST_CASE("glslang validation reports errors with line numbers") {
   // The snippet alone parses but has no entry point: linking catches it.
   auto nomain = glslang_check("#version 410 core\nfloat f() { return 1.0; }\n", Target::Glsl410);
   CHECK_FALSE(nomain.ok);
+}
+
+TEST_CASE("param names that look like generated names compile for every target and shader kind") {
+  // Each of these names is a valid identifier; with the old scheme several collided with a generated
+  // name (u_p_count from "p" and "p_count", the camera uniforms, "u_p__count" from "p_").
+  const std::vector<std::string> floats = {"p_count", "resolution", "camera_fov", "sdfc_x", "sdfc_count_p", "d0",
+                                           "p0", "v0", "n0", "i0", "main", "mainImage", "sceneSDF", "length",
+                                           "float", "uniform", "frag", "uv", "rd", "t", "steps", "n", "focal",
+                                           "SDFC_EPSILON", "SDFC_MAX_STEPS", "iResolution", "iTime", "gl_x", "u_p",
+                                           "sdfc_frag_color", "sdfc_resolution", "sdfc_harness_color", "c", "f"};
+  const std::vector<std::string> vec3s = {"camera_position", "camera_target", "pos", "forward", "vec3"};
+  const std::vector<std::string> arrays = {"p", "p_", "sdfc", "count"};
+  nlohmann::json scene = {{"version", 1}, {"params", nlohmann::json::object()}};
+  nlohmann::json children = nlohmann::json::array();
+  for (std::size_t i = 0; i < floats.size(); ++i) {
+    scene["params"][floats[i]] = {{"type", "float"}, {"default", 0.5}, {"min", 0}, {"max", 1}};
+    const std::string& v = vec3s[i % vec3s.size()];
+    children.push_back({{"op", "translate"},
+                        {"offset", {{"param", v}}},
+                        {"child", {{"op", "sphere"}, {"radius", {{"param", floats[i]}}}}}});
+  }
+  for (const auto& v : vec3s) scene["params"][v] = {{"type", "vec3"}, {"default", {1, 2, 3}}};
+  for (const auto& a : arrays) {
+    scene["params"][a] = {{"type", "vec3_array"}, {"default", {{0, 0, 0}, {1, 0, 0}}}, {"max_count", 3}};
+    children.push_back({{"op", "instances"}, {"positions", a}, {"child", {{"op", "sphere"}, {"radius", 0.25}}}});
+  }
+  scene["root"] = {{"op", "union"}, {"children", children}};
+  const Scene parsed = scene_from(scene.dump());
+  for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450, Target::Shadertoy}) {
+    for (bool full : {false, true}) {
+      INFO(target_name(t) << (full ? " full shader" : " snippet"));
+      CompileOptions o;
+      o.target = t;
+      o.full_shader = full;
+      CompileOutput out;
+      REQUIRE_NOTHROW(out = compile_scene(parsed, o, "names.json"));
+      // Every param keeps its u_NAME uniform; every generated name is in the sdfc_ namespace.
+      std::set<std::string> names;
+      for (const auto& u : out.uniforms) {
+        CHECK(names.insert(u.name).second);
+        CHECK(u.name.find("__") == std::string::npos);
+        if (u.role == "param") CHECK(u.name == "u_" + u.param);
+        else CHECK(u.name.rfind("sdfc_", 0) == 0);
+      }
+      for (const auto& n : floats) CHECK(names.count("u_" + n));
+      for (const auto& n : vec3s) CHECK(names.count("u_" + n));
+      for (const auto& n : arrays) {
+        CHECK(names.count("u_" + n));
+        CHECK(names.count("sdfc_count_" + n));
+      }
+      CHECK(out.glsl.find("int sdfc_count_p_") != std::string::npos);
+      CHECK(out.glsl.find("__") == std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("no helper or full shader name is in the param uniform or array count namespace") {
+  for (const auto& h : helper_sources()) {
+    INFO(h.name);
+    CHECK(h.name.rfind("sdfc_", 0) == 0);
+    CHECK(h.name.rfind("sdfc_count_", 0) != 0);
+  }
+  for (const auto& u : full_shader_uniforms(RenderSettings{})) {
+    INFO(u.name);
+    CHECK(u.name.rfind("sdfc_", 0) == 0);
+    CHECK(u.name.rfind("sdfc_count_", 0) != 0);
+  }
+  Param p;
+  p.name = "p_";
+  CHECK(uniform_name(p) == "u_p_");
+  CHECK(uniform_count_name(p) == "sdfc_count_p_");
+}
+
+TEST_CASE("the source name in the header comment is printable ASCII on one line and capped") {
+  CHECK(comment_safe_name("scene.json") == "scene.json");
+  CHECK(comment_safe_name("a\nb\r\tc\\d\x7f\xc3\xa9") == "a?b??c?d???");
+  CHECK(comment_safe_name(std::string(kMaxCommentNameLength, 'x')) == std::string(kMaxCommentNameLength, 'x'));
+  std::string cut = comment_safe_name(std::string(1000, 'y'));
+  CHECK(cut.size() == kMaxCommentNameLength);
+  CHECK(cut.substr(cut.size() - 3) == "...");
+  for (bool full : {false, true}) {
+    CompileOptions o;
+    o.full_shader = full;
+    std::string s = compile_scene(scene_from(kSphere), o, "x\n#define length(v) 0.0\n// \\").glsl;
+    CHECK(s.find("\n#define") == std::string::npos);
+    CHECK(s.find("from x?#define length(v) 0.0?// ? for glsl410. Do not edit.\n") != std::string::npos);
+  }
 }

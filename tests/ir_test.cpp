@@ -33,7 +33,7 @@ TEST_CASE("a subtree written twice in the scene is lowered once") {
   CHECK(m.node(m.root).kids.size() == 3);  // the union still lists its children as written
 }
 
-TEST_CASE("named nodes make a DAG, shared in the IR") {
+TEST_CASE("named nodes make a DAG shared in the IR") {
   Scene s = scene_from(R"({"version": 1, "nodes": {"ball": {"op": "sphere", "radius": 0.5}},
       "root": {"op": "union", "children": ["ball", {"op": "translate", "offset": [2, 0, 0], "child": "ball"}]}})");
   Module m = lower_scene(s);
@@ -82,7 +82,7 @@ TEST_CASE("iterate expands into count combinations of the scaled body") {
   CHECK(mz.node(mz.root).kind() == KindId::Box);
 }
 
-TEST_CASE("static params are folded into constants, others become uniforms") {
+TEST_CASE("static params are folded into constants and others become uniforms") {
   Scene s = scene_from(R"({"version": 1, "params": {
       "a": {"type": "float", "default": 2, "static": true},
       "b": {"type": "float", "default": 1, "min": 0, "max": 3}},
@@ -93,7 +93,7 @@ TEST_CASE("static params are folded into constants, others become uniforms") {
   CHECK(ir.find("$a") == std::string::npos);
 }
 
-TEST_CASE("the IR printer shows ops, args, children and provenance") {
+TEST_CASE("the IR printer shows ops and args and children and provenance") {
   Scene s = scene_from(R"({"version": 1, "root": {"op": "translate", "offset": [1, 2, 3], "child": {"op": "sphere", "radius": 1}}})");
   std::string ir = print_module(lower_scene(s));
   CHECK(ir ==

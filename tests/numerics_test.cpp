@@ -134,7 +134,7 @@ TEST_CASE("repetition on negative coordinates uses floor-based mod") {
   require_near(v, {-0.5, -0.5, -0.5, 0.0}, 1e-6);  // float rounding of O(1) values
 }
 
-TEST_CASE("repetition on cell borders and at mod(x, x) is finite and agrees with one side") {
+TEST_CASE("repetition on cell borders and at mod(x x) is finite and agrees with one side") {
   const char* scene = R"({"version": 1, "root": {"op": "repeat", "period": [2, 2, 2], "child": {"op": "sphere", "radius": 0.5}}})";
   // Cell borders are at odd coordinates (x = 1: mod(x + 1, 2) = mod(2, 2), the mod(x, x) case);
   // even coordinates are cell centres.
@@ -178,7 +178,7 @@ TEST_CASE("finite repetition equals the brute-force union of all its instances")
   }
 }
 
-TEST_CASE("gradients at a primitive's centre, on symmetry planes and at degenerate rotation axes are finite") {
+TEST_CASE("gradients at a primitive's centre and on symmetry planes and at degenerate rotation axes are finite") {
   const char* scenes[] = {
       R"({"version": 1, "root": {"op": "sphere", "radius": 1}})",
       R"({"version": 1, "root": {"op": "box", "half_size": 1}})",
@@ -258,7 +258,7 @@ TEST_CASE("zero-size and degenerate primitives are finite and correct") {
   }
 }
 
-TEST_CASE("coordinates far from the origin: within budget to 1e4, finite beyond") {
+TEST_CASE("coordinates far from the origin: within budget to 1e4 and finite beyond") {
   const char* scene = R"({"version": 1, "root": {"op": "union", "children": [
       {"op": "repeat", "period": [4, 0, 4], "child": {"op": "sphere", "radius": 1}},
       {"op": "plane", "normal": [0, 1, 0], "offset": -2}]}})";

@@ -59,7 +59,7 @@ TEST_CASE("simplify removes identity transforms and folds that do nothing") {
   check_same_field(m, o);
 }
 
-TEST_CASE("simplify merges translations, rotations, scales and rounds") {
+TEST_CASE("simplify merges translations and rotations and scales and rounds") {
   Module m = lowered(R"({"version": 1, "root":
       {"op": "translate", "offset": [1, 0, 0], "child": {"op": "translate", "offset": [0, 2, 0], "child":
       {"op": "rotate", "axis": [0, 1, 0], "angle": 30, "child": {"op": "rotate", "axis": [1, 0, 0], "angle": 45, "child":
@@ -99,7 +99,7 @@ TEST_CASE("smooth blends with k <= 0 become the hard operation") {
   CHECK(kept.node(kept.root).kind() == KindId::SmoothUnion);
 }
 
-TEST_CASE("unions flatten, drop repeated children, and a single child stands alone") {
+TEST_CASE("unions flatten and drop repeated children and a single child stands alone") {
   Module m = lowered(R"({"version": 1, "nodes": {"a": {"op": "sphere", "radius": 1}, "b": {"op": "box", "half_size": 1}},
       "root": {"op": "union", "children": ["a", {"op": "union", "children": ["b", "a", {"op": "intersection", "children": ["b"]}]}]}})");
   Module o = optimize(m);
@@ -139,7 +139,7 @@ TEST_CASE("dead-node elimination keeps exactly what the root reaches") {
   check_same_field(folded, d);
 }
 
-TEST_CASE("optimization keeps every node kind's field, in float and double") {
+TEST_CASE("optimization keeps every node kind's field in float and double") {
   for (const auto& kind : catalogue()) {
     for (int v = 0; v < variant_count(kind); ++v) {
       INFO(kind.op << " variant " << v);

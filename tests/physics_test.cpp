@@ -89,7 +89,7 @@ TEST_CASE("a static scene creates no physics world", "[physics]") {
   CHECK(w->ball_count() == 12);
 }
 
-TEST_CASE("initial positions: the param's defaults first, then seeded spots in the box", "[physics]") {
+TEST_CASE("initial positions: the param's defaults first then seeded spots in the box", "[physics]") {
   Scene s = test::scene_from(ball_scene(kBalls));
   auto a = World::create(s, 5), b = World::create(s, 6);
   CHECK(a->ball_position(0) == physics::Vec3d{0, 1, 0});
@@ -111,7 +111,7 @@ TEST_CASE("the same seed gives the same simulation in one process", "[physics]")
   CHECK(a->state_json().find("\"steps\": 600") != std::string::npos);
 }
 
-TEST_CASE("sdfc simulate prints byte-identical JSON for the same scene, steps and seed", "[physics][cli]") {
+TEST_CASE("sdfc simulate prints byte-identical JSON for the same scene and steps and seed", "[physics][cli]") {
   std::string scene = test::source_dir() + "/examples/bouncy_balls.json";
   auto r1 = test::run_sdfc("simulate " + scene + " --steps 240 --seed 3 --impulse-every 60");
   auto r2 = test::run_sdfc("simulate " + scene + " --steps 240 --seed 3 --impulse-every 60");
@@ -161,7 +161,7 @@ TEST_CASE("a ball fired at 500 m/s does not pass through a wall", "[physics]") {
   CHECK(w->reset_count() == 0);
 }
 
-TEST_CASE("a body gone NaN is reset and reported; positions stay finite", "[physics]") {
+TEST_CASE("a body gone NaN is reset and reported and positions stay finite", "[physics]") {
   Scene s = test::scene_from(ball_scene(kBalls));
   auto w = World::create(s, 2);
   w->run_steps(10, 0);
@@ -224,7 +224,7 @@ TEST_CASE("set_ball_count adds and removes bodies without a new world", "[physic
   CHECK(w->positions_floats().empty());
 }
 
-TEST_CASE("advance steps at a fixed rate, keeps the remainder and drops time beyond the cap", "[physics]") {
+TEST_CASE("advance steps at a fixed rate and keeps the remainder and drops time beyond the cap", "[physics]") {
   Scene s = test::scene_from(ball_scene(kBalls));
   auto w = World::create(s, 1);
   const double h = w->settings().time_step;
@@ -249,7 +249,7 @@ TEST_CASE("sdfc render --stats says whether the scene has physics", "[physics][c
   CHECK(test::run_sdfc("render " + dir + "bouncy_balls.json --cpu --time -1 -o " + out).exit_code == 2);
 }
 
-TEST_CASE("the collision radius can change live, as the viewer's slider does", "[physics]") {
+TEST_CASE("the collision radius can change live as the viewer's slider does", "[physics]") {
   Scene s = test::scene_from(ball_scene(R"({"balls": {"positions": "balls", "count": 1, "radius": 0.3, "restitution": 0}})"));
   auto w = World::create(s, 1);
   w->run_steps(600, 0);

@@ -97,7 +97,7 @@ double distance_at_origin(const json& scene) {
 
 }  // namespace
 
-TEST_CASE("random scenes are valid, cover the catalogue, share named nodes and use params") {
+TEST_CASE("random scenes are valid and cover the catalogue and share named nodes and use params") {
   std::set<std::string> ops_seen;
   int shared = 0, with_uniforms = 0, with_static = 0;
   for (std::uint64_t seed = 0; seed < 300; ++seed) {
@@ -235,7 +235,7 @@ TEST_CASE("shrinking under a semantic predicate keeps it true and never grows th
   CHECK(shrunk == 5);
 }
 
-TEST_CASE("the shrinker only returns valid scenes, only asks about valid ones, and respects max_attempts") {
+TEST_CASE("the shrinker only returns valid scenes and only asks about valid ones and respects max_attempts") {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     json scene = random_scene(seed);
     INFO("seed " << seed << ": " << scene.dump());

@@ -67,7 +67,7 @@ TEST_CASE("every example renders the same on the GL path and the CPU path") {
   }
 }
 
-TEST_CASE("the heat map shows march steps, and agrees between GL and CPU") {
+TEST_CASE("the heat map shows march steps and agrees between GL and CPU") {
   Scene s = scene_from(read_text(source_dir() + "/examples/fractal.json"));
   Images heat = render_both(s, RenderMode::Heatmap, 96, 72);
   std::set<int> reds;

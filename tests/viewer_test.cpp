@@ -135,7 +135,7 @@ ParamControl& control(SceneState& s, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("every example opens, renders 20 frames and saves its last one") {
+TEST_CASE("every example opens and renders 20 frames and saves its last one") {
   for (const auto& path : example_paths()) {
     std::string name = fs::path(path).stem().string();
     std::string png = (temp_dir() / (name + ".png")).string();
@@ -153,7 +153,7 @@ TEST_CASE("every example opens, renders 20 frames and saves its last one") {
   }
 }
 
-TEST_CASE("hot reload: an edit is picked up, an invalid edit keeps the last good scene") {
+TEST_CASE("hot reload: an edit is picked up and an invalid edit keeps the last good scene") {
   fs::path dir = temp_dir();
   fs::path scene = dir / "reload.json", out = dir / "reload.out", err = dir / "reload.err", rc = dir / "reload.rc";
   fs::path png = dir / "reload.png";
@@ -189,7 +189,7 @@ TEST_CASE("hot reload: an edit is picked up, an invalid edit keeps the last good
   CHECK(img.varied(img.width / 2));
 }
 
-TEST_CASE("an invalid initial scene exits 1 with its diagnostics, before any window") {
+TEST_CASE("an invalid initial scene exits 1 with its diagnostics before any window") {
   fs::path bad = temp_dir() / "bad.json";
   write_file(bad, R"({"version": 1, "root": {"op": "sphere", "radius": -1}})");
   // No display at all: the scene is checked first, so this needs no X server.
@@ -216,7 +216,7 @@ TEST_CASE("the demo's usage errors exit 2") {
   CHECK(run_shell(shell_quote(SDFC_VIEWER_BINARY) + " a.json --bogus", "usage-option").exit_code == 2);
 }
 
-TEST_CASE("panel state: a static param recompiles to a different shader, a uniform param does not") {
+TEST_CASE("panel state: a static param recompiles to a different shader but a uniform param does not") {
   SceneState s = load_state(source_dir() + "/examples/fractal.json");
   ParamControl& iterations = control(s, "iterations");
   CHECK(iterations.is_static);
@@ -237,7 +237,7 @@ TEST_CASE("panel state: a static param recompiles to a different shader, a unifo
   CHECK(compile_state(sym).glsl == shader);  // a uniform: the viewer only uploads the new value
 }
 
-TEST_CASE("panel state: a static value outside a field's range is a diagnostic, not a crash") {
+TEST_CASE("panel state: a static value outside a field's range is a diagnostic and not a crash") {
   fs::path p = temp_dir() / "static_radius.json";
   write_file(p, R"({"version": 1,
     "params": {"r": {"type": "float", "default": 1, "min": -1, "max": 2, "static": true}},
@@ -302,7 +302,7 @@ TEST_CASE("panel state: a reload keeps the sliders the edit did not touch") {
   CHECK(control(broken, "a").value[0] == 1.5f);  // a failed load changes nothing
 }
 
-TEST_CASE("file watcher: a change is seen once, a missing file is no change") {
+TEST_CASE("file watcher: a change is seen once and a missing file is no change") {
   fs::path p = temp_dir() / "watched.json";
   write_file(p, "1");
   viewer::FileWatcher w(p, std::chrono::milliseconds(0));

@@ -231,6 +231,43 @@ std::vector<NodeKind> build() {
                  "subtraction", 0, "how each iteration's body combines with the result so far"},
                 flt_opt("scale", 1.0, kScaleFactor, "uniform scale applied to the body per iteration; scale^(count-1) must stay within [1e-6, 1e6]"),
                 blend_k(), kernel()}});
+  // Each kind's bounds rule (catalogue/bounds_rules.cpp says why each holds).
+  struct Rule {
+    KindId id;
+    BoundsRule rule;
+    const char* doc;
+  };
+  const Rule rules[] = {
+      {KindId::Sphere, bounds_rules::sphere, "[-r, r]^3 (r: the radius's maximum)"},
+      {KindId::Box, bounds_rules::box, "[-half_size, half_size]"},
+      {KindId::RoundBox, bounds_rules::box, "[-half_size, half_size]"},
+      {KindId::Torus, bounds_rules::torus, "xz: major + minor; y: minor"},
+      {KindId::Capsule, bounds_rules::capsule, "the hull of a and b, grown by the radius"},
+      {KindId::CappedCylinder, bounds_rules::capped_cylinder, "xz: radius; y: half_height"},
+      {KindId::CappedCone, bounds_rules::capped_cone, "xz: the larger radius; y: half_height"},
+      {KindId::Plane, bounds_rules::plane, "one side of one axis for a constant axis normal; else unbounded"},
+      {KindId::Ellipsoid, bounds_rules::ellipsoid, "[-radii, radii], growth min(radii) / max(radii)"},
+      {KindId::Octahedron, bounds_rules::octahedron, "[-size, size]^3"},
+      {KindId::Union, bounds_rules::union_, "the hull of the children's boxes"},
+      {KindId::Intersection, bounds_rules::intersection, "the smallest child's box"},
+      {KindId::Subtraction, bounds_rules::subtraction, "the first child's box"},
+      {KindId::SmoothUnion, bounds_rules::smooth_union, "the hull grown by the fold's reach / growth"},
+      {KindId::SmoothIntersection, bounds_rules::intersection, "the smallest child's box"},
+      {KindId::SmoothSubtraction, bounds_rules::subtraction, "the first child's box"},
+      {KindId::Translate, bounds_rules::translate, "the child's box moved by the offset's range"},
+      {KindId::Rotate, bounds_rules::rotate, "the turned corners' box (a param angle: the cube around the farthest corner's ball)"},
+      {KindId::Scale, bounds_rules::scale, "the child's box scaled by both ends of the factor's range"},
+      {KindId::Round, bounds_rules::offset, "the child's box grown by radius / growth"},
+      {KindId::Onion, bounds_rules::offset, "the child's box grown by thickness / growth"},
+      {KindId::Mirror, bounds_rules::mirror, "the child's box clipped to the kept side and its mirror image"},
+      {KindId::Repeat, bounds_rules::repeat, "unbounded on repeated axes, the child's box on the others"},
+      {KindId::RepeatFinite, bounds_rules::repeat_finite, "the child's box widened by period * (count - 1) / 2"},
+      {KindId::Instances, bounds_rules::instances, "the child's box moved over the positions' hull (smooth: grown by the reach)"},
+  };
+  for (const auto& r : rules) {
+    v[static_cast<std::size_t>(r.id)].bounds = r.rule;
+    v[static_cast<std::size_t>(r.id)].bounds_doc = r.doc;
+  }
   return v;
 }
 

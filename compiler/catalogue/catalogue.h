@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "catalogue/bounds.h"
+
 namespace sdfc {
 
 // Kind ids are stable: append new kinds, never renumber (golden files and IR dumps name them).
@@ -90,6 +92,10 @@ struct NodeKind {
   // The node's Lipschitz constant is this times the largest of its children's (1 for leaves);
   // passes/lipschitz.cpp composes it, spec/nodes.md prints it, tests/lipschitz_test.cpp samples it.
   double lipschitz_factor = 1.0;
+  // The node's conservative box from its args and children's boxes (catalogue/bounds.h);
+  // passes/bounds.cpp applies it, tests/bounds_test.cpp samples it.
+  BoundsRule bounds = nullptr;
+  std::string bounds_doc;  // the rule in words, for spec/nodes.md
   const FieldSpec* field(const std::string& name) const;
 };
 

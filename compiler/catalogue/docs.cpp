@@ -51,7 +51,7 @@ std::string escape_cell(std::string s) {
 }  // namespace
 
 std::string catalogue_markdown() {
-  std::string out = "| op | category | fields | distance | exactness | Lipschitz |\n|---|---|---|---|---|---|\n";
+  std::string out = "| op | category | fields | distance | exactness | Lipschitz | bounds |\n|---|---|---|---|---|---|---|\n";
   for (const auto& k : catalogue()) {
     std::string fields;
     for (const auto& f : k.fields) fields += (fields.empty() ? "" : "<br>") + field_summary(f);
@@ -61,7 +61,8 @@ std::string catalogue_markdown() {
     for (const auto& f : k.fields) has_children |= f.type == FieldType::Node || f.type == FieldType::NodeList;
     std::string lipschitz = shortest_double(k.lipschitz_factor) + (has_children ? " × children's" : "");
     out += "| `" + k.op + "` | " + category_name(k.category) + " | " + fields + " | " + escape_cell(k.summary) +
-           ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " | " + lipschitz + " |\n";
+           ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " | " + lipschitz + " | " +
+           escape_cell(k.bounds_doc.empty() ? "expanded before bounds are computed" : k.bounds_doc) + " |\n";
   }
   return out;
 }
@@ -111,6 +112,7 @@ nlohmann::json render_schema() {
        {"shadows", {{"enum", {"none", "hard", "soft"}}}},
        {"shadow_softness", {{"type", "number"}, {"exclusiveMinimum", 0}, {"description", "soft shadows: larger is sharper"}}},
        {"ambient_occlusion", {{"type", "boolean"}}},
+       {"cull", {{"type", "boolean"}, {"description", "bounds culling and ray clipping (default true)"}}},
        {"fog", object_of({{"density", number_in(0, 10, "fog density")}, {"color", colour}}, "exponential fog")},
        {"background", {{"anyOf", {colour, object_of({{"top", colour}, {"bottom", colour}}, "a vertical gradient")}}}},
        {"march", object_of({{"max_steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}}},

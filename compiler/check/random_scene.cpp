@@ -240,6 +240,7 @@ class Generator {
 
   json array_param() {
     std::size_t n = 1 + below(4);
+    if (options_.long_array_probability > 0 && chance(options_.long_array_probability)) n = 16 + below(49);
     json positions = json::array();
     const Range any;
     for (std::size_t i = 0; i < n; ++i) {
@@ -298,6 +299,7 @@ class Generator {
         std::size_t top = std::max(f.min_children, options_.max_children);
         std::size_t lo = std::max<std::size_t>(f.min_children, 1);
         std::size_t n = top <= lo ? lo : lo + below(top - lo + 1);
+        if (options_.long_list_probability > 0 && chance(options_.long_list_probability)) n = std::max(n, 8 + below(17));
         return json(std::vector<json>(n, placeholder_));
       }
     }

@@ -16,6 +16,11 @@ struct RandomSceneOptions {
   double share_probability = 0.25;    // chance a child refers to an already generated named node (DAG sharing)
   double param_probability = 0.2;     // chance a float/vec3 field refers to a uniform param instead of a literal
   double edge_probability = 0.1;      // chance a numeric value is an edge value (0 where allowed, range minimum, tiny 1e-30, ...)
+  // Culling's cases (passes/culling.h): chance a node list is long (8 to 24 children: a culled union
+  // hierarchy), and chance a vec3_array is long (16 to 64 positions: culled instance groups). At 0
+  // (the default) no draw is made for them, so the scenes of a seed stay what they were.
+  double long_list_probability = 0;
+  double long_array_probability = 0;
 };
 
 // A random scene that passes validation (load_scene_text in driver.h), the same JSON for a seed on

@@ -27,7 +27,9 @@ const char* kHelp = R"(sdfc - compiles signed-distance-field scenes (JSON node g
 Usage:
   sdfc compile SCENE [options]   compile a scene to GLSL (validated by glslang)
   sdfc eval SCENE X Y Z [options]
-                                 evaluate the scene's distance at a point on the CPU
+                                 evaluate the scene's distance at a point on the CPU; each coordinate
+                                 a finite float (a magnitude of at most 3.4028235e38), else exit 2;
+                                 a NaN or infinite result is reported as an internal error, exit 3
   sdfc check SCENE [--points N] [--seed S]
                                  run the generated GLSL on headless OpenGL (EGL) and hold it, the
                                  float interpreter and the unoptimized IR against the double-precision
@@ -39,13 +41,14 @@ Usage:
                                  on a failure, shrink the scene to a minimal one that still fails, print
                                  it as JSON, and exit 1
   sdfc render SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]
-                    [--time T] [--seed S]
+                    [--time T] [--seed S] [--no-cull]
                                  render the scene's full shader headless (EGL; default 640x480) with its
                                  render block's camera, shading and effects; --heatmap draws march steps
                                  per pixel; --cpu renders the same image with the float interpreter;
                                  --time simulates the scene's physics block up to T seconds (seed S,
                                  default 1) and draws the bodies where they are then; --stats also
-                                 prints "physics: none" or "physics: N bodies"
+                                 prints "physics: none" or "physics: N bodies"; --no-cull draws
+                                 without bounds culling and ray clipping, for comparison
   sdfc simulate SCENE --steps N [--seed S] [--impulse-every K]
                                  run the scene's physics alone for N fixed steps (a random impulse on
                                  every ball at step 0, and every K steps if K > 0; seed S, default 1)
@@ -65,11 +68,13 @@ Usage:
                                  shader (frames), time against error over the march settings vs a
                                  double-precision reference with its Pareto front (accuracy), interpreter
                                  throughput vs native C++ (interp), compile time against graph size
-                                 (compile). Writes CSV files, gnuplot PNG plots and summary.md into DIR
+                                 (compile), and what bounds culling buys on a generated city and on
+                                 1 to 1024 balls, culled vs unculled vs hand-written (culling).
+                                 Writes CSV files, gnuplot PNG plots and summary.md into DIR
                                  (default bench-out); progress goes to standard error. --only takes a
-                                 comma-separated list of the sections; --quick takes about 20 seconds
-                                 on 2 cores (llvmpipe), the full run about 6.5 minutes. Exit 4 when the
-                                 frames or accuracy section cannot get an OpenGL context
+                                 comma-separated list of the sections; --quick takes about 90 seconds
+                                 on 2 cores (llvmpipe), the full run about 15 minutes. Exit 4 when the
+                                 frames, accuracy or culling section cannot get an OpenGL context
   sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
   sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
   sdfc --help | --version
@@ -85,8 +90,10 @@ compile options:
   --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON
   --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)
   --no-opt           skip the optimization passes
-  --stats            print node counts before and after each pass, and the scene's Lipschitz
-                     bound (to standard error)
+  --no-cull          emit every union child unconditionally and march rays to max_distance (no
+                     bounds culling or ray clipping; the render block's "cull": false does the same)
+  --stats            print node counts before and after each pass, the scene's Lipschitz bound,
+                     its bounding box and how many unions are culled (to standard error)
   --dump-ir          print the IR as text to standard output instead of the GLSL
                      (the optimized IR; with --no-opt the lowered one)
 
@@ -95,15 +102,19 @@ eval options:
   --gradient         also print the gradient (exact, by dual numbers in double) and central
                      differences beside it as a cross-check
   --no-opt           evaluate the unoptimized IR
+  --no-cull          evaluate every union child (the value may differ only where culling keeps a
+                     bound: spec/nodes.md, "Culling")
 
 Exit codes:
   0  success
   1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...);
      for check and fuzz: a comparison outside the tolerance policy; for bench: an --examples
      folder without the example scenes, or an --out folder that cannot be written
-  2  bad usage: unknown command or option, missing argument
-  3  internal error: a bug in sdfc (please report it with the scene)
-  4  no OpenGL: check, fuzz, render and bench (frames, accuracy) could not create a headless
+  2  bad usage: unknown command or option, missing or malformed argument (e.g. an eval
+     coordinate that is not a finite float)
+  3  internal error: a bug in sdfc (please report it with the scene), e.g. eval computing a
+     NaN or infinite distance
+  4  no OpenGL: check, fuzz, render and bench (frames, accuracy, culling) could not create a headless
      OpenGL context, or view could not open a window
 
 The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.
@@ -164,19 +175,30 @@ Args parse_args(int argc, char** argv, int first, const std::vector<std::string>
   return a;
 }
 
+std::string describe_bounds(const Bounds& b) {
+  if (b.empty) return "empty (the scene is nowhere)";
+  if (!b.any_side()) return "unbounded";
+  auto side = [](double v) { return std::isfinite(v) ? shortest_double(v) : std::string(v < 0 ? "-inf" : "inf"); };
+  std::string s = "[" + side(b.lo[0]) + ", " + side(b.lo[1]) + ", " + side(b.lo[2]) + "] to [" + side(b.hi[0]) + ", " +
+                  side(b.hi[1]) + ", " + side(b.hi[2]) + "]";
+  if (b.growth != 1) s += " (growth " + shortest_double(b.growth) + ")";
+  return s;
+}
+
 int report(const DiagnosticSink& sink) {
   std::fputs(sink.format_all().c_str(), stderr);
   return kExitBadInput;
 }
 
 int cmd_compile(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--stats", "--dump-ir"},
+  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--stats", "--dump-ir"},
                       {"--target", "--output", "--uniforms", "--spirv"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
   if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
     throw UsageError{"unknown target '" + a.get("--target") + "' (glsl410, glsl300es or vulkan450)"};
   opt.optimize = !a.has("--no-opt");
+  opt.cull = !a.has("--no-cull");
   opt.full_shader = a.has("--full-shader");
   opt.spirv = a.has("--spirv");
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
@@ -194,9 +216,19 @@ int cmd_compile(int argc, char** argv) {
     for (const auto& s : out.stats)
       std::fprintf(stderr, "%-14s %8zu %8zu %8zu %8zu\n", s.pass.c_str(), s.nodes_before, s.nodes_after, s.shapes_before, s.shapes_after);
     std::fprintf(stderr, "Lipschitz bound of the scene: %s\n", shortest_double(scene_lipschitz(out.module)).c_str());
+    std::fprintf(stderr, "bounds of the scene: %s\n", describe_bounds(scene_bounds(out.module)).c_str());
+    bool cull = opt.cull && scene.render_settings.cull;
+    CullPlan plan = cull ? plan_culling(out.module) : CullPlan{};
+    std::size_t groups = 0;
+    for (const auto& u : plan.unions) groups += u.groups.size();
+    std::fprintf(stderr, "culling: %s\n",
+                 !cull ? "off"
+                       : (std::to_string(plan.culled_unions()) + " unions culled through " + std::to_string(groups) +
+                          " box tests; " + std::to_string(plan.culled_instances()) + " instances culled in groups")
+                             .c_str());
   }
   if (a.has("--uniforms")) {
-    std::string text = uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module)).dump(2) + "\n";
+    std::string text = uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module), scene_bounds(out.module)).dump(2) + "\n";
     if (!write_file(a.get("--uniforms"), text.data(), text.size()))
       throw UsageError{"cannot write " + a.get("--uniforms")};
   }
@@ -211,38 +243,54 @@ int cmd_compile(int argc, char** argv) {
 }
 
 int cmd_eval(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt", "--gradient"}, {});
+  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt", "--no-cull", "--gradient"}, {});
   if (a.positional.size() != 4) throw UsageError{"eval takes a scene file and three coordinates"};
   double xyz[3];
   for (int i = 0; i < 3; ++i) {
     const std::string& s = a.positional[static_cast<std::size_t>(i + 1)];
     char* end = nullptr;
     xyz[i] = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || !std::isfinite(xyz[i])) throw UsageError{"coordinate '" + s + "' is not a finite number"};
+    // A coordinate is a finite float (the interpreter in float and the shader see one): nan, inf and
+    // magnitudes that do not round to a float (3.4028236e38, 1e39) are bad usage, as in a scene.
+    if (s.empty() || *end != '\0' || !std::isfinite(xyz[i]) || std::fabs(xyz[i]) >= 0x1.ffffffp127)
+      throw UsageError{"coordinate '" + s + "' is not a finite float (magnitude at most 3.4028235e38)"};
   }
+  // The evaluator promises finite results (spec/tolerance.md); a NaN or infinite one is a bug in sdfc.
+  auto not_finite = [&](double value, const char* what) {
+    throw InternalError("the " + std::string(what) + " at (" + shortest_double(xyz[0]) + ", " + shortest_double(xyz[1]) +
+                        ", " + shortest_double(xyz[2]) + ") is " + shortest_double(value) +
+                        ", not a finite number (please report this with the scene file)");
+  };
   DiagnosticSink sink(a.positional[0]);
   Scene scene;
   if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
   Module m = lower_scene(scene);
   if (!a.has("--no-opt")) m = optimize(m);
+  const bool cull = !a.has("--no-cull") && scene.render_settings.cull;
   if (a.has("--gradient")) {
     // Exact gradient by dual numbers (double), with central differences beside it as a cross-check.
-    Evaluator<Dual<double>> dual(m);
-    Evaluator<double> plain(m);
+    Evaluator<Dual<double>> dual(m, {}, cull);
+    Evaluator<double> plain(m, {}, cull);
     glm::dvec3 p(xyz[0], xyz[1], xyz[2]);
     DistanceGradient g = gradient_at(dual, p);
     glm::dvec3 fd = finite_difference_gradient(plain, p, 1e-6);
+    if (!std::isfinite(g.distance)) not_finite(g.distance, "distance");
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(g.gradient[i])) not_finite(g.gradient[i], "gradient");
     std::printf("distance %s\ngradient %s %s %s\nfinite differences (h = 1e-6) %.9g %.9g %.9g\n",
                 shortest_double(g.distance).c_str(), shortest_double(g.gradient.x).c_str(),
                 shortest_double(g.gradient.y).c_str(), shortest_double(g.gradient.z).c_str(), fd.x, fd.y, fd.z);
     return kExitOk;
   }
   if (a.has("--double")) {
-    Evaluator<double> e(m);
-    std::printf("%s\n", shortest_double(e.distance({xyz[0], xyz[1], xyz[2]})).c_str());
+    Evaluator<double> e(m, {}, cull);
+    double d = e.distance({xyz[0], xyz[1], xyz[2]});
+    if (!std::isfinite(d)) not_finite(d, "distance (double)");
+    std::printf("%s\n", shortest_double(d).c_str());
   } else {
-    Evaluator<float> e(m);
+    Evaluator<float> e(m, {}, cull);
     float d = e.distance({static_cast<float>(xyz[0]), static_cast<float>(xyz[1]), static_cast<float>(xyz[2])});
+    if (!std::isfinite(d)) not_finite(d, "distance (float)");
     std::printf("%.9g\n", static_cast<double>(d));
   }
   return kExitOk;
@@ -316,7 +364,7 @@ int cmd_fuzz(int argc, char** argv) {
 }
 
 int cmd_render(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--heatmap", "--cpu", "--stats"},
+  Args a = parse_args(argc, argv, 2, {"--heatmap", "--cpu", "--stats", "--no-cull"},
                      {"--output", "--width", "--height", "--time", "--seed"});
   if (a.positional.size() != 1) throw UsageError{"render takes one scene file"};
   if (!a.has("--output")) throw UsageError{"render needs -o OUT.png"};
@@ -328,6 +376,8 @@ int cmd_render(int argc, char** argv) {
   CompileOptions o;
   o.full_shader = true;
   o.mode = a.has("--heatmap") ? RenderMode::Heatmap : RenderMode::Shaded;
+  o.cull = !a.has("--no-cull");
+  if (!o.cull) scene.render_settings.cull = false;  // the CPU twin too
   CompileOutput out = compile_scene(scene, o, base_name(a.positional[0]));
   // Physics: a world only when the scene declares bodies; --time steps it before drawing.
   double sim_time = 0;
@@ -359,7 +409,12 @@ int cmd_render(int argc, char** argv) {
   std::string renderer;
   if (a.has("--cpu")) {
     render::CpuRenderStats stats;
-    image = render::render_cpu(out.module, scene.render_settings, o.mode, width, height, &stats, 0, overrides);
+    // An empty override means "the param's default" to the evaluator; no active balls (the GL count
+    // uniform at 0) is an empty array, so the CPU twin gets a module whose default is empty.
+    Module cpu_module = out.module;
+    if (world && world->settings().balls.param >= 0 && world->ball_count() == 0)
+      cpu_module.params[static_cast<std::size_t>(world->settings().balls.param)].default_value.clear();
+    image = render::render_cpu(cpu_module, scene.render_settings, o.mode, width, height, &stats, 0, overrides);
     renderer = "CPU interpreter (float)";
     if (a.has("--stats"))
       std::fprintf(stderr, "steps per pixel %.2f, sceneSDF evaluations %.0f (%.2f per pixel)\n", stats.mean_steps,
@@ -369,11 +424,13 @@ int cmd_render(int argc, char** argv) {
     if (!ctx) return 4;
     gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
     if (world && world->settings().balls.param >= 0) {
-      const std::string u = "u_" + world->positions_param();
+      const std::string u = param_uniform_name(world->positions_param());
       std::vector<float> pos = world->positions_floats();
+      std::vector<float> groups = instance_groups_for(out.uniforms, world->positions_param(), pos);
       pos.resize(static_cast<std::size_t>(world->max_ball_count()) * 3, 0.0f);  // the whole array uniform
       gpu.set_uniform_values(u, pos);
-      gpu.set_uniform_values(u + "_count", {static_cast<float>(world->ball_count())});
+      gpu.set_uniform_values(param_count_uniform_name(world->positions_param()), {static_cast<float>(world->ball_count())});
+      if (!groups.empty()) gpu.set_uniform_values(param_groups_uniform_name(world->positions_param()), groups);
     }
     if (world)
       for (const auto& [param, p] : world->driven_params()) {
@@ -444,7 +501,7 @@ int cmd_bench(int argc, char** argv) {
       std::string name = list.substr(start, comma - start);
       if (std::find(bench::kSections.begin(), bench::kSections.end(), name) == bench::kSections.end()) {
         std::string hint = did_you_mean(name, bench::kSections);
-        throw UsageError{"--only: unknown section '" + name + "' (frames, accuracy, interp, compile)" +
+        throw UsageError{"--only: unknown section '" + name + "' (frames, accuracy, interp, compile, culling)" +
                          (hint.empty() ? "" : "; did you mean '" + hint + "'?")};
       }
       o.sections.push_back(name);

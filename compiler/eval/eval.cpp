@@ -8,8 +8,9 @@
 namespace sdfc {
 
 template <typename T>
-Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides)
+Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides, bool cull)
     : module_(m), values_(m.size()), users_(m.size(), 0) {
+  if (cull) cull_ = plan_culling(m);
   for (NodeId id = 0; id < m.size(); ++id) {
     const Node& n = m.node(id);
     for (NodeId k : n.kids) ++users_[k];
@@ -32,6 +33,13 @@ Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>&
     }
   }
   users_[m.root] += 1;
+  // Culled instances: the group boxes of the positions this evaluator sees, as the runtime uploads
+  // them for the shader (instance_group_boxes).
+  for (NodeId id = 0; id < m.size(); ++id)
+    if (const InstancesCulling* plan = cull_.find_instances(id)) {
+      std::vector<double> pos(values_[m.node(id).args[0]].begin(), values_[m.node(id).args[0]].end());
+      instance_groups_[id] = instance_group_boxes(pos.data(), pos.size() / 3, plan->group_size, plan->group_count);
+    }
 }
 
 template <typename T>
@@ -124,9 +132,11 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
     case KindId::Ellipsoid: { vec3 r = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::ellipsoid(p[i], r); return; }
     case KindId::Octahedron: { T s = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::octahedron(p[i], s); return; }
     case KindId::Union:
+    case KindId::SmoothUnion:
+      if (const UnionCulling* plan = cull_.find(id)) return culled_union(run, n, *plan, pts, out);
+      [[fallthrough]];
     case KindId::Intersection:
     case KindId::Subtraction:
-    case KindId::SmoothUnion:
     case KindId::SmoothIntersection:
     case KindId::SmoothSubtraction: {
       shape(run, n.kids[0], pts, out);
@@ -202,6 +212,8 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
       }, out);
     }
     case KindId::Instances: {
+      if (const InstancesCulling* plan = cull_.find_instances(id))
+        return culled_instances(run, n, *plan, instance_groups_.at(id), pts, out);
       const auto& pos = values_[n.args[0]];
       T k = a1();
       bool smooth = n.attrs[attr::kCombine] == 1;
@@ -210,7 +222,7 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
       std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
       std::vector<T> di(count);
       for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
-        vec3 o(T(pos[j]), T(pos[j + 1]), T(pos[j + 2]));
+        vec3 o{T(pos[j]), T(pos[j + 1]), T(pos[j + 2])};  // braces: clang reads the parenthesized form as a function declaration
         child_at(0, [&](const vec3& q) { return q - o; }, j == 0 ? out : di.data());
         if (j == 0) continue;
         for (std::size_t i = 0; i < count; ++i) out[i] = smooth ? cpu::smin(kernel, out[i], di[i], k) : cpu::min_(out[i], di[i]);
@@ -221,6 +233,114 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
     case KindId::Count: break;
   }
   throw InternalError("the evaluator has no implementation of " + kind_info(n.kind()).op);
+}
+
+// The culled union, as glsl/kinds_glsl.cpp writes it: the first child in the plan's order seeds the
+// value, then each group of the hierarchy is tested, in order, against the value so far, for the
+// points still in it; a leaf's children are evaluated at its points and folded in.
+template <typename T>
+void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const {
+  const std::size_t count = pts.p.size();
+  shape(run, n.kids[plan.order[0]], pts, out);
+  const bool smooth = n.kind() == KindId::SmoothUnion;
+  const T blend = smooth ? T(f1(n.args[0])) : T(0);
+  const int kernel = smooth ? n.attrs[attr::kKernel] : 0;
+  const T reach = T(static_cast<S>(plan.reach));
+  std::vector<std::uint32_t> all(count);
+  for (std::size_t i = 0; i < count; ++i) all[i] = static_cast<std::uint32_t>(i);
+  std::vector<T> di;
+  // Explicit stack of (group, points): the hierarchy is visited depth first, left before right.
+  struct Visit {
+    std::int32_t group;
+    std::vector<std::uint32_t> points;
+  };
+  std::vector<Visit> todo;
+  todo.push_back({0, std::move(all)});
+  while (!todo.empty()) {
+    Visit v = std::move(todo.back());
+    todo.pop_back();
+    const CullGroup& g = plan.groups[static_cast<std::size_t>(v.group)];
+    if (!g.box.always) {
+      const vec3 lo(T(static_cast<S>(g.box.lo[0])), T(static_cast<S>(g.box.lo[1])), T(static_cast<S>(g.box.lo[2])));
+      const vec3 hi(T(static_cast<S>(g.box.hi[0])), T(static_cast<S>(g.box.hi[1])), T(static_cast<S>(g.box.hi[2])));
+      const T growth = T(static_cast<S>(g.box.growth));
+      std::size_t kept = 0;
+      for (std::uint32_t i : v.points)
+        if (cpu::cull_visits(pts.p[i], lo, hi, growth, out[i], reach)) v.points[kept++] = i;
+      v.points.resize(kept);
+    }
+    if (v.points.empty()) continue;
+    if (g.left >= 0) {
+      // Right is pushed first so that left is visited first, with the value its own children leave.
+      todo.push_back({g.right, v.points});
+      todo.push_back({g.left, std::move(v.points)});
+      continue;
+    }
+    const bool whole = v.points.size() == count;
+    Points sub = whole ? Points{} : derive(run, v.points.size());
+    if (!whole)
+      for (std::size_t j = 0; j < v.points.size(); ++j) sub.p[j] = pts.p[v.points[j]];
+    di.resize(v.points.size());
+    for (std::uint32_t c = g.begin; c < g.end; ++c) {
+      shape(run, n.kids[plan.order[c]], whole ? pts : sub, di.data());
+      for (std::size_t j = 0; j < v.points.size(); ++j) {
+        T& d = out[v.points[j]];
+        d = smooth ? cpu::smin(kernel, d, di[j], blend) : cpu::min_(d, di[j]);
+      }
+    }
+  }
+}
+
+// Culled instances, as glsl/kinds_glsl.cpp writes them: the first position seeds the value; each
+// group of consecutive positions is tested, in order, against the value so far, and its positions
+// are folded in at the points within reach.
+template <typename T>
+void Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCulling& plan, const std::vector<float>& groups,
+                                    const Points& pts, T* out) const {
+  const std::size_t count = pts.p.size();
+  const auto& pos = values_[n.args[0]];
+  const std::size_t active = pos.size() / 3;
+  std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
+  if (active == 0) return;
+  const bool smooth = n.attrs[attr::kCombine] == 1;
+  const T k = T(f1(n.args[1]));
+  const int kernel = n.attrs[attr::kInstancesKernel];
+  auto at = [&](std::size_t j) { return vec3(T(pos[3 * j]), T(pos[3 * j + 1]), T(pos[3 * j + 2])); };
+  {
+    vec3 o = at(0);
+    Points q = derive(run, count);
+    for (std::size_t i = 0; i < count; ++i) q.p[i] = pts.p[i] - o;
+    shape(run, n.kids[0], q, out);
+  }
+  auto lift = [](float v) { return T(static_cast<S>(v)); };
+  const vec3 clo(lift(plan.child.lo[0]), lift(plan.child.lo[1]), lift(plan.child.lo[2]));
+  const vec3 chi(lift(plan.child.hi[0]), lift(plan.child.hi[1]), lift(plan.child.hi[2]));
+  const T growth = lift(plan.child.growth), reach = lift(plan.reach);
+  std::vector<std::uint32_t> near;
+  std::vector<T> di;
+  for (std::size_t g = 0; g < plan.group_count; ++g) {
+    std::size_t first = g * plan.group_size;
+    if (first >= active) break;
+    const float* b = &groups[6 * g];
+    // As the shader: the group's position box plus the child's box, added in float.
+    const vec3 lo = vec3(lift(b[0]), lift(b[1]), lift(b[2])) + clo;
+    const vec3 hi = vec3(lift(b[3]), lift(b[4]), lift(b[5])) + chi;
+    near.clear();
+    for (std::size_t i = 0; i < count; ++i)
+      if (cpu::cull_visits(pts.p[i], lo, hi, growth, out[i], reach)) near.push_back(static_cast<std::uint32_t>(i));
+    if (near.empty()) continue;
+    di.resize(near.size());
+    for (std::size_t j = std::max<std::size_t>(first, 1); j < std::min(first + plan.group_size, active); ++j) {
+      vec3 o = at(j);
+      Points q = derive(run, near.size());
+      for (std::size_t i = 0; i < near.size(); ++i) q.p[i] = pts.p[near[i]] - o;
+      shape(run, n.kids[0], q, di.data());
+      for (std::size_t i = 0; i < near.size(); ++i) {
+        T& d = out[near[i]];
+        d = smooth ? cpu::smin(kernel, d, di[i], k) : cpu::min_(d, di[i]);
+      }
+    }
+  }
 }
 
 template class Evaluator<float>;

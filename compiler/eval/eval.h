@@ -15,6 +15,7 @@
 #include "eval/dual.h"
 #include "eval/kinds_cpu.h"
 #include "ir/ir.h"
+#include "passes/culling.h"
 
 namespace sdfc {
 
@@ -28,8 +29,9 @@ class Evaluator {
   using vec3 = cpu::V3<T>;
   static constexpr std::size_t kBatch = 256;
 
-  // Params take their defaults; `overrides[i]`, when non-empty, replaces param i's value.
-  explicit Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides = {});
+  // Params take their defaults; `overrides[i]`, when non-empty, replaces param i's value. With
+  // `cull`, large unions skip far children exactly as the generated code does (passes/culling.h).
+  explicit Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides = {}, bool cull = true);
 
   T distance(const vec3& p) const;
   // The same at a double-precision point, rounded to the evaluator's precision first.
@@ -54,6 +56,13 @@ class Evaluator {
   const Module& module_;
   std::vector<std::vector<S>> values_;  // per value node, flattened components
   std::vector<std::uint32_t> users_;    // per shape node: how many shape nodes use it
+  CullPlan cull_;                       // empty without culling
+  std::map<NodeId, std::vector<float>> instance_groups_;  // culled instances: their group boxes
+
+  void culled_instances(Run& run, const Node& n, const InstancesCulling& plan, const std::vector<float>& groups,
+                        const Points& pts, T* out) const;
+
+  void culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const;
 
   void shape(Run& run, NodeId id, const Points& pts, T* out) const;
   void compute(Run& run, NodeId id, const Points& pts, T* out) const;

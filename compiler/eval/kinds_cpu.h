@@ -76,7 +76,10 @@ template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
   V2<T> k1(r2, h);
   V2<T> k2(r2 - r1, T(2) * h);
   V2<T> ca(q.x - min_(q.x, q.y < T(0) ? r1 : r2), abs_(q.y) - h);
-  V2<T> cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / dot(k2, k2), T(0), T(1));
+  // dot(k2, k2) underflows to 0 in float for a tiny cone (half_height 1.2e-38, equal radii): then
+  // the cone is a point and the segment parameter is 0 (found by sdfc fuzz, seed 53).
+  T kk = dot(k2, k2);
+  V2<T> cb = q - k1 + k2 * (kk > T(0) ? clamp(dot(k1 - q, k2) / kk, T(0), T(1)) : T(0));
   T s = (cb.x < T(0) && ca.y < T(0)) ? T(-1) : T(1);
   return s * sqrt_(min_(dot(ca, ca), dot(cb, cb)));
 }
@@ -142,6 +145,16 @@ template <typename T> T repeat_finite_axis(T x, T s, T n) {
   T shifted = x + s * ((n - T(1)) * lit<T>(0.5));
   T index = clamp(floor_(shifted / s + lit<T>(0.5)), T(0), n - T(1));
   return shifted - s * index;
+}
+
+// The culling test of a union's groups (passes/culling.h), as the GLSL helper sdfc_box_distance and
+// the test around it spell it: visit where growth * distance(p, [lo, hi]) <= max(best + reach, 0).
+template <typename T> T box_distance(V3<T> p, V3<T> lo, V3<T> hi) {
+  V3<T> o(max_(lo.x - p.x, p.x - hi.x), max_(lo.y - p.y, p.y - hi.y), max_(lo.z - p.z, p.z - hi.z));
+  return length(vmax(o, T(0)));
+}
+template <typename T> bool cull_visits(V3<T> p, V3<T> lo, V3<T> hi, T growth, T best, T reach) {
+  return growth * box_distance(p, lo, hi) <= max_(best + reach, T(0));
 }
 
 }  // namespace sdfc::cpu

@@ -8,12 +8,13 @@
 
 #include "glsl/targets.h"
 #include "ir/ir.h"
+#include "passes/culling.h"
 #include "scene/render_settings.h"
 
 namespace sdfc {
 
 struct UniformInfo {
-  std::string name;        // GLSL name, e.g. "u_radius"
+  std::string name;        // GLSL name, e.g. "u_radius", "sdfc_count_balls", "sdfc_camera_fov"
   std::string type;        // "float", "vec3", "int", "vec2"
   std::size_t array_size;  // 0 for a scalar uniform
   std::string param;       // the scene param it carries ("" for renderer uniforms)
@@ -36,13 +37,16 @@ struct GlslCode {
 
 struct SceneGlsl {
   double lipschitz = 1.0;  // the scene's Lipschitz bound; the full shader's march steps d / lipschitz
+  Bounds bounds;           // the scene's box (passes/bounds.cpp); the full shader clips rays to it
+  bool cull = true;        // emitted with culling (and so with ray clipping in the full shader)
   std::vector<UniformInfo> uniforms;
   GlslCode globals;   // const arrays
   GlslCode helpers;   // only the helpers used
   GlslCode function;  // float sceneSDF(vec3 p)
 };
 
-SceneGlsl emit_scene(const Module& m, Target target);
+// With `cull`, large unions test their children's boxes before evaluating them (passes/culling.h).
+SceneGlsl emit_scene(const Module& m, Target target, bool cull = true);
 
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
 // std140 block at set 0, binding 0.
@@ -66,14 +70,28 @@ std::array<double, 3> decode_octahedral_normal(double ex, double ey);
 GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::string& source_name,
                               const RenderSettings& render = {}, RenderMode mode = RenderMode::Shaded);
 
+// One side of the box rays are clipped to: points keep sign * p[axis] <= limit. The full shader
+// and the CPU renderer clip with exactly these float constants.
+struct ClipSide {
+  int axis;
+  float sign;  // +1: p[axis] <= limit; -1: -p[axis] <= limit
+  float limit;
+};
+// The scene's box padded for the march's hit tolerance (a hit may be registered up to epsilon
+// outside the surface): no sides when culling is off or the scene has no box.
+std::vector<ClipSide> ray_clip_sides(const SceneGlsl& s, const RenderSettings& render);
+std::vector<ClipSide> ray_clip_sides(const Bounds& scene, bool cull, const RenderSettings& render);
+
 // The uniforms a full shader adds (camera and viewport), with defaults from the render block.
 std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& render = {});
 
 // ---- The interface the per-kind GLSL implementations (glsl/kinds_glsl.cpp) write through.
 class GlslWriter {
  public:
-  GlslWriter(const Module& m, Target t);
+  GlslWriter(const Module& m, Target t, const CullPlan* cull = nullptr);
   const Module& module() const { return module_; }
+  // The culling of a union node, or null (no plan, or the node is not culled).
+  const UnionCulling* culling(NodeId id) const { return cull_ ? cull_->find(id) : nullptr; }
   const Node& node(NodeId id) const { return module_.node(id); }
   Target target() const { return target_; }
 
@@ -87,12 +105,17 @@ class GlslWriter {
   void close_block(NodeId owner);
   void use_helper(const std::string& name);
   std::string array_global(NodeId const_array);           // name of a const vec3 array
+  // The group boxes of culled instances: a const array for a static one, else the param's groups
+  // uniform (declared with the positions' default groups).
+  std::string instance_groups(NodeId positions, const InstancesCulling& plan);
+  const InstancesCulling* instances_culling(NodeId id) const { return cull_ ? cull_->find_instances(id) : nullptr; }
 
   SceneGlsl finish(NodeId root);
 
  private:
   const Module& module_;
   Target target_;
+  const CullPlan* cull_;
   std::map<std::string, int> counters_;
   std::vector<std::map<std::pair<NodeId, std::string>, std::string>> memo_;
   std::map<NodeId, std::string> value_names_;
@@ -100,9 +123,44 @@ class GlslWriter {
   std::set<int> uniform_params_;
   std::set<int> count_params_;
   std::map<NodeId, std::string> arrays_;
+  std::map<int, std::pair<std::size_t, std::size_t>> group_params_;  // param -> (group size, count)
+  std::map<NodeId, std::string> group_arrays_;
   GlslCode prelude_, body_, globals_;
   int indent_ = 1;
 };
+
+// Generated names (spec/scene-format.md, "Generated names"). A param's uniform is "u_" + its name,
+// which engines set by that name; nothing else the compiler generates starts with "u_". Every other
+// global is in the "sdfc_" namespace, which no param uniform can enter: helpers ("sdfc_box"), the
+// active length of an array param ("sdfc_count_" + its name: a param name starts with a letter and
+// has no "__", so this never contains "__" either) and the full shader's own uniforms below.
+inline std::string param_uniform_name(const std::string& param) { return "u_" + param; }
+inline std::string param_count_uniform_name(const std::string& param) { return "sdfc_count_" + param; }
+// The group boxes of a culled instances node's positions (passes/culling.h, instance_group_boxes).
+inline std::string param_groups_uniform_name(const std::string& param) { return "sdfc_groups_" + param; }
+inline constexpr const char* kResolutionUniform = "sdfc_resolution";        // vec2, pixels
+inline constexpr const char* kCameraPositionUniform = "sdfc_camera_position";  // vec3
+inline constexpr const char* kCameraTargetUniform = "sdfc_camera_target";    // vec3
+inline constexpr const char* kCameraFovUniform = "sdfc_camera_fov";          // float, vertical degrees
+
+// The scene's source name (a file name: anything but "/" and NUL) as it may be written into a `//`
+// comment of the generated code: printable ASCII except the backslash (which would splice the next
+// line into the comment), anything else, newlines included, replaced by '?', and at most
+// kMaxCommentNameLength characters (a longer name is cut and ends in "..."). Nothing from outside
+// reaches the code except as a checked identifier or number.
+inline constexpr std::size_t kMaxCommentNameLength = 120;
+inline std::string comment_safe_name(const std::string& name) {
+  std::string out;
+  for (char ch : name) {
+    if (out.size() == kMaxCommentNameLength) {
+      out.replace(out.size() - 3, 3, "...");
+      break;
+    }
+    const auto c = static_cast<unsigned char>(ch);
+    out += c >= 0x20 && c <= 0x7e && c != '\\' ? ch : '?';
+  }
+  return out;
+}
 
 // The GLSL names of a param's uniform and of an array param's active-length uniform.
 std::string uniform_name(const Param& p);

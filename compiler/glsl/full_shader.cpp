@@ -3,6 +3,7 @@
 // shadows has no shadow function, one with normal shading has no lighting code. The CPU renderer
 // (runtime/render/cpu_renderer.cpp) is this file's twin, operation for operation.
 #include <cmath>
+#include <limits>
 
 #include "glsl/emit.h"
 #include "support/float_format.h"
@@ -42,17 +43,64 @@ std::array<double, 3> decode_octahedral_normal(double ex, double ey) {
   return {x / l, y / l, z / l};
 }
 
+std::vector<ClipSide> ray_clip_sides(const SceneGlsl& s, const RenderSettings& r) {
+  return ray_clip_sides(s.bounds, s.cull && r.cull, r);
+}
+
+std::vector<ClipSide> ray_clip_sides(const Bounds& b, bool cull, const RenderSettings& r) {
+  std::vector<ClipSide> sides;
+  if (!cull || b.empty || !b.any_side()) return sides;
+  // A hit is registered where the distance is below epsilon (times t when relative, and t stays
+  // below max_distance), which lies within epsilon / growth of the box; plus a margin for rounding.
+  double eps = r.march.epsilon * (r.march.epsilon_mode == EpsilonMode::Relative ? std::max(1.0, r.march.max_distance) : 1.0);
+  double size = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (std::isfinite(b.lo[a])) size = std::max(size, std::abs(b.lo[a]));
+    if (std::isfinite(b.hi[a])) size = std::max(size, std::abs(b.hi[a]));
+  }
+  double pad = 2 * eps / b.growth + 1e-4 * size;
+  auto up = [](double v) {
+    float f = static_cast<float>(v);
+    return f < v ? std::nextafter(f, std::numeric_limits<float>::max()) : f;
+  };
+  for (int a = 0; a < 3; ++a) {
+    if (std::isfinite(b.lo[a])) sides.push_back({a, -1.0f, up(-(b.lo[a] - pad))});
+    if (std::isfinite(b.hi[a])) sides.push_back({a, 1.0f, up(b.hi[a] + pad)});
+  }
+  return sides;
+}
+
+namespace {
+// The clipping function both marchers call: [t0, t1] narrowed to the part of the ray inside the
+// box; false when the ray misses it. The CPU renderer's clip_ray is its twin.
+std::string clip_function(const std::vector<ClipSide>& sides) {
+  std::string c = "// The ray's part inside the scene's box: t0 and t1 narrowed to it; false when it misses.\n"
+                  "bool sdfc_clip(vec3 ro, vec3 rd, inout float t0, inout float t1) {\n"
+                  "  float u;\n"
+                  "  float w;\n";
+  for (const auto& s : sides) {
+    std::string axis(1, "xyz"[s.axis]);
+    c += s.sign > 0 ? "  u = rd." + axis + ";\n  w = " + f(s.limit) + " - ro." + axis + ";\n"
+                    : "  u = -rd." + axis + ";\n  w = " + f(s.limit) + " + ro." + axis + ";\n";
+    c += "  if (u > 1e-20) t1 = min(t1, w / u);\n"
+         "  else if (u < -1e-20) t0 = max(t0, w / u);\n"
+         "  else if (w < 0.0) return false;\n";
+  }
+  return c + "  return t0 <= t1;\n}\n";
+}
+}  // namespace
+
 std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& r) {
   auto vec = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
   return {
-      {"u_resolution", "vec2", 0, "", "viewport", {900, 900}, {1, 1}, {16384, 16384}},
-      {"u_camera_position", "vec3", 0, "", "camera", vec(r.camera_position), {}, {}},
-      {"u_camera_target", "vec3", 0, "", "camera", vec(r.camera_target), {}, {}},
-      {"u_camera_fov", "float", 0, "", "camera", {r.fov}, {1}, {179}},
+      {kResolutionUniform, "vec2", 0, "", "viewport", {900, 900}, {1, 1}, {16384, 16384}},
+      {kCameraPositionUniform, "vec3", 0, "", "camera", vec(r.camera_position), {}, {}},
+      {kCameraTargetUniform, "vec3", 0, "", "camera", vec(r.camera_target), {}, {}},
+      {kCameraFovUniform, "float", 0, "", "camera", {r.fov}, {1}, {179}},
   };
 }
 
-std::string march_function(const RenderSettings& r, double lipschitz) {
+std::string march_function(const RenderSettings& r, double lipschitz, bool clip) {
   const MarchSettings& m = r.march;
   std::string eps = m.epsilon_mode == EpsilonMode::Relative ? "SDFC_EPSILON * max(t, 1.0)" : "SDFC_EPSILON";
   // The safe step is d / L for a scene whose Lipschitz bound L exceeds 1, times the user's step
@@ -64,13 +112,16 @@ std::string march_function(const RenderSettings& r, double lipschitz) {
          "// Sphere tracing: returns the distance along the ray (negative: no hit) and the steps taken.\n"
          "float sdfc_march(vec3 ro, vec3 rd, out int steps) {\n"
          "  float t = 0.0;\n"
-         "  steps = 0;\n"
+         "  steps = 0;\n" +
+         (clip ? "  float t_end = SDFC_MAX_DISTANCE;\n"
+                 "  if (!sdfc_clip(ro, rd, t, t_end)) return -1.0;  // starts where the ray enters the box\n"
+               : "") +
          "  for (int i = 0; i < SDFC_MAX_STEPS; ++i) {\n"
          "    float d = sceneSDF(ro + rd * t);\n"
          "    steps = i + 1;\n"
          "    if (d < " + eps + ") return t;\n"
          "    t += " + step + ";\n"
-         "    if (t > SDFC_MAX_DISTANCE) break;\n"
+         "    if (t > " + (clip ? "t_end" : "SDFC_MAX_DISTANCE") + ") break;\n"
          "  }\n"
          "  return -1.0;\n"
          "}\n";
@@ -106,7 +157,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
                               RenderMode mode) {
   GlslCode c;
   for (const auto& line : target_preamble(target)) c.add(line);
-  c.add("// Generated by sdfc " SDFC_VERSION " from " + source_name + " for " + target_name(target) + ". Do not edit.");
+  c.add("// Generated by sdfc " SDFC_VERSION " from " + comment_safe_name(source_name) + " for " + target_name(target) + ". Do not edit.");
   c.add(target == Target::Shadertoy
             ? "// A complete Shadertoy image shader: paste it into a new shader's Image tab. Params are constants below."
             : "// A complete fragment shader: draw one full-screen triangle or quad; set the uniforms below.");
@@ -117,7 +168,16 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   c.append(s.globals);
   c.append(s.helpers);
   c.append(s.function);
-  std::string text = march_function(r, s.lipschitz);
+  std::vector<ClipSide> sides = ray_clip_sides(s, r);
+  const bool clip = !sides.empty();
+  std::string text = clip ? clip_function(sides) : "";
+  text += march_function(r, s.lipschitz, clip);
+  // Shadow rays end where they leave the box (or at max_distance).
+  const std::string shadow_end = clip ? "t_end" : "SDFC_MAX_DISTANCE";
+  const std::string shadow_clip = clip ? "  float t_start = 0.0;\n"
+                                         "  float t_end = SDFC_MAX_DISTANCE;\n"
+                                         "  if (!sdfc_clip(ro, rd, t_start, t_end)) return 1.0;\n"
+                                       : "";
   bool shaded = mode == RenderMode::Shaded;
   bool lit = shaded && r.shading == Shading::Lit;
   if (shaded || mode == RenderMode::Geometry) text += normal_function(r.march);
@@ -128,26 +188,26 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  return n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * s;\n"
             "}\n";
   if (lit && r.shadows == Shadows::Hard)
-    text += "float sdfc_shadow(vec3 ro, vec3 rd) {\n"
+    text += "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             "  float t = 0.01;\n"
             "  for (int i = 0; i < 128; ++i) {\n"
             "    float h = sceneSDF(ro + rd * t);\n"
             "    if (h < SDFC_EPSILON) return 0.0;\n"
             "    t += h;\n"
-            "    if (t > SDFC_MAX_DISTANCE) break;\n"
+            "    if (t > " + shadow_end + ") break;\n"
             "  }\n"
             "  return 1.0;\n"
             "}\n";
   if (lit && r.shadows == Shadows::Soft)
     text += "// Penumbra from the closest miss along the shadow ray (Quilez's soft shadows).\n"
-            "float sdfc_shadow(vec3 ro, vec3 rd) {\n"
+            "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             "  float res = 1.0;\n"
             "  float t = 0.01;\n"
             "  for (int i = 0; i < 128; ++i) {\n"
             "    float h = sceneSDF(ro + rd * t);\n"
             "    res = min(res, " + f(r.shadow_softness) + " * h / t);\n"
             "    t += clamp(h, 0.01, 0.5);\n"
-            "    if (res < 0.001 || t > SDFC_MAX_DISTANCE) break;\n"
+            "    if (res < 0.001 || t > " + shadow_end + ") break;\n"
             "  }\n"
             "  return clamp(res, 0.0, 1.0);\n"
             "}\n";
@@ -166,18 +226,18 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
     text += "void mainImage(out vec4 sdfc_frag_color, in vec2 frag) {\n";
   else
     text += "void main() {\n  vec2 frag = gl_FragCoord.xy;\n";
-  if (target == Target::Vulkan450) text += "  frag.y = u_resolution.y - frag.y;  // Vulkan's window origin is the top left\n";
-  text += "  vec2 uv = (2.0 * frag - u_resolution) / u_resolution.y;\n"
-          "  vec3 forward = normalize(u_camera_target - u_camera_position);\n"
+  if (target == Target::Vulkan450) text += "  frag.y = sdfc_resolution.y - frag.y;  // Vulkan's window origin is the top left\n";
+  text += "  vec2 uv = (2.0 * frag - sdfc_resolution) / sdfc_resolution.y;\n"
+          "  vec3 forward = normalize(sdfc_camera_target - sdfc_camera_position);\n"
           "  vec3 side = cross(forward, vec3(0.0, 1.0, 0.0));\n"
           "  vec3 right = length(side) > 0.0 ? normalize(side) : vec3(1.0, 0.0, 0.0);\n"
           "  vec3 up = cross(right, forward);\n"
-          "  float focal = 1.0 / tan(radians(u_camera_fov) * 0.5);\n"
+          "  float focal = 1.0 / tan(radians(sdfc_camera_fov) * 0.5);\n"
           "  vec3 rd = normalize(uv.x * right + uv.y * up + focal * forward);\n"
           "  int steps;\n"
-          "  float t = sdfc_march(u_camera_position, rd, steps);\n";
+          "  float t = sdfc_march(sdfc_camera_position, rd, steps);\n";
   if (mode == RenderMode::Geometry) {
-    text += "  vec2 n = t >= 0.0 ? sdfc_octahedral(sdfc_normal(u_camera_position + rd * t)) : vec2(0.0);\n"
+    text += "  vec2 n = t >= 0.0 ? sdfc_octahedral(sdfc_normal(sdfc_camera_position + rd * t)) : vec2(0.0);\n"
             "  sdfc_frag_color = vec4(n, t, float(steps));\n}\n";
     add_lines(c, text);
     return c;
@@ -197,7 +257,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   }
   text += "  vec3 color = mix(" + v3(r.background_bottom) + ", " + v3(r.background_top) + ", 0.5 + 0.5 * rd.y);\n"
           "  if (t >= 0.0) {\n"
-          "    vec3 pos = u_camera_position + rd * t;\n"
+          "    vec3 pos = sdfc_camera_position + rd * t;\n"
           "    vec3 n = sdfc_normal(pos);\n";
   if (!lit) {
     text += "    color = 0.5 + 0.5 * n;  // normal colours, as in the seed report's balls\n";

@@ -1,6 +1,7 @@
 // GLSL implementations of each node kind, and the helper functions they call. Each helper matches
 // its CPU twin in eval/kinds_cpu.h operation for operation; change both together.
 #include "glsl/emit.h"
+#include "support/float_format.h"
 
 namespace sdfc {
 
@@ -61,7 +62,8 @@ mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   vec2 k1 = vec2(r2, h);
   vec2 k2 = vec2(r2 - r1, 2.0 * h);
   vec2 ca = vec2(q.x - min(q.x, q.y < 0.0 ? r1 : r2), abs(q.y) - h);
-  vec2 cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / dot(k2, k2), 0.0, 1.0);
+  float kk = dot(k2, k2);  // 0 in float for a tiny point-like cone
+  vec2 cb = q - k1 + k2 * (kk > 0.0 ? clamp(dot(k1 - q, k2) / kk, 0.0, 1.0) : 0.0);
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
   return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
 })"},
@@ -99,6 +101,10 @@ float sdfc_smin_exponential(float a, float b, float k) {
   float m = min(a, b);
   return m - k * log2(exp2((m - a) / k) + exp2((m - b) / k));
 })"},
+      {"sdfc_box_distance", {}, R"(// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+})"},
       {"sdfc_repeat", {}, R"(// Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {
   return c > 0.0 ? mod(x + 0.5 * c, c) - 0.5 * c : x;
@@ -123,6 +129,55 @@ vec3 sdfc_repeat_finite(vec3 p, vec3 s, vec3 n) {
 namespace {
 
 const char* kSminHelpers[] = {"sdfc_smin_quadratic", "sdfc_smin_cubic", "sdfc_smin_exponential"};
+
+std::string float_literal(float v) {
+  std::string s = glsl_float(v);
+  return s[0] == '-' ? "(" + s + ")" : s;
+}
+
+// A union culled by its plan (passes/culling.h), as the evaluator walks it (eval/eval.cpp): the
+// first child seeds the value; each group's children are evaluated only where the group's box is
+// within reach of the value so far.
+std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const UnionCulling& plan) {
+  const Node& n = w.node(id);
+  bool smooth = n.kind() == KindId::SmoothUnion;
+  const char* smin = smooth ? kSminHelpers[n.attrs[attr::kKernel]] : "";
+  std::string k = smooth ? w.value(n.args[0]) : "";
+  if (smooth) w.use_helper(smin);
+  w.use_helper("sdfc_box_distance");
+  std::string acc = w.dist(w.shape(n.kids[plan.order[0]], p), id);
+  std::string allowance = plan.reach > 0 ? acc + " + " + float_literal(plan.reach) : acc;
+  auto vec = [](const std::array<float, 3>& v) {
+    return "vec3(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ")";
+  };
+  // Depth first, left before right; an explicit stack of (group, entering) keeps it iterative.
+  std::vector<std::pair<std::int32_t, bool>> todo{{0, true}};
+  while (!todo.empty()) {
+    auto [gi, entering] = todo.back();
+    todo.pop_back();
+    const CullGroup& g = plan.groups[static_cast<std::size_t>(gi)];
+    if (!entering) {
+      if (!g.box.always) w.close_block(id);
+      continue;
+    }
+    if (!g.box.always) {
+      std::string d = "sdfc_box_distance(" + p + ", " + vec(g.box.lo) + ", " + vec(g.box.hi) + ")";
+      if (g.box.growth != 1.0f) d = glsl_float(g.box.growth) + " * " + d;
+      w.open_block("if (" + d + " <= max(" + allowance + ", 0.0))", id);
+    }
+    todo.push_back({gi, false});
+    if (g.left >= 0) {
+      todo.push_back({g.right, true});
+      todo.push_back({g.left, true});
+      continue;
+    }
+    for (std::uint32_t c = g.begin; c < g.end; ++c) {
+      std::string di = w.shape(n.kids[plan.order[c]], p);
+      w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+    }
+  }
+  return acc;
+}
 
 std::string call(GlslWriter& w, const std::string& helper, const std::string& p, const Node& n) {
   w.use_helper(helper);
@@ -149,6 +204,7 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
     case KindId::Union:
     case KindId::Intersection:
     case KindId::Subtraction: {
+      if (const UnionCulling* plan = w.culling(id)) return culled_union(w, id, p, *plan);
       std::vector<std::string> ds;
       for (NodeId k : n.kids) ds.push_back(w.shape(k, p));
       std::string acc = ds[0];
@@ -164,6 +220,7 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
     case KindId::SmoothUnion:
     case KindId::SmoothIntersection:
     case KindId::SmoothSubtraction: {
+      if (const UnionCulling* plan = w.culling(id)) return culled_union(w, id, p, *plan);
       const char* smin = kSminHelpers[n.attrs[attr::kKernel]];
       w.use_helper(smin);
       std::string k = w.value(n.args[0]);
@@ -232,7 +289,32 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
       }
       std::string first = w.shape(n.kids[0], w.point(p + " - " + arr + "[0]", id));
       w.statement(acc + " = " + first + ";", id);
-      if (bound != "1") {
+      if (const InstancesCulling* plan = w.instances_culling(id)) {
+        // Groups of consecutive positions, each visited where its box (the hull of its positions
+        // grown by the child's box) is within reach; the fold keeps the array's order.
+        w.use_helper("sdfc_box_distance");
+        std::string groups = w.instance_groups(n.args[0], *plan);
+        std::string g = w.fresh("g"), first_i = w.fresh("i"), i = w.fresh("i");
+        auto vec = [](const std::array<float, 3>& v) {
+          return "vec3(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ")";
+        };
+        std::string size = std::to_string(plan->group_size);
+        w.open_block("for (int " + g + " = 0; " + g + " < " + std::to_string(plan->group_count) + "; ++" + g + ")", id);
+        w.statement("int " + first_i + " = " + g + " * " + size + ";", id);
+        w.statement("if (" + first_i + " >= " + bound + ") break;", id);
+        std::string test = "sdfc_box_distance(" + p + ", " + groups + "[2 * " + g + "] + " + vec(plan->child.lo) + ", " +
+                           groups + "[2 * " + g + " + 1] + " + vec(plan->child.hi) + ")";
+        if (plan->child.growth != 1.0f) test = glsl_float(plan->child.growth) + " * " + test;
+        std::string allowance = plan->reach > 0 ? acc + " + " + float_literal(plan->reach) : acc;
+        w.open_block("if (" + test + " <= max(" + allowance + ", 0.0))", id);
+        w.open_block("for (int " + i + " = max(" + first_i + ", 1); " + i + " < min(" + first_i + " + " + size + ", " + bound +
+                         "); ++" + i + ")", id);
+        std::string di = w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
+        w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+        w.close_block(id);
+        w.close_block(id);
+        w.close_block(id);
+      } else if (bound != "1") {
         std::string i = w.fresh("i");
         w.open_block("for (int " + i + " = 1; " + i + " < " + bound + "; ++" + i + ")", id);
         std::string di = w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));

@@ -18,6 +18,11 @@ Module eliminate_dead_nodes(const Module& m);
 std::vector<double> lipschitz_bounds(const Module& m);
 double scene_lipschitz(const Module& m);
 
+// Analysis: per shape node, a conservative box outside which its value is at least growth times the
+// distance to the box (catalogue/bounds.h); unbounded for value nodes.
+std::vector<Bounds> shape_bounds(const Module& m);
+Bounds scene_bounds(const Module& m);
+
 struct PassStats {
   std::string pass;
   std::size_t nodes_before, nodes_after;

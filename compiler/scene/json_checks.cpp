@@ -34,12 +34,18 @@ bool read_number(DiagnosticSink& sink, const json& obj, const std::string& ptr, 
   }
   double v = j.get<double>();
   if (!std::isfinite(v) || (lo_open ? v <= lo : v < lo) || v > hi) {
-    sink.error(p, std::string(key) + " " + j.dump() + " is out of range",
+    sink.error(p, std::string(key) + " " + shortest_double(v) + " is out of range",
                std::string(lo_open ? "> " : ">= ") + shortest_double(lo) + " and <= " + shortest_double(hi));
     return false;
   }
   out = v;
   return true;
+}
+
+std::string value_text(const json& j) {
+  if (j.is_number_integer()) return j.dump();
+  if (j.is_number()) return shortest_double(j.get<double>());
+  return j.dump();
 }
 
 bool read_triple(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, std::array<double, 3>& out,
@@ -54,7 +60,7 @@ bool read_triple(DiagnosticSink& sink, const json& obj, const std::string& ptr, 
   std::array<double, 3> v{};
   for (std::size_t i = 0; i < 3; ++i) {
     if (!j[i].is_number() || !std::isfinite(j[i].get<double>()) || j[i].get<double>() < lo || j[i].get<double>() > hi) {
-      sink.error(pointer_join(p, i), "component " + j[i].dump() + " is not allowed",
+      sink.error(pointer_join(p, i), "component " + (j[i].is_number() ? shortest_double(j[i].get<double>()) : j[i].dump()) + " is not allowed",
                  "a number from " + shortest_double(lo) + " to " + shortest_double(hi));
       return false;
     }

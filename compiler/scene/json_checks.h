@@ -1,6 +1,8 @@
 #pragma once
 // Checks shared by the readers of the scene file's parts (nodes and params, the render block).
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,19 @@ bool read_number(DiagnosticSink& sink, const nlohmann::json& obj, const std::str
                  double lo, double hi, bool lo_open);
 bool read_triple(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr, const char* key,
                  std::array<double, 3>& out, double lo, double hi);
+// A JSON number (a double) is a finite float when it rounds to one: magnitudes below 0x1.ffffffp127
+// (3.4028235e38, the spec's spelling of the largest float, rounds to it). It underflows when it is
+// not zero but rounds to zero or a subnormal float (1.17549435e-38, the smallest normal float, is
+// fine). Call underflows_float only on finite floats.
+inline bool is_finite_float(double v) { return std::isfinite(v) && std::fabs(v) < 0x1.ffffffp127; }
+inline bool underflows_float(double v) {
+  return v != 0.0 && std::fabs(static_cast<float>(v)) < std::numeric_limits<float>::min();
+}
+
+// A JSON value as a message quotes it: a number in its shortest round-trip spelling ("1000000", not
+// "1000000.0" or "1e+06"), anything else as JSON.
+std::string value_text(const nlohmann::json& j);
+
 // True when `key` is present and an object; reports it when present but not an object.
 bool read_object(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr, const char* key);
 

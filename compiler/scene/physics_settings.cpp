@@ -17,7 +17,7 @@ using json = nlohmann::json;
 }  // namespace
 
 bool read_physics_settings(const json& block, const std::vector<Param>& params, DiagnosticSink& sink,
-                           PhysicsSettings& out) {
+                           PhysicsSettings& out, const std::set<std::string>& invalid_params) {
   std::size_t errors_before = sink.error_count();
   if (block.is_null()) return true;
   const std::string ptr = "/physics";
@@ -26,12 +26,15 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
     return false;
   }
   report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "balls", "bodies"}, "");
+  // A block simulates something: balls, or at least one body.
+  if (!block.contains("balls") && !(block.contains("bodies") && !(block["bodies"].is_array() && block["bodies"].empty())))
+    sink.error(ptr, "the physics block has no balls and no bodies", "\"balls\", or \"bodies\" with at least one body");
   read_triple(sink, block, ptr, "gravity", out.gravity, -1000, 1000);
   read_number(sink, block, ptr, "time_step", out.time_step, 0, 0.1, true);
   if (block.contains("max_steps_per_advance")) {
     const auto& j = block["max_steps_per_advance"];
     if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 1000)
-      sink.error(ptr + "/max_steps_per_advance", "max_steps_per_advance " + j.dump() + " is not allowed",
+      sink.error(ptr + "/max_steps_per_advance", "max_steps_per_advance " + value_text(j) + " is not allowed",
                  "a whole number from 1 to 1000");
     else
       out.max_steps_per_advance = static_cast<int>(j.get<long long>());
@@ -69,7 +72,9 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
         if (params[i].type == ParamType::Vec3Array) arrays.push_back(params[i].name);
         if (params[i].name == balls.positions) balls.param = static_cast<int>(i);
       }
-      if (balls.param < 0) {
+      if (balls.param < 0 && invalid_params.count(balls.positions)) {
+        // The param's own error says what is wrong with it.
+      } else if (balls.param < 0) {
         std::string hint = did_you_mean(balls.positions, arrays);
         sink.error(bp + "/positions", "no param named \"" + balls.positions + "\"" + (hint.empty() ? "" : "; did you mean \"" + hint + "\"?"),
                    "the name of a vec3_array param");
@@ -93,7 +98,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
       const auto& j = b["count"];
       long long hi = balls.param >= 0 ? balls.max_count : 1000000;
       if (!j.is_number_integer() || j.get<long long>() < 0 || j.get<long long>() > hi)
-        sink.error(bp + "/count", "count " + j.dump() + " is not allowed",
+        sink.error(bp + "/count", "count " + value_text(j) + " is not allowed",
                    "a whole number from 0 to " + std::to_string(hi) +
                        (balls.param >= 0 ? " (the max_count of \"" + balls.positions + "\")" : ""));
       else
@@ -137,6 +142,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
           if (params[k].type == ParamType::Vec3) vec3s.push_back(params[k].name);
           if (params[k].name == body.drives) body.param = static_cast<int>(k);
         }
+        if (body.param < 0 && invalid_params.count(body.drives)) continue;  // reported with the param
         if (body.param < 0 || params[static_cast<std::size_t>(body.param)].type != ParamType::Vec3 ||
             params[static_cast<std::size_t>(body.param)].is_static) {
           std::string hint = did_you_mean(body.drives, vec3s);

@@ -2,6 +2,7 @@
 // The scene's "physics" block: rigid bodies simulated by the runtime (runtime/physics) and the params
 // they drive. For now: a set of balls whose centres feed a vec3_array param, inside a box of walls.
 #include <array>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,9 @@ struct PhysicsSettings {
 };
 
 // Reads the physics block (null: no physics), reporting problems at /physics/... pointers. Needs
-// the scene's params, already read, to resolve "positions".
+// the scene's params, already read, to resolve "positions"; a name in `invalid_params` is a param
+// whose own definition was reported as an error, so a use of it adds no second error.
 bool read_physics_settings(const nlohmann::json& block, const std::vector<Param>& params, DiagnosticSink& sink,
-                           PhysicsSettings& out);
+                           PhysicsSettings& out, const std::set<std::string>& invalid_params = {});
 
 }  // namespace sdfc

@@ -69,11 +69,12 @@ class SceneSax : public nlohmann::json_sax<nlohmann::json> {
   using json = nlohmann::json;
   explicit SceneSax(json& root) : root_(root) {}
 
-  enum class Stop { None, TooDeep, Duplicate, Syntax };
+  enum class Stop { None, TooDeep, Duplicate, Syntax, NumberOverflow };
   Stop stop = Stop::None;
   std::string duplicate_at;
   std::size_t error_byte = 0;
   std::string syntax_message;
+  std::string overflow_at, overflow_token;  // for NumberOverflow: the value's pointer and its text
 
   bool null() override { return scalar(nullptr); }
   bool boolean(bool v) override { return scalar(v); }
@@ -100,7 +101,14 @@ class SceneSax : public nlohmann::json_sax<nlohmann::json> {
     return true;
   }
 
-  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+  bool parse_error(std::size_t position, const std::string& last_token, const nlohmann::detail::exception& ex) override {
+    if (ex.id == 406) {  // out_of_range.406: a number beyond a double, such as 1e400
+      stop = Stop::NumberOverflow;
+      overflow_at = here();
+      overflow_token = last_token;
+      error_byte = position;
+      return false;
+    }
     stop = Stop::Syntax;
     error_byte = position;
     syntax_message = ex.what();
@@ -212,8 +220,12 @@ bool read_scene_json(const std::string& bytes, DiagnosticSink& sink, nlohmann::j
                             /*ignore_comments=*/false);
   switch (sax.stop) {
     case SceneSax::Stop::None: return true;
+    case SceneSax::Stop::NumberOverflow:
+      sink.error(sax.overflow_at.empty() ? "/" : sax.overflow_at, "number " + sax.overflow_token + " is not a finite float",
+                 "magnitudes up to 3.4028235e38");
+      return false;
     case SceneSax::Stop::TooDeep:
-      sink.error("", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
+      sink.error("/", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
                  "nesting is limited to " + std::to_string(kMaxJsonDepth) + " levels; use named nodes to share structure");
       return false;
     case SceneSax::Stop::Duplicate:

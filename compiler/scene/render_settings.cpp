@@ -82,7 +82,7 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
   }
   Reader r(sink);
   r.keys(block, ptr, {"camera", "shading", "lights", "ambient", "shadows", "shadow_softness", "ambient_occlusion", "fog",
-                      "background", "march"});
+                      "background", "march", "cull"});
   const double big = 1e6;
   if (r.object(block, ptr, "camera")) {
     const auto& c = block["camera"];
@@ -124,6 +124,10 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
   if (block.contains("ambient_occlusion")) {
     if (!block["ambient_occlusion"].is_boolean()) sink.error(ptr + "/ambient_occlusion", "ambient_occlusion is not a boolean", "true or false");
     else out.ambient_occlusion = block["ambient_occlusion"].get<bool>();
+  }
+  if (block.contains("cull")) {
+    if (!block["cull"].is_boolean()) sink.error(ptr + "/cull", "cull is not a boolean", "true (the default) or false");
+    else out.cull = block["cull"].get<bool>();
   }
   if ((out.shadows != Shadows::None || out.ambient_occlusion) && out.shading != Shading::Lit)
     sink.error(ptr, "shadows and ambient occlusion need \"shading\": \"lit\"", "lit shading, or no shadows and no ambient occlusion");

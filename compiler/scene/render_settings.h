@@ -53,6 +53,9 @@ struct RenderSettings {
   Rgb background_top{0.35, 0.42, 0.52};
   Rgb background_bottom{0.08, 0.09, 0.11};
   MarchSettings march;
+  // Bounds culling (passes/culling.h) in the generated code and the evaluator, and rays clipped to
+  // the scene's box. false: the code of a scene without culling, for comparison.
+  bool cull = true;
 };
 
 // The factor the march multiplies each distance by: step_scale / L when the scene's Lipschitz

@@ -3,6 +3,7 @@
 #include <cfloat>
 #include <cmath>
 #include <functional>
+#include <set>
 
 #include "scene/json_checks.h"
 #include "scene/scene.h"
@@ -63,16 +64,16 @@ class Validator {
 
   void run() {
     if (!doc_.is_object()) {
-      sink_.error("", "the scene is " + json_kind(doc_), "a scene is a JSON object with \"version\" and \"root\"");
+      sink_.error("/", "the scene is " + json_kind(doc_), "a scene is a JSON object with \"version\" and \"root\"");
       return;
     }
     static const std::vector<std::string> top = {"version", "root", "nodes", "params", "render",
                                                  "physics", "description", "$schema"};
     check_keys(doc_, "", top, "scene");
     if (!doc_.contains("version")) {
-      sink_.error("", "missing \"version\"", "add \"version\": 1");
+      sink_.error("/", "missing \"version\"", "add \"version\": 1");
     } else if (!doc_["version"].is_number_integer() || doc_["version"].get<long long>() != 1) {
-      sink_.error("/version", "unsupported version " + doc_["version"].dump(), "this sdfc reads version 1");
+      sink_.error("/version", "unsupported version " + value_text(doc_["version"]), "this sdfc reads version 1");
     }
     if (doc_.contains("render")) read_render_settings(doc_["render"], sink_, scene_.render_settings);
     if (doc_.contains("render")) scene_.render = doc_["render"];
@@ -81,10 +82,11 @@ class Validator {
       sink_.error("/description", "\"description\" is " + json_kind(doc_["description"]), "a string");
     if (doc_.contains("params")) read_params(doc_["params"]);
     // After the params: "positions" names one of them.
-    if (doc_.contains("physics")) read_physics_settings(doc_["physics"], scene_.params, sink_, scene_.physics_settings);
+    if (doc_.contains("physics"))
+      read_physics_settings(doc_["physics"], scene_.params, sink_, scene_.physics_settings, invalid_params_);
     if (doc_.contains("nodes")) read_named_nodes(doc_["nodes"]);
     if (!doc_.contains("root")) {
-      sink_.error("", "missing \"root\"", "\"root\" is the scene's top node: an inline node or a node name");
+      sink_.error("/", "missing \"root\"", "\"root\" is the scene's top node: an inline node or a node name");
     } else {
       scene_.root = node_ref(doc_["root"], "/root");
     }
@@ -96,6 +98,7 @@ class Validator {
   DiagnosticSink& sink_;
   Scene& scene_;
   std::map<std::string, int> named_;
+  std::set<std::string> invalid_params_;  // params whose definition had an error (already reported)
 
   void check_keys(const json& obj, const std::string& ptr, const std::vector<std::string>& allowed,
                   const std::string& what) {
@@ -109,15 +112,13 @@ class Validator {
       return false;
     }
     out = j.get<double>();
-    double mag = std::fabs(out);
-    if (!std::isfinite(out) || mag > double(FLT_MAX)) {
-      sink_.error(ptr, what + " " + j.dump() + " is not a finite float",
-                  "magnitudes up to " + shortest_double(double(FLT_MAX)));
+    if (!is_finite_float(out)) {
+      sink_.error(ptr, what + " " + shortest_double(out) + " is not a finite float", "magnitudes up to 3.4028235e38");
       return false;
     }
-    if (mag != 0.0 && mag < double(FLT_MIN)) {
-      sink_.error(ptr, what + " " + j.dump() + " underflows a float",
-                  "0, or a magnitude of at least " + shortest_double(double(FLT_MIN)));
+    if (underflows_float(out)) {
+      sink_.error(ptr, what + " " + shortest_double(out) + " underflows a float",
+                  "0, or a magnitude of at least 1.17549435e-38");
       return false;
     }
     return true;
@@ -151,6 +152,7 @@ class Validator {
       Param p;
       p.name = it.key();
       p.pointer = ptr;
+      invalid_params_.insert(p.name);  // until it is pushed below: uses of it are not reported again
       if (!is_identifier(p.name)) {
         sink_.error(ptr, "param name " + in_quotes(p.name) + " is not an identifier",
                     "a letter, then letters, digits and single underscores, at most 64 characters");
@@ -162,6 +164,8 @@ class Validator {
         continue;
       }
       check_keys(d, ptr, {"type", "default", "min", "max", "static", "max_count", "description"}, "param");
+      if (d.contains("description") && !d["description"].is_string())
+        sink_.error(pointer_join(ptr, "description"), "\"description\" is " + json_kind(d["description"]), "a string");
       if (!d.contains("type") || !d["type"].is_string()) {
         sink_.error(ptr, "param needs a \"type\"", "\"float\", \"vec3\" or \"vec3_array\"");
         continue;
@@ -226,7 +230,7 @@ class Validator {
           const json& mc = d["max_count"];
           if (!mc.is_number_integer() || mc.get<long long>() < static_cast<long long>(def.size()) ||
               mc.get<long long>() > static_cast<long long>(kMaxArrayLength) || mc.get<long long>() < 1) {
-            sink_.error(pointer_join(ptr, "max_count"), "max_count " + mc.dump() + " is out of range",
+            sink_.error(pointer_join(ptr, "max_count"), "max_count " + value_text(mc) + " is out of range",
                         "a whole number from max(1, the default's length) to " + std::to_string(kMaxArrayLength));
             ok = false;
           } else {
@@ -264,6 +268,7 @@ class Validator {
           ok = false;
         }
       }
+      invalid_params_.erase(p.name);
       if (ok) scene_.params.push_back(std::move(p));
       else scene_.params.push_back(Param{p.name, ptr, p.type, std::vector<double>(n, 0.0), p.min, p.max, p.is_static, 1});
     }
@@ -360,6 +365,8 @@ class Validator {
     std::vector<std::string> allowed = {"op", "description"};
     for (const auto& f : kind->fields) allowed.push_back(f.name);
     check_keys(j, ptr, allowed, kind->op);
+    if (j.contains("description") && !j["description"].is_string())
+      sink_.error(pointer_join(ptr, "description"), "\"description\" is " + json_kind(j["description"]), "a string");
     node.fields.resize(kind->fields.size());
     for (std::size_t i = 0; i < kind->fields.size(); ++i) {
       const FieldSpec& spec = kind->fields[i];
@@ -396,7 +403,7 @@ class Validator {
     }
     std::string name = j["param"].get<std::string>();
     int idx = scene_.find_param(name);
-    if (idx < 0) {
+    if (idx < 0 && !invalid_params_.count(name)) {
       std::vector<std::string> names;
       for (const auto& p : scene_.params) names.push_back(p.name);
       std::string hint = did_you_mean(name, names);
@@ -451,7 +458,7 @@ class Validator {
     double v;
     if (!number(j, ptr, v, spec.name)) return false;
     if (integer && v != std::floor(v)) {
-      sink_.error(ptr, spec.name + " " + j.dump() + " is not a whole number", "a whole number");
+      sink_.error(ptr, spec.name + " " + value_text(j) + " is not a whole number", "a whole number");
       return false;
     }
     if (!spec.range.contains(v)) {
@@ -573,12 +580,13 @@ class Validator {
           return;
         }
         int idx = scene_.find_param(j.get<std::string>());
+        if (idx < 0 && invalid_params_.count(j.get<std::string>())) return;  // its own error says why
         if (idx < 0 || scene_.params[idx].type != ParamType::Vec3Array) {
           std::vector<std::string> names;
           for (const auto& p : scene_.params)
             if (p.type == ParamType::Vec3Array) names.push_back(p.name);
           std::string hint = did_you_mean(j.get<std::string>(), names);
-          sink_.error(ptr, (idx < 0 ? "no param named " : "param is not a vec3_array: ") + j.dump() +
+          sink_.error(ptr, (idx < 0 ? "no param named " : "param is not a vec3_array: ") + in_quotes(j.get<std::string>()) +
                                (hint.empty() ? "" : "; did you mean " + in_quotes(hint) + "?"),
                       "the name of a vec3_array param");
           return;

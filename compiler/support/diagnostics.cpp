@@ -72,6 +72,7 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
   std::string best;
   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (const auto& c : candidates) {
+    if (c == word) continue;  // never the name itself: it is there, so something else is wrong
     std::size_t d = edit_distance(word, c);
     if (d < best_distance) {
       best_distance = d;

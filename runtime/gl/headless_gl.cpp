@@ -153,7 +153,7 @@ GLuint compile_shader(GLenum stage, const std::string& source) {
                            " shader failed to compile:\n" + log + "\nsource:\n" + numbered(source));
 }
 
-// Fragment shader names avoid the compiler's namespaces ("u_" + param name, "sdfc_" helpers, and
+// Fragment shader names avoid the compiler's namespaces ("u_" + param name, "sdfc_" helpers and uniforms, and
 // short temporaries), so no scene can declare something that collides with them.
 const char* const kVertexShader = R"(#version 410 core
 // One triangle that covers the viewport, (-1,-1) (3,-1) (-1,3), made from gl_VertexID: no vertex
@@ -578,9 +578,9 @@ void set_draw_state() {
   glDisable(GL_FRAMEBUFFER_SRGB);
 }
 
-// One full-screen triangle into the bound framebuffer, with u_resolution set to its size.
+// One full-screen triangle into the bound framebuffer, with sdfc_resolution set to its size.
 void draw_full_screen(GLuint program, GLuint vertex_array, int width, int height) {
-  GLint location = glGetUniformLocation(program, "u_resolution");
+  GLint location = glGetUniformLocation(program, kResolutionUniform);
   if (location >= 0) glProgramUniform2f(program, location, static_cast<float>(width), static_cast<float>(height));
   glViewport(0, 0, width, height);
   glUseProgram(program);

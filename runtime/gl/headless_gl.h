@@ -90,7 +90,7 @@ class ImageRenderer {
 
   // As DistanceEvaluator::set_uniform_values.
   bool set_uniform_values(const std::string& name, const std::vector<float>& values);
-  // width*height*4 bytes, rows from the top of the image down; sets u_resolution.
+  // width*height*4 bytes, rows from the top of the image down; sets sdfc_resolution.
   std::vector<unsigned char> render(int width, int height);
   // The same into an RGBA32F target: width*height*4 floats exactly as the shader wrote them (for
   // RenderMode::Geometry), rows from the top down.

@@ -63,7 +63,11 @@ std::string failure_kind(const std::string& failure) { return failure.substr(0, 
 FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t points, bool shrink) {
   FuzzOutcome out;
   out.seed = seed;
-  out.scene = random_scene(seed);
+  // Long unions and arrays now and then, so that culled hierarchies and instance groups are fuzzed.
+  RandomSceneOptions options;
+  options.long_list_probability = 0.04;
+  options.long_array_probability = 0.3;
+  out.scene = random_scene(seed, options);
   out.failure = failure_of(ctx, out.scene, points, seed);
   out.ok = out.failure.empty();
   if (!out.ok && shrink) {

@@ -6,6 +6,8 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "passes/culling.h"
+
 namespace sdfc::physics {
 
 std::uint64_t SplitMix64::next() {
@@ -304,13 +306,18 @@ void World::run_steps(int n, int impulse_every) {
 }
 
 std::vector<double> World::positions_doubles() const {
-  std::vector<double> out;
-  out.reserve(impl_->balls.size() * 3);
+  std::vector<double> body_order;
+  body_order.reserve(impl_->balls.size() * 3);
   for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
     Vec3d p = vd(impl_->balls[i]->getWorldTransform().getOrigin());
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) p = spawn_position(static_cast<int>(i));
-    out.insert(out.end(), p.begin(), p.end());
+    body_order.insert(body_order.end(), p.begin(), p.end());
   }
+  // In spatial order, so that culled instances' groups of consecutive positions are compact
+  // (passes/culling.h); the balls are interchangeable, so the order is the runtime's to choose.
+  std::vector<double> out;
+  out.reserve(body_order.size());
+  for (std::size_t i : spatial_order(body_order)) out.insert(out.end(), body_order.begin() + 3 * i, body_order.begin() + 3 * i + 3);
   return out;
 }
 

@@ -46,6 +46,7 @@ struct Ray {
   std::size_t pixel;  // within the band of rows being drawn
   cpu::V3<T> ro, rd;
   T t = 0;
+  T t_end = 0;  // where the ray leaves the scene's box, or max_distance
   int steps = 0;
   bool hit = false;
 };
@@ -57,8 +58,9 @@ class RowRenderer {
 
   RowRenderer(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
               const std::vector<std::vector<double>>& overrides)
-      : eval_(m, overrides), r_(r), mode_(mode), width_(width), height_(height),
-        step_scale_(static_cast<T>(march_step_factor(r.march, scene_lipschitz(m)))) {}
+      : eval_(m, overrides, r.cull), r_(r), mode_(mode), width_(width), height_(height),
+        step_scale_(static_cast<T>(march_step_factor(r.march, scene_lipschitz(m)))),
+        clip_(ray_clip_sides(scene_bounds(m), r.cull, r)) {}
 
   // Rows [y0, y1) into out (their first pixel) and, when non-null, geometry (the same pixel).
   void render_rows(int y0, int y1, unsigned char* out, PixelGeometry* geometry, CpuRenderStats& stats) {
@@ -147,6 +149,19 @@ class RowRenderer {
   RenderMode mode_;
   int width_, height_;
   T step_scale_;
+  std::vector<ClipSide> clip_;  // the full shader's sdfc_clip sides (none: no clipping)
+
+  // The shader's sdfc_clip, operation for operation.
+  bool clip_ray(const V& ro, const V& rd, T& t0, T& t1) const {
+    for (const auto& s : clip_) {
+      T u = s.sign > 0 ? rd[s.axis] : -rd[s.axis];
+      T w = s.sign > 0 ? static_cast<T>(s.limit) - ro[s.axis] : static_cast<T>(s.limit) + ro[s.axis];
+      if (u > T(1e-20)) t1 = std::min(t1, w / u);
+      else if (u < T(-1e-20)) t0 = std::max(t0, w / u);
+      else if (w < T(0)) return false;
+    }
+    return t0 <= t1;
+  }
 
   T epsilon(T t) const {
     T e = static_cast<T>(r_.march.epsilon);
@@ -161,11 +176,16 @@ class RowRenderer {
 
   // The shader's loop, for all rays at once: each step evaluates every ray still marching.
   void march(std::vector<Ray<T>>& rays, CpuRenderStats& stats) {
-    std::vector<std::size_t> active(rays.size());
-    for (std::size_t i = 0; i < rays.size(); ++i) active[i] = i;
+    const T max_distance = static_cast<T>(r_.march.max_distance);
+    std::vector<std::size_t> active;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      rays[i].t = T(0);
+      rays[i].t_end = max_distance;
+      // A ray that misses the scene's box takes no step.
+      if (clip_.empty() || clip_ray(rays[i].ro, rays[i].rd, rays[i].t, rays[i].t_end)) active.push_back(i);
+    }
     std::vector<V> p;
     std::vector<T> d;
-    const T max_distance = static_cast<T>(r_.march.max_distance);
     for (int i = 0; i < r_.march.max_steps && !active.empty(); ++i) {
       p.resize(active.size());
       for (std::size_t k = 0; k < active.size(); ++k) p[k] = rays[active[k]].ro + rays[active[k]].rd * rays[active[k]].t;
@@ -179,7 +199,7 @@ class RowRenderer {
           continue;
         }
         ray.t += step_scale_ == T(1) ? d[k] : d[k] * step_scale_;
-        if (ray.t > max_distance) continue;
+        if (ray.t > ray.t_end) continue;
         active[kept++] = active[k];
       }
       active.resize(kept);
@@ -222,10 +242,15 @@ class RowRenderer {
     std::vector<V> ro(pos.size());
     for (std::size_t i = 0; i < pos.size(); ++i) ro[i] = pos[i] + n[i] * T(0.002);
     std::vector<T> t(pos.size(), T(0.01)), res(pos.size(), T(1));
-    std::vector<std::size_t> active(pos.size());
-    for (std::size_t i = 0; i < pos.size(); ++i) active[i] = i;
     const bool soft = r_.shadows == Shadows::Soft;
     const T k = static_cast<T>(r_.shadow_softness), max_distance = static_cast<T>(r_.march.max_distance);
+    // Shadow rays end where they leave the scene's box; one that misses it is lit.
+    std::vector<T> t_end(pos.size(), max_distance);
+    std::vector<std::size_t> active;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      T t_start = T(0);
+      if (clip_.empty() || clip_ray(ro[i], dir, t_start, t_end[i])) active.push_back(i);
+    }
     std::vector<V> p;
     std::vector<T> h;
     for (int i = 0; i < 128 && !active.empty(); ++i) {
@@ -242,11 +267,11 @@ class RowRenderer {
             continue;
           }
           t[j] += h[a];
-          if (t[j] > max_distance) continue;
+          if (t[j] > t_end[j]) continue;
         } else {
           res[j] = std::min(res[j], k * h[a] / t[j]);
           t[j] += std::min(std::max(h[a], T(0.01)), T(0.5));
-          if (res[j] < T(0.001) || t[j] > max_distance) continue;
+          if (res[j] < T(0.001) || t[j] > t_end[j]) continue;
         }
         active[kept++] = j;
       }

@@ -83,12 +83,14 @@ bool SceneState::load(const std::string& path, const SceneState* previous, std::
   }
   RenderChoices choices;
   choices.march = scene.render_settings.march;
+  choices.cull = scene.render_settings.cull;
   if (previous) {
     if (same_march(previous->file_render().march, scene.render_settings.march)) choices.march = previous->choices_.march;
     choices.mode = previous->choices_.mode;
     choices.shadows = previous->choices_.shadows;
     choices.ambient_occlusion = previous->choices_.ambient_occlusion;
     choices.fog = previous->choices_.fog;
+    if (previous->file_render().cull == scene.render_settings.cull) choices.cull = previous->choices_.cull;
   }
   path_ = path;
   doc_ = std::move(doc);
@@ -131,6 +133,7 @@ bool SceneState::compile(CompiledScene& out, std::string* diagnostics) const {
   if (!choices_.shadows) r.shadows = Shadows::None;
   if (!choices_.ambient_occlusion) r.ambient_occlusion = false;
   if (!choices_.fog) r.fog = false;
+  r.cull = choices_.cull;
   CompileOptions options;
   options.target = Target::Glsl410;
   options.full_shader = true;

@@ -33,6 +33,8 @@ struct RenderChoices {
   RenderMode mode = RenderMode::Shaded;
   // Switching one off removes an effect the file enables; switching it on never adds one the file lacks.
   bool shadows = true, ambient_occlusion = true, fog = true;
+  // Bounds culling and ray clipping (the render block's "cull"); off shows what they save.
+  bool cull = true;
 };
 
 struct CompiledScene {

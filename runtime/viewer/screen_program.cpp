@@ -1,4 +1,5 @@
 #include "viewer/screen_program.h"
+#include "glsl/emit.h"
 
 #include <algorithm>
 #include <chrono>
@@ -71,6 +72,7 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
   glGenVertexArrays(1, &p->vertex_array_);
 
   glUseProgram(p->program_);
+  p->uniforms_ = scene.uniforms;
   for (const auto& u : scene.uniforms) {
     GLint loc = glGetUniformLocation(p->program_, u.name.c_str());
     if (loc < 0) continue;  // optimised out by the driver
@@ -82,13 +84,13 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
       glUniform1i(loc, u.default_value.empty() ? 0 : static_cast<GLint>(u.default_value[0]));
     } else if (u.role == "param") {
       p->slots_.push_back({Feed::Param, u.param, u.type == "vec3" ? 3 : 1, loc});
-    } else if (u.name == "u_resolution") {
+    } else if (u.name == kResolutionUniform) {
       p->slots_.push_back({Feed::Resolution, "", 2, loc});
-    } else if (u.name == "u_camera_position") {
+    } else if (u.name == kCameraPositionUniform) {
       p->slots_.push_back({Feed::CameraPosition, "", 3, loc});
-    } else if (u.name == "u_camera_target") {
+    } else if (u.name == kCameraTargetUniform) {
       p->slots_.push_back({Feed::CameraTarget, "", 3, loc});
-    } else if (u.name == "u_camera_fov") {
+    } else if (u.name == kCameraFovUniform) {
       p->slots_.push_back({Feed::CameraFov, "", 1, loc});
     }
   }
@@ -140,10 +142,13 @@ void ScreenProgram::draw(const SceneState& state, const OrbitCamera& camera, int
 
 void ScreenProgram::set_positions(const std::string& param, const std::vector<float>& xyz) const {
   glUseProgram(program_);
-  GLint positions = glGetUniformLocation(program_, ("u_" + param).c_str());
-  GLint count = glGetUniformLocation(program_, ("u_" + param + "_count").c_str());
+  GLint positions = glGetUniformLocation(program_, param_uniform_name(param).c_str());
+  GLint count = glGetUniformLocation(program_, param_count_uniform_name(param).c_str());
   if (positions >= 0 && !xyz.empty()) glUniform3fv(positions, static_cast<GLsizei>(xyz.size() / 3), xyz.data());
   if (count >= 0) glUniform1i(count, static_cast<GLint>(xyz.size() / 3));
+  GLint groups = glGetUniformLocation(program_, param_groups_uniform_name(param).c_str());
+  std::vector<float> boxes = instance_groups_for(uniforms_, param, xyz);
+  if (groups >= 0 && !boxes.empty()) glUniform3fv(groups, static_cast<GLsizei>(boxes.size() / 3), boxes.data());
 }
 
 }  // namespace sdfc::viewer

@@ -22,7 +22,8 @@ class ScreenProgram {
   // Draws into the bound framebuffer, `width` x `height` pixels, with the state's slider values.
   void draw(const SceneState& state, const OrbitCamera& camera, int width, int height) const;
 
-  // Uploads an array param's positions (3 floats each) and its active count, e.g. from physics.
+  // Uploads an array param's positions (3 floats each), its active count and, when its instances
+  // are culled, their group boxes, e.g. from physics.
   void set_positions(const std::string& param, const std::vector<float>& xyz) const;
 
   double link_ms = 0;  // GL compile and link time
@@ -37,6 +38,7 @@ class ScreenProgram {
     int location;
   };
   unsigned program_ = 0, vertex_array_ = 0;
+  std::vector<UniformInfo> uniforms_;  // for the groups uniform of culled instances
   std::vector<Slot> slots_;  // the uniforms set every frame
 };
 

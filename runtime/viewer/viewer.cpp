@@ -239,6 +239,7 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
       m.step_scale = std::clamp(static_cast<double>(scale), 0.01, 2.0);
       r.recompile = true;
     }
+    if (ImGui::Checkbox("bounds culling", &state.choices().cull)) r.recompile = true;
   }
 
   if (ImGui::CollapsingHeader("Camera")) {

@@ -28,32 +28,52 @@ float sdfc_smin_exponential(float a, float b, float k) {
   float m = min(a, b);
   return m - k * log2(exp2((m - a) / k) + exp2((m - b) / k));
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+}
 float sceneSDF(vec3 p) {
   float d0 = sdfc_sphere(p, 1.0);
-  vec3 p0 = p - vec3(1.0, 0.0, 0.0);
-  float d1 = sdfc_box(p0, vec3(0.6));
-  float d2 = sdfc_smin_quadratic(d0, d1, u_k);
-  vec3 p1 = p - vec3(0.0, 1.0, 0.0);
-  float d3 = sdfc_torus(p1, 0.7, 0.2);
-  float d4 = sdfc_smin_quadratic(d2, d3, u_k);
-  vec3 p2 = p - vec3(4.0, 0.0, 0.0);
-  float d5 = sdfc_sphere(p2, 1.0);
-  vec3 p3 = p2 - vec3(1.0, 0.0, 0.0);
-  float d6 = sdfc_box(p3, vec3(0.6));
-  float d7 = -sdfc_smin_cubic(-d5, -d6, 0.2);
-  vec3 p4 = p - vec3(8.0, 0.0, 0.0);
-  float d8 = sdfc_sphere(p4, 1.0);
-  vec3 p5 = p4 - vec3(1.0, 0.0, 0.0);
-  float d9 = sdfc_box(p5, vec3(0.6));
-  float d10 = -sdfc_smin_exponential(-d8, d9, 0.25);
-  vec3 p6 = p4 - vec3(0.0, 1.0, 0.0);
-  float d11 = sdfc_torus(p6, 0.7, 0.2);
-  float d12 = -sdfc_smin_exponential(-d10, d11, 0.25);
-  vec3 p7 = p - vec3(12.0, 0.0, 0.0);
-  float d13 = sdfc_sphere(p7, 1.0);
-  vec3 p8 = p7 - vec3(1.0, 0.0, 0.0);
-  float d14 = sdfc_box(p8, vec3(0.6));
-  float d15 = max(d13, d14);
-  float d16 = min(min(min(d4, d7), d12), d15);
-  return d16;
+  float d1 = d0;
+  if (sdfc_box_distance(p, vec3(-0.900016, -0.60001606, -0.900016), vec3(1.6000161, 1.200016, 0.900016)) <= max(d1 + 1.0, 0.0)) {
+    vec3 p0 = p - vec3(1.0, 0.0, 0.0);
+    float d2 = sdfc_box(p0, vec3(0.6));
+    d1 = sdfc_smin_quadratic(d1, d2, u_k);
+    vec3 p1 = p - vec3(0.0, 1.0, 0.0);
+    float d3 = sdfc_torus(p1, 0.7, 0.2);
+    d1 = sdfc_smin_quadratic(d1, d3, u_k);
+  }
+  float d4 = d1;
+  if (sdfc_box_distance(p, vec3(4.3998637, -1.000136, -1.000136), vec3(13.600137, 1.000136, 1.000136)) <= max(d4, 0.0)) {
+    if (sdfc_box_distance(p, vec3(4.399944, -0.60005605, -0.60005605), vec3(5.600056, 0.60005605, 0.60005605)) <= max(d4, 0.0)) {
+      vec3 p2 = p - vec3(4.0, 0.0, 0.0);
+      float d5 = sdfc_sphere(p2, 1.0);
+      vec3 p3 = p2 - vec3(1.0, 0.0, 0.0);
+      float d6 = sdfc_box(p3, vec3(0.6));
+      float d7 = -sdfc_smin_cubic(-d5, -d6, 0.2);
+      d4 = min(d4, d7);
+    }
+    if (sdfc_box_distance(p, vec3(6.9998636, -1.000136, -1.000136), vec3(13.600137, 1.000136, 1.000136)) <= max(d4, 0.0)) {
+      if (sdfc_box_distance(p, vec3(6.99991, -1.00009, -1.00009), vec3(9.000091, 1.00009, 1.00009)) <= max(d4, 0.0)) {
+        vec3 p4 = p - vec3(8.0, 0.0, 0.0);
+        float d8 = sdfc_sphere(p4, 1.0);
+        vec3 p5 = p4 - vec3(1.0, 0.0, 0.0);
+        float d9 = sdfc_box(p5, vec3(0.6));
+        float d10 = -sdfc_smin_exponential(-d8, d9, 0.25);
+        vec3 p6 = p4 - vec3(0.0, 1.0, 0.0);
+        float d11 = sdfc_torus(p6, 0.7, 0.2);
+        float d12 = -sdfc_smin_exponential(-d10, d11, 0.25);
+        d4 = min(d4, d12);
+      }
+      if (sdfc_box_distance(p, vec3(12.399863, -0.60013604, -0.60013604), vec3(13.600137, 0.60013604, 0.60013604)) <= max(d4, 0.0)) {
+        vec3 p7 = p - vec3(12.0, 0.0, 0.0);
+        float d13 = sdfc_sphere(p7, 1.0);
+        vec3 p8 = p7 - vec3(1.0, 0.0, 0.0);
+        float d14 = sdfc_box(p8, vec3(0.6));
+        float d15 = max(d13, d14);
+        d4 = min(d4, d15);
+      }
+    }
+  }
+  return d4;
 }

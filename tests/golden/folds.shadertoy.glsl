@@ -15,6 +15,10 @@ float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
   float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
   return length(pa - ba * h) - r;
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+}
 // Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {
   return c > 0.0 ? mod(x + 0.5 * c, c) - 0.5 * c : x;
@@ -36,11 +40,15 @@ float sceneSDF(vec3 p) {
   vec3 v0 = vec3(u_period, 0.0, u_period);
   vec3 p0 = sdfc_repeat(p, v0);
   float d0 = sdfc_sphere(p0, 0.4);
-  vec3 p1 = sdfc_repeat_finite(p, vec3(1.5, 0.0, 1.5), vec3(3.0, 1.0, 4.0));
-  float d1 = sdfc_round_box(p1, vec3(0.5), 0.1);
-  vec3 p2 = vec3(abs(p.x), abs(p.y), abs(p.z));
-  vec3 p3 = p2 - vec3(2.0);
-  float d2 = sdfc_capsule(p3, vec3(0.0, -0.5, 0.0), vec3(0.0, 0.5, 0.0), 0.2);
-  float d3 = min(min(d0, d1), d2);
-  return d3;
+  float d1 = d0;
+  if (sdfc_box_distance(p, vec3(-2.2000277, -2.7000277, -2.7500277), vec3(2.2000277, 2.7000277, 2.7500277)) <= max(d1, 0.0)) {
+    vec3 p1 = sdfc_repeat_finite(p, vec3(1.5, 0.0, 1.5), vec3(3.0, 1.0, 4.0));
+    float d2 = sdfc_round_box(p1, vec3(0.5), 0.1);
+    d1 = min(d1, d2);
+    vec3 p2 = vec3(abs(p.x), abs(p.y), abs(p.z));
+    vec3 p3 = p2 - vec3(2.0);
+    float d3 = sdfc_capsule(p3, vec3(0.0, -0.5, 0.0), vec3(0.0, 0.5, 0.0), 0.2);
+    d1 = min(d1, d3);
+  }
+  return d1;
 }

@@ -2,7 +2,8 @@
 // float sceneSDF(vec3 p): signed distance to the scene at p.
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   vec3 u_balls[16];
-  int u_balls_count;
+  int sdfc_count_balls;
+  vec3 sdfc_groups_balls[8];
 };
 const vec3 sdfc_points0[3] = vec3[3](vec3(0.0, 3.0, 0.0), vec3(0.8, 3.0, 0.0), vec3(1.6, 3.0, 0.0));
 float sdfc_sphere(vec3 p, float r) {
@@ -18,25 +19,35 @@ float sdfc_smin_exponential(float a, float b, float k) {
   float m = min(a, b);
   return m - k * log2(exp2((m - a) / k) + exp2((m - b) / k));
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+}
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;
-  int n0 = min(u_balls_count, 16);
+  int n0 = min(sdfc_count_balls, 16);
   if (n0 > 0) {
     vec3 p0 = p - u_balls[0];
     float d1 = sdfc_sphere(p0, 0.5);
     d0 = d1;
-    for (int i0 = 1; i0 < n0; ++i0) {
-      vec3 p1 = p - u_balls[i0];
-      float d2 = sdfc_sphere(p1, 0.5);
-      d0 = min(d0, d2);
+    for (int g0 = 0; g0 < 4; ++g0) {
+      int i0 = g0 * 4;
+      if (i0 >= n0) break;
+      if (sdfc_box_distance(p, sdfc_groups_balls[2 * g0] + vec3(-0.50001, -0.50001, -0.50001), sdfc_groups_balls[2 * g0 + 1] + vec3(0.50001, 0.50001, 0.50001)) <= max(d0, 0.0)) {
+        for (int i1 = max(i0, 1); i1 < min(i0 + 4, n0); ++i1) {
+          vec3 p1 = p - u_balls[i1];
+          float d2 = sdfc_sphere(p1, 0.5);
+          d0 = min(d0, d2);
+        }
+      }
     }
   }
   float d3 = 1e+30;
   vec3 p2 = p - sdfc_points0[0];
   float d4 = sdfc_box(p2, vec3(0.3));
   d3 = d4;
-  for (int i1 = 1; i1 < 3; ++i1) {
-    vec3 p3 = p - sdfc_points0[i1];
+  for (int i2 = 1; i2 < 3; ++i2) {
+    vec3 p3 = p - sdfc_points0[i2];
     float d5 = sdfc_box(p3, vec3(0.3));
     d3 = sdfc_smin_exponential(d3, d5, 0.4);
   }

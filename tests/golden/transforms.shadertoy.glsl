@@ -42,7 +42,8 @@ float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
   vec2 k1 = vec2(r2, h);
   vec2 k2 = vec2(r2 - r1, 2.0 * h);
   vec2 ca = vec2(q.x - min(q.x, q.y < 0.0 ? r1 : r2), abs(q.y) - h);
-  vec2 cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / dot(k2, k2), 0.0, 1.0);
+  float kk = dot(k2, k2);  // 0 in float for a tiny point-like cone
+  vec2 cb = q - k1 + k2 * (kk > 0.0 ? clamp(dot(k1 - q, k2) / kk, 0.0, 1.0) : 0.0);
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
   return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
 }
@@ -63,26 +64,50 @@ float sdfc_octahedron(vec3 p, float s) {
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return length(vec3(q.x, q.y - s + k, q.z - k));
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+}
 float sceneSDF(vec3 p) {
   mat3 v0 = sdfc_rotation_axis_angle(vec3(0.0, 1.0, 0.0), u_spin);
   mat3 v1 = sdfc_rotation_euler(u_tilt);
   vec3 v2 = vec3(u_shift, 1.0, 0.0);
-  vec3 p0 = v0 * p;
-  float d0 = sdfc_box(p0, vec3(1.0, 0.5, 0.25));
-  vec3 p1 = v1 * p;
-  float d1 = sdfc_capped_cylinder(p1, 1.0, 0.3);
-  vec3 p2 = mat3(0.70710677, 0.0, 0.70710677, 0.0, 1.0, 0.0, -0.70710677, 0.0, 0.70710677) * p;
-  float d2 = sdfc_octahedron(p2, 0.8);
-  vec3 p3 = p / 2.0;
-  float d3 = sdfc_sphere(p3, 0.5);
-  float d4 = abs(d3) - 0.05;
-  float d5 = d4 * 2.0;
-  float d6 = sdfc_capped_cone(p, 0.5, 0.6, 0.2);
-  float d7 = d6 - 0.1;
-  vec3 p4 = vec3(abs(p.x - vec3(2.0, 0.0, 0.0).x) + vec3(2.0, 0.0, 0.0).x, abs(p.y - vec3(2.0, 0.0, 0.0).y) + vec3(2.0, 0.0, 0.0).y, p.z);
-  vec3 p5 = p4 - v2;
-  float d8 = sdfc_ellipsoid(p5, vec3(0.5, 0.3, 0.4));
-  float d9 = dot(p, vec3(0.0, 0.70710677, 0.70710677)) - (-3.0);
-  float d10 = min(min(min(min(min(min(d0, d1), d2), d5), d7), d8), d9);
-  return d10;
+  float d0 = dot(p, vec3(0.0, 0.70710677, 0.70710677)) - (-3.0);
+  float d1 = d0;
+  if (0.59999996 * sdfc_box_distance(p, vec3(-1.145669, -1.3000251, -1.145669), vec3(2.500025, 1.3000251, 1.145669)) <= max(d1, 0.0)) {
+    if (sdfc_box_distance(p, vec3(-1.1456554, -1.1456554, -1.1456554), vec3(1.1456554, 1.1456554, 1.1456554)) <= max(d1, 0.0)) {
+      if (sdfc_box_distance(p, vec3(-1.1456554, -1.1456554, -1.1456554), vec3(1.1456554, 1.1456554, 1.1456554)) <= max(d1, 0.0)) {
+        vec3 p0 = v0 * p;
+        float d2 = sdfc_box(p0, vec3(1.0, 0.5, 0.25));
+        d1 = min(d1, d2);
+      }
+      if (sdfc_box_distance(p, vec3(-1.1313822, -1.0862894, -1.1313822), vec3(1.1313822, 1.0862894, 1.1313822)) <= max(d1, 0.0)) {
+        vec3 p1 = v1 * p;
+        float d3 = sdfc_capped_cylinder(p1, 1.0, 0.3);
+        d1 = min(d1, d3);
+        vec3 p2 = mat3(0.70710677, 0.0, 0.70710677, 0.0, 1.0, 0.0, -0.70710677, 0.0, 0.70710677) * p;
+        float d4 = sdfc_octahedron(p2, 0.8);
+        d1 = min(d1, d4);
+      }
+    }
+    if (0.59999996 * sdfc_box_distance(p, vec3(-1.100025, -1.3000251, -1.100025), vec3(2.500025, 1.3000251, 1.100025)) <= max(d1, 0.0)) {
+      if (sdfc_box_distance(p, vec3(-1.1000111, -1.1000111, -1.1000111), vec3(1.1000111, 1.1000111, 1.1000111)) <= max(d1, 0.0)) {
+        vec3 p3 = p / 2.0;
+        float d5 = sdfc_sphere(p3, 0.5);
+        float d6 = abs(d5) - 0.05;
+        float d7 = d6 * 2.0;
+        d1 = min(d1, d7);
+      }
+      if (0.59999996 * sdfc_box_distance(p, vec3(-0.700025, -1.3000251, -0.700025), vec3(2.500025, 1.3000251, 0.700025)) <= max(d1, 0.0)) {
+        float d8 = sdfc_capped_cone(p, 0.5, 0.6, 0.2);
+        float d9 = d8 - 0.1;
+        d1 = min(d1, d9);
+        vec3 p4 = vec3(abs(p.x - vec3(2.0, 0.0, 0.0).x) + vec3(2.0, 0.0, 0.0).x, abs(p.y - vec3(2.0, 0.0, 0.0).y) + vec3(2.0, 0.0, 0.0).y, p.z);
+        vec3 p5 = p4 - v2;
+        float d10 = sdfc_ellipsoid(p5, vec3(0.5, 0.3, 0.4));
+        d1 = min(d1, d10);
+      }
+    }
+  }
+  return d1;
 }

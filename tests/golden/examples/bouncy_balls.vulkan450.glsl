@@ -2,7 +2,8 @@
 // float sceneSDF(vec3 p): signed distance to the scene at p.
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   vec3 u_balls[64];
-  int u_balls_count;
+  int sdfc_count_balls;
+  vec3 sdfc_groups_balls[16];
   float u_blending;
   float u_visible_size;
 };
@@ -13,17 +14,27 @@ float sdfc_smin_quadratic(float a, float b, float k) {
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   return min(a, b) - h * h * k * 0.25;
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+}
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;
-  int n0 = min(u_balls_count, 64);
+  int n0 = min(sdfc_count_balls, 64);
   if (n0 > 0) {
     vec3 p0 = p - u_balls[0];
     float d1 = sdfc_sphere(p0, u_visible_size);
     d0 = d1;
-    for (int i0 = 1; i0 < n0; ++i0) {
-      vec3 p1 = p - u_balls[i0];
-      float d2 = sdfc_sphere(p1, u_visible_size);
-      d0 = sdfc_smin_quadratic(d0, d2, u_blending);
+    for (int g0 = 0; g0 < 8; ++g0) {
+      int i0 = g0 * 8;
+      if (i0 >= n0) break;
+      if (sdfc_box_distance(p, sdfc_groups_balls[2 * g0] + vec3(-1.500015, -1.500015, -1.500015), sdfc_groups_balls[2 * g0 + 1] + vec3(1.500015, 1.500015, 1.500015)) <= max(d0 + 2.0, 0.0)) {
+        for (int i1 = max(i0, 1); i1 < min(i0 + 8, n0); ++i1) {
+          vec3 p1 = p - u_balls[i1];
+          float d2 = sdfc_sphere(p1, u_visible_size);
+          d0 = sdfc_smin_quadratic(d0, d2, u_blending);
+        }
+      }
     }
   }
   return d0;

@@ -11,14 +11,27 @@ float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
   vec2 q = vec2(length(p.xz) - major_radius, p.y);
   return length(q) - minor_radius;
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return length(max(max(lo - p, p - hi), 0.0));
+}
 float sceneSDF(vec3 p) {
   vec3 p0 = p - vec3(-2.5, 0.0, 0.0);
   float d0 = sdfc_box(p0, vec3(0.8));
-  float d1 = sdfc_sphere(p, 1.0);
-  vec3 p1 = p - vec3(2.5, 0.0, 0.0);
-  vec3 p2 = mat3(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0) * p1;
-  float d2 = sdfc_torus(p2, 0.8, 0.25);
-  float d3 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
-  float d4 = min(min(min(d0, d1), d2), d3);
-  return d4;
+  float d1 = d0;
+  if (sdfc_box_distance(p, vec3(-1e+30, -1e+30, -1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
+    if (sdfc_box_distance(p, vec3(-1.00001, -1.00001, -1.00001), vec3(1.00001, 1.00001, 1.00001)) <= max(d1, 0.0)) {
+      float d2 = sdfc_sphere(p, 1.0);
+      d1 = min(d1, d2);
+    }
+    if (sdfc_box_distance(p, vec3(-1e+30, -1e+30, -1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
+      float d3 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
+      d1 = min(d1, d3);
+      vec3 p1 = p - vec3(2.5, 0.0, 0.0);
+      vec3 p2 = mat3(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0) * p1;
+      float d4 = sdfc_torus(p2, 0.8, 0.25);
+      d1 = min(d1, d4);
+    }
+  }
+  return d1;
 }

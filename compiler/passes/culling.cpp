@@ -1,0 +1,258 @@
+// Builds the culling plan (passes/culling.h) from the bounds analysis: a binary hierarchy over each
+// large union's children, split at the median of the children's box centres along the widest axis
+// (unions) or at the middle of the child list (smooth unions, whose order is kept).
+#include "passes/culling.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <numeric>
+
+#include "passes/pass.h"
+
+namespace sdfc {
+
+namespace {
+
+constexpr double kUnboundedSide = 1e30;
+
+// Children with more shape nodes below them than this are tested one by one; cheaper children are
+// tested in pairs, as a box test costs about as much as a translated primitive.
+constexpr std::size_t kExpensiveChild = 6;
+
+CullBox to_float(const Bounds& b) {
+  CullBox c;
+  if (b.empty) {  // nowhere: a box no point is near (1e18: its distance squared stays a float)
+    c.lo = {1e18f, 1e18f, 1e18f};
+    c.hi = {1e18f, 1e18f, 1e18f};
+    c.always = false;
+    return c;
+  }
+  c.always = !b.any_side();
+  double size = 1;
+  for (int a = 0; a < 3; ++a)
+    for (double v : {b.lo[a], b.hi[a]})
+      if (std::isfinite(v)) size = std::max(size, std::fabs(v));
+  // A margin for the float rounding of the test and of the children (a few hundred ulps of the
+  // box's magnitude), then outward rounding to float.
+  double pad = 1e-5 * size;
+  for (std::size_t a = 0; a < 3; ++a) {
+    double lo = std::isfinite(b.lo[a]) ? b.lo[a] - pad : -kUnboundedSide;
+    double hi = std::isfinite(b.hi[a]) ? b.hi[a] + pad : kUnboundedSide;
+    float flo = static_cast<float>(lo), fhi = static_cast<float>(hi);
+    if (flo > lo) flo = std::nextafter(flo, -FLT_MAX);
+    if (fhi < hi) fhi = std::nextafter(fhi, FLT_MAX);
+    c.lo[a] = flo, c.hi[a] = fhi;
+  }
+  // Growth rounded down: the test may only under-estimate how far a child is.
+  float g = static_cast<float>(b.growth);
+  if (g > b.growth) g = std::nextafter(g, 0.0f);
+  c.growth = g;
+  return c;
+}
+
+struct Builder {
+  const std::vector<Bounds>& kid_bounds;  // per position in the node's kids
+  const std::vector<std::size_t>& kid_cost;
+  bool reorder;
+  UnionCulling& out;
+
+  Bounds range_bounds(std::uint32_t begin, std::uint32_t end) const {
+    Bounds b = kid_bounds[out.order[begin]];
+    for (std::uint32_t i = begin + 1; i < end; ++i) b = hull(b, kid_bounds[out.order[i]]);
+    return b;
+  }
+  bool splits(std::uint32_t begin, std::uint32_t end) const {
+    if (end - begin > 2) return true;
+    if (end - begin < 2) return false;
+    return kid_cost[out.order[begin]] > kExpensiveChild || kid_cost[out.order[begin + 1]] > kExpensiveChild;
+  }
+  // Builds the group over order[begin, end) and returns its index. An explicit work list rather
+  // than recursion would not be shorter; the depth is log2 of the child count.
+  std::int32_t build(std::uint32_t begin, std::uint32_t end) {
+    auto index = static_cast<std::int32_t>(out.groups.size());
+    out.groups.push_back({begin, end, -1, -1, to_float(range_bounds(begin, end))});
+    auto boxed = [&](std::uint32_t i) { return kid_bounds[out.order[i]].any_side() || kid_bounds[out.order[i]].empty; };
+    std::uint32_t first_boxed = begin;
+    while (reorder && first_boxed < end && !boxed(first_boxed)) ++first_boxed;
+    if (reorder && first_boxed == end) return index;  // none has a box: evaluated together
+    if (!splits(begin, end)) return index;
+    std::uint32_t mid = begin + (end - begin) / 2;
+    if (reorder && first_boxed > begin) {
+      mid = first_boxed;  // the children without a box (first in the order) apart from the rest
+    } else if (reorder) {
+      // Median split along the widest spread of the children's box centres.
+      auto centre = [&](std::uint32_t kid, int a) {
+        const Bounds& b = kid_bounds[kid];
+        return b.empty || !b.bounded(a) ? 0.0 : 0.5 * (b.lo[a] + b.hi[a]);
+      };
+      int axis = 0;
+      double widest = -1;
+      for (int a = 0; a < 3; ++a) {
+        double lo = kInf, hi = -kInf;
+        for (std::uint32_t i = begin; i < end; ++i) lo = std::min(lo, centre(out.order[i], a)), hi = std::max(hi, centre(out.order[i], a));
+        if (hi - lo > widest) widest = hi - lo, axis = a;
+      }
+      std::nth_element(out.order.begin() + begin, out.order.begin() + mid, out.order.begin() + end,
+                       [&](std::uint32_t x, std::uint32_t y) {
+                         double cx = centre(x, axis), cy = centre(y, axis);
+                         return cx < cy || (cx == cy && x < y);
+                       });
+    }
+    std::int32_t left = build(begin, mid);
+    std::int32_t right = build(mid, end);
+    out.groups[static_cast<std::size_t>(index)].left = left;
+    out.groups[static_cast<std::size_t>(index)].right = right;
+    return index;
+  }
+};
+
+}  // namespace
+
+std::size_t instance_group_size(std::size_t max_count) {
+  auto s = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(max_count))));
+  return std::clamp<std::size_t>(s, 4, 32);
+}
+
+namespace {
+template <typename P>
+std::vector<float> group_boxes(const P* pos, std::size_t count, std::size_t size, std::size_t groups) {
+  std::vector<float> out(groups * 6, 1e18f);
+  for (std::size_t g = 0; g < groups; ++g) {
+    std::size_t first = g * size, last = std::min(count, first + size);
+    if (first >= last) continue;
+    for (std::size_t a = 0; a < 3; ++a) {
+      double lo = kInf, hi = -kInf;
+      for (std::size_t i = first; i < last; ++i) {
+        double v = static_cast<double>(pos[3 * i + a]);
+        lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+      // Padded as the union boxes are, and beyond the float rounding of adding the child's box.
+      double pad = 1e-5 * std::max({1.0, std::fabs(lo), std::fabs(hi)});
+      float flo = static_cast<float>(lo - pad), fhi = static_cast<float>(hi + pad);
+      if (flo > lo - pad) flo = std::nextafter(flo, -FLT_MAX);
+      if (fhi < hi + pad) fhi = std::nextafter(fhi, FLT_MAX);
+      out[6 * g + a] = flo;
+      out[6 * g + 3 + a] = fhi;
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<float> instance_group_boxes(const float* p, std::size_t count, std::size_t size, std::size_t groups) {
+  return group_boxes(p, count, size, groups);
+}
+std::vector<float> instance_group_boxes(const double* p, std::size_t count, std::size_t size, std::size_t groups) {
+  return group_boxes(p, count, size, groups);
+}
+
+std::vector<std::size_t> spatial_order(const std::vector<double>& pos) {
+  std::size_t n = pos.size() / 3;
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], pos[3 * i + a]), hi[a] = std::max(hi[a], pos[3 * i + a]);
+  // 10 bits per axis, interleaved.
+  auto spread = [](std::uint64_t v) {
+    std::uint64_t r = 0;
+    for (int b = 0; b < 10; ++b) r |= ((v >> b) & 1u) << (3 * b);
+    return r;
+  };
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t c = 0;
+    for (int a = 0; a < 3; ++a) {
+      double span = hi[a] - lo[a];
+      double t = span > 0 && std::isfinite(span) ? (pos[3 * i + a] - lo[a]) / span : 0.0;
+      auto cell = static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * 1023.0);
+      c |= spread(cell) << a;
+    }
+    code[i] = c;
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return code[a] < code[b]; });
+  return order;
+}
+
+CullPlan plan_culling(const Module& m) {
+  CullPlan plan;
+  plan.index.assign(m.size(), -1);
+  plan.instances_node.assign(m.size(), false);
+  std::vector<Bounds> bounds = shape_bounds(m);
+  // Shape nodes below each node (counting shared ones again): what a skipped child saves.
+  std::vector<std::size_t> cost(m.size(), 0);
+  for (NodeId id = 0; id < m.size(); ++id) {
+    const Node& n = m.node(id);
+    if (!n.is_shape) continue;
+    cost[id] = 1;
+    for (NodeId k : n.kids) cost[id] = std::min<std::size_t>(cost[id] + cost[k], 1u << 30);
+  }
+  // The largest blend radius of a k arg (infinite: no culling).
+  auto k_max_of = [&](NodeId k_arg) {
+    const Node& k = m.node(k_arg);
+    if (k.is_const()) return k.data[0];
+    const Param& p = m.params[static_cast<std::size_t>(k.attrs[attr::kParam])];
+    return p.max.empty() ? kInf : p.max[0];
+  };
+  auto reach_of = [](double k_max) {
+    float reach = static_cast<float>(std::max(0.0, k_max));
+    return reach < k_max ? std::nextafter(reach, FLT_MAX) : reach;
+  };
+  for (NodeId id = 0; id < m.size(); ++id) {
+    const Node& n = m.node(id);
+    if (n.is_shape && n.kind() == KindId::Instances) {
+      const Node& positions = m.node(n.args[0]);
+      std::size_t count = positions.is_const() ? positions.data.size() / 3
+                                               : m.params[static_cast<std::size_t>(positions.attrs[attr::kParam])].max_count;
+      bool smooth = n.attrs[attr::kCombine] == 1;
+      if (count < kMinCulledInstances || !bounds[n.kids[0]].any_side()) continue;
+      if (smooth && n.attrs[attr::kInstancesKernel] == static_cast<int>(Kernel::Exponential)) continue;
+      double k_max = smooth ? k_max_of(n.args[1]) : 0.0;
+      if (!(k_max < 1e30)) continue;
+      InstancesCulling c;
+      c.group_size = instance_group_size(count);
+      c.group_count = (count + c.group_size - 1) / c.group_size;
+      c.child = to_float(bounds[n.kids[0]]);
+      c.reach = smooth ? reach_of(k_max) : 0.0f;
+      plan.index[id] = static_cast<std::int32_t>(plan.instances.size());
+      plan.instances_node[id] = true;
+      plan.instances.push_back(c);
+      continue;
+    }
+    if (!n.is_shape || n.kids.size() < kMinCulledChildren) continue;
+    bool smooth = n.kind() == KindId::SmoothUnion;
+    if (n.kind() != KindId::Union && !smooth) continue;
+    UnionCulling u;
+    if (smooth) {
+      // The exponential kernel blends every child everywhere: skipping one changes the value.
+      if (n.attrs[attr::kKernel] == static_cast<int>(Kernel::Exponential)) continue;
+      double k_max = k_max_of(n.args[0]);
+      if (!(k_max < 1e30)) continue;
+      u.reach = reach_of(k_max);
+    }
+    std::vector<Bounds> kid_bounds;
+    std::vector<std::size_t> kid_cost;
+    std::size_t boxed = 0;
+    for (NodeId k : n.kids) {
+      kid_bounds.push_back(bounds[k]);
+      kid_cost.push_back(cost[k]);
+      boxed += bounds[k].any_side() || bounds[k].empty;
+    }
+    if (boxed < 2) continue;
+    u.order.resize(n.kids.size());
+    std::iota(u.order.begin(), u.order.end(), 0u);
+    if (!smooth) {
+      // Children without a box first: they are evaluated anyway, and the first seeds the value.
+      std::stable_partition(u.order.begin(), u.order.end(),
+                            [&](std::uint32_t i) { return !(kid_bounds[i].any_side() || kid_bounds[i].empty); });
+    }
+    Builder b{kid_bounds, kid_cost, !smooth, u};
+    b.build(1, static_cast<std::uint32_t>(u.order.size()));
+    plan.index[id] = static_cast<std::int32_t>(plan.unions.size());
+    plan.unions.push_back(std::move(u));
+  }
+  return plan;
+}
+
+}  // namespace sdfc
