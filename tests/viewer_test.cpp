@@ -271,6 +271,23 @@ TEST_CASE("panel state: effect toggles exist only for what the render block enab
   CHECK(compile_state(prims).glsl != compile_state(load_state(source_dir() + "/examples/primitives.json")).glsl);
 }
 
+TEST_CASE("panel state: the culling checkbox starts from the render block and switches culling and clipping") {
+  SceneState city = load_state(source_dir() + "/examples/city.json");
+  CHECK(city.choices().cull);
+  std::string culled = compile_state(city).glsl;
+  CHECK(culled.find("sdfc_box_distance") != std::string::npos);
+  CHECK(culled.find("sdfc_clip") != std::string::npos);
+  city.choices().cull = false;
+  std::string plain = compile_state(city).glsl;
+  CHECK(plain.find("sdfc_box_distance") == std::string::npos);
+  CHECK(plain.find("sdfc_clip") == std::string::npos);
+  fs::path p = temp_dir() / "nocull.json";
+  write_file(p, R"({"version": 1, "render": {"cull": false}, "root": {"op": "union", "children": [{"op": "sphere", "radius": 1},
+    {"op": "translate", "offset": [3, 0, 0], "child": {"op": "sphere", "radius": 1}},
+    {"op": "translate", "offset": [6, 0, 0], "child": {"op": "sphere", "radius": 1}}]}})");
+  CHECK_FALSE(load_state(p.string()).choices().cull);
+}
+
 TEST_CASE("panel state: a reload keeps the sliders the edit did not touch") {
   fs::path p = temp_dir() / "keep.json";
   auto scene = [](double a_default, double b_default) {
