@@ -2,7 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 # One test binary per layer; catch_discover_tests registers every TEST_CASE with ctest by name.
-# Every entry runs with -w NoTests, so an entry whose spec matches no test case fails instead of passing
+# Every entry runs with --warn=NoTests (one argument, so tools that read the spec from the arguments not starting with "-" see only the spec), so an entry whose spec matches no test case fails instead of passing
 # with "No tests ran"; test names carry no `,` or `;` (ctest splits at `;`, Catch2 reads `,` as "or").
 add_library(sdfc_test_support STATIC support/test_main.cpp support/scene_samples.cpp support/test_util.cpp)
 target_include_directories(sdfc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,7 +16,7 @@ foreach(suite diagnostics ir passes glsl golden examples catalogue support cli l
   # The pass and evaluator tests compare float results: no contraction here either.
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
   add_dependencies(test_${suite} sdfc)
-  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS -w NoTests)
+  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS --warn=NoTests)
 endforeach()
 
 # The physics runtime (Bullet): no GL needed.
@@ -24,14 +24,14 @@ add_executable(test_physics physics_test.cpp)
 target_link_libraries(test_physics PRIVATE sdfc_test_support sdfc_physics)
 target_compile_options(test_physics PRIVATE -ffp-contract=off)
 add_dependencies(test_physics sdfc)
-catch_discover_tests(test_physics TEST_PREFIX "physics." EXTRA_ARGS -w NoTests)
+catch_discover_tests(test_physics TEST_PREFIX "physics." EXTRA_ARGS --warn=NoTests)
 
 # The CPU renderer on its own (geometry, double precision): no GL needed.
 add_executable(test_cpu_renderer cpu_renderer_test.cpp)
 target_link_libraries(test_cpu_renderer PRIVATE sdfc_test_support sdfc_render)
 target_compile_options(test_cpu_renderer PRIVATE -ffp-contract=off)
 add_dependencies(test_cpu_renderer sdfc)
-catch_discover_tests(test_cpu_renderer TEST_PREFIX "cpu_renderer." EXTRA_ARGS -w NoTests)
+catch_discover_tests(test_cpu_renderer TEST_PREFIX "cpu_renderer." EXTRA_ARGS --warn=NoTests)
 
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
 foreach(suite gl differential numerics fuzz render)
@@ -39,14 +39,14 @@ foreach(suite gl differential numerics fuzz render)
   target_link_libraries(test_${suite} PRIVATE sdfc_test_support sdfc_gl sdfc_render)
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
   add_dependencies(test_${suite} sdfc)
-  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS -w NoTests)
+  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS --warn=NoTests)
 endforeach()
 
 # The benchmark harness (bench/): its metrics, its baselines, and `sdfc bench --quick` end to end.
 add_executable(test_bench bench_test.cpp)
 target_link_libraries(test_bench PRIVATE sdfc_test_support sdfc_bench)
 add_dependencies(test_bench sdfc)
-catch_discover_tests(test_bench TEST_PREFIX "bench." EXTRA_ARGS -w NoTests)
+catch_discover_tests(test_bench TEST_PREFIX "bench." EXTRA_ARGS --warn=NoTests)
 
 # The viewer: sdfc_viewer_demo in a window under Xvfb (xvfb-run), its screenshots read back with
 # stb_image; and the viewer library's GL-free scene state.
@@ -56,7 +56,7 @@ add_executable(test_viewer viewer_test.cpp)
 target_link_libraries(test_viewer PRIVATE sdfc_test_support sdfc_viewer PkgConfig::VIEWER_TEST_STB)
 add_dependencies(test_viewer sdfc_viewer_demo)
 target_compile_definitions(test_viewer PRIVATE SDFC_VIEWER_BINARY="$<TARGET_FILE:sdfc_viewer_demo>")
-catch_discover_tests(test_viewer TEST_PREFIX "viewer." EXTRA_ARGS -w NoTests)
+catch_discover_tests(test_viewer TEST_PREFIX "viewer." EXTRA_ARGS --warn=NoTests)
 
 # No ctest entry may run nothing: every registered entry's Catch2 spec must match a test case.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

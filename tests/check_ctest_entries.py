@@ -4,8 +4,8 @@
 Lists every entry with `ctest -N -V` in the build directory given as the only argument, takes each
 entry's command line ("Test command: ..."), and, for every Catch2 binary, asks it which test cases
 the entry's test spec selects (`BINARY --list-test-names-only SPEC`). An entry whose spec selects
-nothing would report "No tests ran" (and, without `-w NoTests`, pass): that is a failure here, as is
-an entry that does not carry `-w NoTests`, and finding no entries at all.
+nothing would report "No tests ran" (and, without `--warn=NoTests`, pass): that is a failure here, as is
+an entry that does not carry `--warn=NoTests` (or `-w NoTests`), and finding no entries at all.
 """
 import os
 import re
@@ -49,8 +49,9 @@ def main() -> int:
             continue
         spec, rest = argv[1], argv[2:]
         binaries.add(exe)
-        if not any(rest[i] in ("-w", "--warn") and rest[i + 1] == "NoTests" for i in range(len(rest) - 1)):
-            problems.append("runs without -w NoTests: " + m.group(1))
+        if "--warn=NoTests" not in rest and not any(
+                rest[i] in ("-w", "--warn") and rest[i + 1] == "NoTests" for i in range(len(rest) - 1)):
+            problems.append("runs without --warn=NoTests: " + m.group(1))
         r = subprocess.run([exe, "--list-test-names-only", spec], capture_output=True, text=True)
         checked += 1
         if not r.stdout.strip():

@@ -254,11 +254,11 @@ void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& pla
     std::int32_t group;
     std::vector<std::uint32_t> points;
   };
-  std::vector<Visit> todo;
-  todo.push_back({0, std::move(all)});
-  while (!todo.empty()) {
-    Visit v = std::move(todo.back());
-    todo.pop_back();
+  std::vector<Visit> pending;
+  pending.push_back({0, std::move(all)});
+  while (!pending.empty()) {
+    Visit v = std::move(pending.back());
+    pending.pop_back();
     const CullGroup& g = plan.groups[static_cast<std::size_t>(v.group)];
     if (!g.box.always) {
       const vec3 lo(T(static_cast<S>(g.box.lo[0])), T(static_cast<S>(g.box.lo[1])), T(static_cast<S>(g.box.lo[2])));
@@ -272,8 +272,8 @@ void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& pla
     if (v.points.empty()) continue;
     if (g.left >= 0) {
       // Right is pushed first so that left is visited first, with the value its own children leave.
-      todo.push_back({g.right, v.points});
-      todo.push_back({g.left, std::move(v.points)});
+      pending.push_back({g.right, v.points});
+      pending.push_back({g.left, std::move(v.points)});
       continue;
     }
     const bool whole = v.points.size() == count;

@@ -151,10 +151,10 @@ std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const U
     return "vec3(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ")";
   };
   // Depth first, left before right; an explicit stack of (group, entering) keeps it iterative.
-  std::vector<std::pair<std::int32_t, bool>> todo{{0, true}};
-  while (!todo.empty()) {
-    auto [gi, entering] = todo.back();
-    todo.pop_back();
+  std::vector<std::pair<std::int32_t, bool>> pending{{0, true}};
+  while (!pending.empty()) {
+    auto [gi, entering] = pending.back();
+    pending.pop_back();
     const CullGroup& g = plan.groups[static_cast<std::size_t>(gi)];
     if (!entering) {
       if (!g.box.always) w.close_block(id);
@@ -165,10 +165,10 @@ std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const U
       if (g.box.growth != 1.0f) d = glsl_float(g.box.growth) + " * " + d;
       w.open_block("if (" + d + " <= max(" + allowance + ", 0.0))", id);
     }
-    todo.push_back({gi, false});
+    pending.push_back({gi, false});
     if (g.left >= 0) {
-      todo.push_back({g.right, true});
-      todo.push_back({g.left, true});
+      pending.push_back({g.right, true});
+      pending.push_back({g.left, true});
       continue;
     }
     for (std::uint32_t c = g.begin; c < g.end; ++c) {
