@@ -61,4 +61,4 @@ catch_discover_tests(test_viewer TEST_PREFIX "viewer." EXTRA_ARGS --warn=NoTests
 # No ctest entry may run nothing: every registered entry's Catch2 spec must match a test case.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ctest_entries.every_entry_matches_a_test_case
-  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_entries.py ${CMAKE_BINARY_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_entries.py --build-dir=${CMAKE_BINARY_DIR})
