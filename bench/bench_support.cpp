@@ -151,4 +151,10 @@ std::string machine_description() {
   return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
 }
 
+const Param& balls_param(const Scene& balls, const char* name) {
+  int i = balls.find_param(name);
+  if (i < 0) throw BenchInputError(balls.file + " has no param \"" + name + "\" (the bench needs the bouncy balls example)");
+  return balls.params[static_cast<std::size_t>(i)];
+}
+
 }  // namespace sdfc::bench

@@ -89,6 +89,9 @@ class Progress {
 // Reads examples/NAME.json from o.examples_dir, applies `edit` to its JSON, validates it. Throws
 // BenchInputError with the diagnostics when it does not load.
 Scene load_example(const BenchOptions& o, const std::string& name, const std::function<void(nlohmann::json&)>& edit = {});
+// A param of the bouncy balls example that the ball benchmarks read (visible_size, blending);
+// BenchInputError when the scene has none of that name.
+const Param& balls_param(const Scene& balls, const char* name);
 
 // One line describing the machine: CPU model and hardware threads (for the report's header).
 std::string machine_description();

@@ -234,13 +234,8 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
 
   // --- the balls ---
   Scene balls = load_example(o, "bouncy_balls", [](nlohmann::json& doc) { doc["params"]["balls"]["max_count"] = kMaxBalls; });
-  auto param = [&](const char* name) -> const Param& {
-    int i = balls.find_param(name);
-    if (i < 0) throw BenchInputError(balls.file + " has no param \"" + name + "\" (the bench needs the bouncy balls example)");
-    return balls.params[static_cast<std::size_t>(i)];
-  };
-  const Param& size_param = param("visible_size");
-  const Param& blend_param = param("blending");
+  const Param& size_param = balls_param(balls, "visible_size");
+  const Param& blend_param = balls_param(balls, "blending");
   std::unique_ptr<gl::ImageRenderer> gen[2];
   std::vector<UniformInfo> gen_uniforms[2];
   Module balls_module;

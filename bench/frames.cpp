@@ -101,13 +101,8 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
   BaselineShader seed = seed_balls_shader(balls.render_settings, kMaxBalls,
                                           march_step_factor(balls.render_settings.march, scene_lipschitz(compiled.module)));
   gl::ImageRenderer balls_baseline(ctx, seed.fragment, seed.uniforms);
-  auto param = [&](const char* name) -> const Param& {
-    int i = balls.find_param(name);
-    if (i < 0) throw BenchInputError(balls.file + " has no param \"" + name + "\" (the bench needs the bouncy balls example)");
-    return balls.params[static_cast<std::size_t>(i)];
-  };
-  const Param& size_param = param("visible_size");
-  const Param& blend_param = param("blending");
+  const Param& size_param = balls_param(balls, "visible_size");
+  const Param& blend_param = balls_param(balls, "blending");
   if (!physics::World::create(balls, 1))
     throw BenchInputError(balls.file + " has no physics balls (the bench needs the bouncy balls example)");
   balls_baseline.set_uniform_values("visibleSize", {static_cast<float>(size_param.default_value.at(0))});

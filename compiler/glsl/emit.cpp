@@ -23,17 +23,19 @@ std::string GlslCode::text() const {
 std::string uniform_name(const Param& p) { return param_uniform_name(p.name); }
 std::string uniform_count_name(const Param& p) { return param_count_uniform_name(p.name); }
 
-namespace {
-std::string literal(double v) {
+std::string glsl_literal(double v) {
   std::string s = glsl_float(static_cast<float>(v));
   return s[0] == '-' ? "(" + s + ")" : s;
 }
-std::string vec3_literal(const double* v) {
+std::string glsl_vec3_literal(const double* v) {
   if (v[0] == v[1] && v[1] == v[2]) return "vec3(" + glsl_float(static_cast<float>(v[0])) + ")";
   return "vec3(" + glsl_float(static_cast<float>(v[0])) + ", " + glsl_float(static_cast<float>(v[1])) + ", " +
          glsl_float(static_cast<float>(v[2])) + ")";
 }
-}  // namespace
+std::string glsl_vec3_literal(const std::array<float, 3>& v) {
+  const double d[3] = {v[0], v[1], v[2]};
+  return glsl_vec3_literal(d);
+}
 
 GlslWriter::GlslWriter(const Module& m, Target t, const CullPlan* cull) : module_(m), target_(t), cull_(cull) {
   memo_.emplace_back();
@@ -85,7 +87,7 @@ std::string GlslWriter::array_global(NodeId id) {
   std::size_t n = data.size() / 3;
   std::string name = "sdfc_points" + std::to_string(arrays_.size());
   std::string init;
-  for (std::size_t i = 0; i < n; ++i) init += (i ? ", " : "") + vec3_literal(&data[3 * i]);
+  for (std::size_t i = 0; i < n; ++i) init += (i ? ", " : "") + glsl_vec3_literal(&data[3 * i]);
   globals_.add("const vec3 " + name + "[" + std::to_string(n) + "] = vec3[" + std::to_string(n) + "](" + init + ");", id);
   arrays_[id] = name;
   return name;
@@ -105,7 +107,7 @@ std::string GlslWriter::instance_groups(NodeId positions, const InstancesCulling
   std::string init;
   for (std::size_t i = 0; i < boxes.size(); i += 3) {
     double v[3] = {boxes[i], boxes[i + 1], boxes[i + 2]};
-    init += (i ? ", " : "") + vec3_literal(v);
+    init += (i ? ", " : "") + glsl_vec3_literal(v);
   }
   std::string size = std::to_string(boxes.size() / 3);
   globals_.add("const vec3 " + name + "[" + size + "] = vec3[" + size + "](" + init + ");", positions);
@@ -122,8 +124,8 @@ std::string GlslWriter::value(NodeId v) {
   switch (n.value_op()) {
     case ValueOp::Const:
       switch (n.type) {
-        case ValueType::Float: return literal(n.data[0]);
-        case ValueType::Vec3: return vec3_literal(n.data.data());
+        case ValueType::Float: return glsl_literal(n.data[0]);
+        case ValueType::Vec3: return glsl_vec3_literal(n.data.data());
         case ValueType::Mat3: {
           std::string s = "mat3(";
           for (std::size_t i = 0; i < 9; ++i) s += (i ? ", " : "") + glsl_float(static_cast<float>(n.data[i]));
@@ -235,7 +237,7 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
     if (u.array_size) return "";
     if (u.type == "int") return " = " + std::to_string(static_cast<long long>(u.default_value[0]));
     if (u.type == "float") return " = " + glsl_float(static_cast<float>(u.default_value[0]));
-    if (u.type == "vec3") return " = " + vec3_literal(u.default_value.data());
+    if (u.type == "vec3") return " = " + glsl_vec3_literal(u.default_value.data());
     if (u.type == "vec2")
       return " = vec2(" + glsl_float(static_cast<float>(u.default_value[0])) + ", " +
              glsl_float(static_cast<float>(u.default_value[1])) + ")";
@@ -252,7 +254,7 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
         for (std::size_t i = 0; i < u.array_size; ++i) {
           double zero[3] = {0, 0, 0};
           const double* v = 3 * i + 2 < u.default_value.size() ? u.default_value.data() + 3 * i : zero;
-          list += (i ? ", " : "") + vec3_literal(v);
+          list += (i ? ", " : "") + glsl_vec3_literal(v);
         }
         c.add("const " + decl(u) + " = " + u.type + "[" + std::to_string(u.array_size) + "](" + list + ");");
       } else {

@@ -162,6 +162,12 @@ inline std::string comment_safe_name(const std::string& name) {
   return out;
 }
 
+// Float literals as the generated code spells them: the value rounded to float, printed so it reads
+// back exactly (a negative one in parentheses); a vec3 of equal components as vec3(x).
+std::string glsl_literal(double v);
+std::string glsl_vec3_literal(const double* v);
+std::string glsl_vec3_literal(const std::array<float, 3>& v);
+
 // The GLSL names of a param's uniform and of an array param's active-length uniform.
 std::string uniform_name(const Param& p);
 std::string uniform_count_name(const Param& p);

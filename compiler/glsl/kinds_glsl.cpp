@@ -130,11 +130,6 @@ namespace {
 
 const char* kSminHelpers[] = {"sdfc_smin_quadratic", "sdfc_smin_cubic", "sdfc_smin_exponential"};
 
-std::string float_literal(float v) {
-  std::string s = glsl_float(v);
-  return s[0] == '-' ? "(" + s + ")" : s;
-}
-
 // A union culled by its plan (passes/culling.h), as the evaluator walks it (eval/eval.cpp): the
 // first child seeds the value; each group's children are evaluated only where the group's box is
 // within reach of the value so far.
@@ -146,10 +141,7 @@ std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const U
   if (smooth) w.use_helper(smin);
   w.use_helper("sdfc_box_distance");
   std::string acc = w.dist(w.shape(n.kids[plan.order[0]], p), id);
-  std::string allowance = plan.reach > 0 ? acc + " + " + float_literal(plan.reach) : acc;
-  auto vec = [](const std::array<float, 3>& v) {
-    return "vec3(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ")";
-  };
+  std::string allowance = plan.reach > 0 ? acc + " + " + glsl_literal(plan.reach) : acc;
   // Depth first, left before right; an explicit stack of (group, entering) keeps it iterative.
   std::vector<std::pair<std::int32_t, bool>> pending{{0, true}};
   while (!pending.empty()) {
@@ -161,7 +153,7 @@ std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const U
       continue;
     }
     if (!g.box.always) {
-      std::string d = "sdfc_box_distance(" + p + ", " + vec(g.box.lo) + ", " + vec(g.box.hi) + ")";
+      std::string d = "sdfc_box_distance(" + p + ", " + glsl_vec3_literal(g.box.lo) + ", " + glsl_vec3_literal(g.box.hi) + ")";
       if (g.box.growth != 1.0f) d = glsl_float(g.box.growth) + " * " + d;
       w.open_block("if (" + d + " <= max(" + allowance + ", 0.0))", id);
     }
@@ -295,17 +287,14 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
         w.use_helper("sdfc_box_distance");
         std::string groups = w.instance_groups(n.args[0], *plan);
         std::string g = w.fresh("g"), first_i = w.fresh("i"), i = w.fresh("i");
-        auto vec = [](const std::array<float, 3>& v) {
-          return "vec3(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ")";
-        };
         std::string size = std::to_string(plan->group_size);
         w.open_block("for (int " + g + " = 0; " + g + " < " + std::to_string(plan->group_count) + "; ++" + g + ")", id);
         w.statement("int " + first_i + " = " + g + " * " + size + ";", id);
         w.statement("if (" + first_i + " >= " + bound + ") break;", id);
-        std::string test = "sdfc_box_distance(" + p + ", " + groups + "[2 * " + g + "] + " + vec(plan->child.lo) + ", " +
-                           groups + "[2 * " + g + " + 1] + " + vec(plan->child.hi) + ")";
+        std::string test = "sdfc_box_distance(" + p + ", " + groups + "[2 * " + g + "] + " + glsl_vec3_literal(plan->child.lo) + ", " +
+                           groups + "[2 * " + g + " + 1] + " + glsl_vec3_literal(plan->child.hi) + ")";
         if (plan->child.growth != 1.0f) test = glsl_float(plan->child.growth) + " * " + test;
-        std::string allowance = plan->reach > 0 ? acc + " + " + float_literal(plan->reach) : acc;
+        std::string allowance = plan->reach > 0 ? acc + " + " + glsl_literal(plan->reach) : acc;
         w.open_block("if (" + test + " <= max(" + allowance + ", 0.0))", id);
         w.open_block("for (int " + i + " = max(" + first_i + ", 1); " + i + " < min(" + first_i + " + " + size + ", " + bound +
                          "); ++" + i + ")", id);

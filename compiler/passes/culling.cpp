@@ -20,6 +20,9 @@ constexpr double kUnboundedSide = 1e30;
 // tested in pairs, as a box test costs about as much as a translated primitive.
 constexpr std::size_t kExpensiveChild = 6;
 
+// Something to test a point against: a finite side, or nowhere (an empty instances node).
+bool has_box(const Bounds& b) { return b.any_side() || b.empty; }
+
 CullBox to_float(const Bounds& b) {
   CullBox c;
   if (b.empty) {  // nowhere: a box no point is near (1e18: its distance squared stays a float)
@@ -72,7 +75,7 @@ struct Builder {
   std::int32_t build(std::uint32_t begin, std::uint32_t end) {
     auto index = static_cast<std::int32_t>(out.groups.size());
     out.groups.push_back({begin, end, -1, -1, to_float(range_bounds(begin, end))});
-    auto boxed = [&](std::uint32_t i) { return kid_bounds[out.order[i]].any_side() || kid_bounds[out.order[i]].empty; };
+    auto boxed = [&](std::uint32_t i) { return has_box(kid_bounds[out.order[i]]); };
     std::uint32_t first_boxed = begin;
     while (reorder && first_boxed < end && !boxed(first_boxed)) ++first_boxed;
     if (reorder && first_boxed == end) return index;  // none has a box: evaluated together
@@ -237,7 +240,7 @@ CullPlan plan_culling(const Module& m) {
     for (NodeId k : n.kids) {
       kid_bounds.push_back(bounds[k]);
       kid_cost.push_back(cost[k]);
-      boxed += bounds[k].any_side() || bounds[k].empty;
+      boxed += has_box(bounds[k]);
     }
     if (boxed < 2) continue;
     u.order.resize(n.kids.size());
@@ -245,7 +248,7 @@ CullPlan plan_culling(const Module& m) {
     if (!smooth) {
       // Children without a box first: they are evaluated anyway, and the first seeds the value.
       std::stable_partition(u.order.begin(), u.order.end(),
-                            [&](std::uint32_t i) { return !(kid_bounds[i].any_side() || kid_bounds[i].empty); });
+                            [&](std::uint32_t i) { return !has_box(kid_bounds[i]); });
     }
     Builder b{kid_bounds, kid_cost, !smooth, u};
     b.build(1, static_cast<std::uint32_t>(u.order.size()));

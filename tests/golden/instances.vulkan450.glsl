@@ -33,7 +33,7 @@ float sceneSDF(vec3 p) {
     for (int g0 = 0; g0 < 4; ++g0) {
       int i0 = g0 * 4;
       if (i0 >= n0) break;
-      if (sdfc_box_distance(p, sdfc_groups_balls[2 * g0] + vec3(-0.50001, -0.50001, -0.50001), sdfc_groups_balls[2 * g0 + 1] + vec3(0.50001, 0.50001, 0.50001)) <= max(d0, 0.0)) {
+      if (sdfc_box_distance(p, sdfc_groups_balls[2 * g0] + vec3(-0.50001), sdfc_groups_balls[2 * g0 + 1] + vec3(0.50001)) <= max(d0, 0.0)) {
         for (int i1 = max(i0, 1); i1 < min(i0 + 4, n0); ++i1) {
           vec3 p1 = p - u_balls[i1];
           float d2 = sdfc_sphere(p1, 0.5);

@@ -75,8 +75,8 @@ float sceneSDF(vec3 p) {
   float d0 = dot(p, vec3(0.0, 0.70710677, 0.70710677)) - (-3.0);
   float d1 = d0;
   if (0.59999996 * sdfc_box_distance(p, vec3(-1.145669, -1.3000251, -1.145669), vec3(2.500025, 1.3000251, 1.145669)) <= max(d1, 0.0)) {
-    if (sdfc_box_distance(p, vec3(-1.1456554, -1.1456554, -1.1456554), vec3(1.1456554, 1.1456554, 1.1456554)) <= max(d1, 0.0)) {
-      if (sdfc_box_distance(p, vec3(-1.1456554, -1.1456554, -1.1456554), vec3(1.1456554, 1.1456554, 1.1456554)) <= max(d1, 0.0)) {
+    if (sdfc_box_distance(p, vec3(-1.1456554), vec3(1.1456554)) <= max(d1, 0.0)) {
+      if (sdfc_box_distance(p, vec3(-1.1456554), vec3(1.1456554)) <= max(d1, 0.0)) {
         vec3 p0 = v0 * p;
         float d2 = sdfc_box(p0, vec3(1.0, 0.5, 0.25));
         d1 = min(d1, d2);
@@ -91,7 +91,7 @@ float sceneSDF(vec3 p) {
       }
     }
     if (0.59999996 * sdfc_box_distance(p, vec3(-1.100025, -1.3000251, -1.100025), vec3(2.500025, 1.3000251, 1.100025)) <= max(d1, 0.0)) {
-      if (sdfc_box_distance(p, vec3(-1.1000111, -1.1000111, -1.1000111), vec3(1.1000111, 1.1000111, 1.1000111)) <= max(d1, 0.0)) {
+      if (sdfc_box_distance(p, vec3(-1.1000111), vec3(1.1000111)) <= max(d1, 0.0)) {
         vec3 p3 = p / 2.0;
         float d5 = sdfc_sphere(p3, 0.5);
         float d6 = abs(d5) - 0.05;

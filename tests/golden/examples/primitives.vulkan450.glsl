@@ -19,12 +19,12 @@ float sceneSDF(vec3 p) {
   vec3 p0 = p - vec3(-2.5, 0.0, 0.0);
   float d0 = sdfc_box(p0, vec3(0.8));
   float d1 = d0;
-  if (sdfc_box_distance(p, vec3(-1e+30, -1e+30, -1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
-    if (sdfc_box_distance(p, vec3(-1.00001, -1.00001, -1.00001), vec3(1.00001, 1.00001, 1.00001)) <= max(d1, 0.0)) {
+  if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
+    if (sdfc_box_distance(p, vec3(-1.00001), vec3(1.00001)) <= max(d1, 0.0)) {
       float d2 = sdfc_sphere(p, 1.0);
       d1 = min(d1, d2);
     }
-    if (sdfc_box_distance(p, vec3(-1e+30, -1e+30, -1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
+    if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
       float d3 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
       d1 = min(d1, d3);
       vec3 p1 = p - vec3(2.5, 0.0, 0.0);
