@@ -1,8 +1,9 @@
 // Section 5: what bounds culling buys (issue 10). Two scenes, each culled and unculled in the same
-// run (CompileOptions::cull, RenderSettings::cull, Evaluator's cull flag):
+// run (CompileOptions::cull and ::tables, RenderSettings::cull, Evaluator's cull flag):
 //
 // - the generated city of scripts/gen-city.py (bench/city_scene.cpp builds the same JSON) at 10 to
-//   10,000 objects: sdfc's compile time, the driver's program link and first frame (llvmpipe compiles
+//   10,000 objects, culled with union tables, culled with every child written out, and unculled:
+//   sdfc's compile time, the driver's program link and first frame (llvmpipe compiles
 //   the shader's code for the draw there), the whole render (`sdfc render`'s work: compile, link,
 //   one frame read back), the frame time (culled and unculled frames interleaved), steps and
 //   sceneSDF evaluations per pixel from the CPU twin, and the interpreter's points per second;
@@ -48,10 +49,15 @@ struct CityVariant {
   std::vector<unsigned char> image;
 };
 
+// The city's variants, in the order of CityRow::v.
+constexpr int kCityVariants = 3;
+const char* const kCityVariantNames[kCityVariants] = {"tables", "written out", "unculled"};
+constexpr int kTables = 0, kWritten = 1, kUnculled = 2;
+
 struct CityRow {
   int count = 0;
-  CityVariant v[2];  // [0] culled, [1] unculled
-  double difference = -1;  // share of pixels more than 16 levels apart, culled vs unculled; -1: not drawn both
+  CityVariant v[kCityVariants];
+  double difference = -1;  // share of pixels more than 16 levels apart, tables vs unculled; -1: not drawn both
 };
 
 struct BallRow {
@@ -111,7 +117,7 @@ std::string city_gnuplot(const std::string& csv, const std::string& png) {
                          Panel{"interpreter", "Mpoints/s", 20, 0, 0}}) {
     s << "set title '" << p.title << "'\nset ylabel '" << p.ylabel << "'\nplot ";
     bool first = true;
-    for (const char* variant : {"culled", "unculled"}) {
+    for (const char* variant : kCityVariantNames) {
       if (!first) s << ", \\\n     ";
       first = false;
       s << "'" << csv << "' every ::1 using (strcol(2) eq '" << variant << "' ? $1 : 1/0):" << p.col;
@@ -145,10 +151,11 @@ std::string balls_gnuplot(const std::string& csv, const std::string& png, int si
 SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::ostream& progress) {
   const std::vector<int> city_counts = o.quick ? std::vector<int>{10, 40} : std::vector<int>{10, 100, 1000, 10000};
   // Objects up to which a variant is drawn on GL. On llvmpipe the driver's compile of the
-  // 1,000-object city did not finish in minutes (culled: still compiling after 11.5 minutes of CPU;
-  // unculled: after 6.5; docs/benchmarks.md), so the city is drawn up to 100 objects; beyond, it is
-  // compiled by sdfc, counted by the CPU twin and interpreted only. Raise these on a real GPU.
-  const int gl_max_culled = 100, gl_max_unculled = 100;
+  // 1,000-object city written out did not finish in minutes (culled: still compiling after 11.5
+  // minutes of CPU; unculled: after 6.5; docs/benchmarks.md), so those variants are drawn up to 100
+  // objects; beyond, they are compiled by sdfc, counted by the CPU twin and interpreted only. With
+  // tables the shader's code does not grow with the objects: drawn at every count.
+  const int gl_max[kCityVariants] = {1 << 30, 100, 100};
   const int count_max_unculled = 1000;  // the CPU twin's unculled render beyond this is minutes
   const int size = o.quick ? 96 : 300;
   const int count_size = o.quick ? 32 : 64;  // the CPU twin's image for steps and evaluations
@@ -169,13 +176,14 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     Scene scene = city_scene(count);
     CityRow row;
     row.count = count;
-    std::unique_ptr<gl::ImageRenderer> renderers[2];
-    for (int k = 0; k < 2; ++k) {
-      bool cull = k == 0;
+    std::unique_ptr<gl::ImageRenderer> renderers[kCityVariants];
+    for (int k = 0; k < kCityVariants; ++k) {
+      bool cull = k != kUnculled;
       CityVariant& v = row.v[k];
       CompileOptions co;
       co.full_shader = true;
       co.cull = cull;
+      co.tables = k == kTables;
       auto t = Clock::now();
       CompileOutput out = compile_scene(scene, co, scene.file);
       v.compile_s = since(t);
@@ -183,13 +191,13 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
       v.ir_nodes = out.module.size();
       v.glsl_bytes = out.glsl.size();
       if (cull) {
-        CullPlan plan = plan_culling(out.module);
+        CullPlan plan = plan_culling(out.module, co.tables);
         for (const auto& u : plan.unions) v.box_tests += u.groups.size();
       }
-      if (count <= (cull ? gl_max_culled : gl_max_unculled)) {
+      if (count <= gl_max[k]) {
         // A comment unique to this run keeps a driver's shader cache (Mesa's disk cache) from
         // answering the link: every link here compiles.
-        std::string glsl = out.glsl + "\n// sdfc bench " + nonce + (cull ? " culled" : " unculled") + "\n";
+        std::string glsl = out.glsl + "\n// sdfc bench " + nonce + " " + kCityVariantNames[k] + "\n";
         t = Clock::now();
         renderers[k] = std::make_unique<gl::ImageRenderer>(ctx, glsl, out.uniforms);
         v.link_s = since(t);
@@ -198,6 +206,8 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
         v.first_frame_s = since(t);
         v.gl = true;
       }
+      // The CPU twin and the interpreter do not depend on how the shader writes a union out.
+      if (k == kWritten) continue;
       if (cull || count <= count_max_unculled) {
         RenderSettings rs = scene.render_settings;
         rs.cull = cull;
@@ -214,7 +224,7 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     }
     std::vector<std::function<void()>> draws;
     std::vector<int> drawn;
-    for (int k = 0; k < 2; ++k)
+    for (int k = 0; k < kCityVariants; ++k)
       if (renderers[k]) {
         draws.push_back([&, k] { renderers[k]->draw_and_finish(size, size); });
         drawn.push_back(k);
@@ -223,13 +233,14 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
       std::vector<Sample> t = time_interleaved_all(draws, 1, min_runs, max_runs, budget);
       for (std::size_t i = 0; i < drawn.size(); ++i) row.v[drawn[i]].frame = t[i];
     }
-    if (row.v[0].gl && row.v[1].gl) row.difference = far_pixel_share(row.v[0].image, row.v[1].image, 16);
+    const CityVariant &tab = row.v[kTables], &unc = row.v[kUnculled];
+    if (tab.gl && unc.gl) row.difference = far_pixel_share(tab.image, unc.image, 16);
     for (auto& v : row.v) v.image.clear();
     city.push_back(row);
-    p.done(row.v[0].gl ? ms(row.v[0].frame.median, 3) + " ms culled vs " +
-                             (row.v[1].gl ? ms(row.v[1].frame.median, 3) + " ms unculled" : std::string("no unculled frame")) +
-                             ", link " + num(row.v[0].link_s, 3) + " s vs " + num(row.v[1].link_s, 3) + " s"
-                       : "compiled and interpreted only");
+    p.done(tab.gl ? ms(tab.frame.median, 3) + " ms with tables vs " +
+                        (unc.gl ? ms(unc.frame.median, 3) + " ms unculled" : std::string("no unculled frame")) + ", link " +
+                        num(tab.link_s, 3) + " s vs " + num(unc.link_s, 3) + " s"
+                  : "compiled and interpreted only");
   }
 
   // --- the balls ---
@@ -310,27 +321,27 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
   CsvWriter csv(o.out_dir + "/culling_city.csv",
                 {"objects", "variant", "ir_nodes", "glsl_bytes", "box_tests", "compile_ms", "link_ms", "first_frame_ms",
                  "whole_render_ms", "frame_ms", "frame_min_ms", "frame_max_ms", "runs", "frame_vs_10", "whole_render_vs_10",
-                 "unculled_over_culled_frame", "steps_per_pixel", "evaluations_per_pixel", "ns_per_evaluation",
+                 "unculled_over_tables_frame", "steps_per_pixel", "evaluations_per_pixel", "ns_per_evaluation",
                  "interp_mpoints_per_s", "interp_vs_10", "image_difference"});
   auto whole = [](const CityVariant& v) { return v.gl ? v.compile_s + v.link_s + v.first_frame_s : 0.0; };
-  auto mps = [&](const CityVariant& v) { return static_cast<double>(interp_points) / v.interp.median / 1e6; };
+  auto mps = [&](const CityVariant& v) { return v.interp.median > 0 ? static_cast<double>(interp_points) / v.interp.median / 1e6 : 0.0; };
   auto ns_eval = [&](const CityVariant& v) {
     return v.gl && v.counted && v.evaluations > 0 ? v.frame.median / (v.evaluations * size * size) * 1e9 : 0.0;
   };
   // Variant by variant, so that each curve's rows are contiguous and gnuplot draws them as one line.
-  for (int k = 0; k < 2; ++k)
+  for (int k = 0; k < kCityVariants; ++k)
     for (const CityRow& r : city) {
       const CityVariant& v = r.v[k];
       const CityVariant& b = base.v[k];
       auto opt = [](bool has, const std::string& s) { return has ? s : std::string("nan"); };
-      csv.row({std::to_string(r.count), k == 0 ? "culled" : "unculled", std::to_string(v.ir_nodes), std::to_string(v.glsl_bytes),
+      csv.row({std::to_string(r.count), kCityVariantNames[k], std::to_string(v.ir_nodes), std::to_string(v.glsl_bytes),
                std::to_string(v.box_tests), ms(v.compile_s, 6), opt(v.gl, ms(v.link_s, 6)), opt(v.gl, ms(v.first_frame_s, 6)),
                opt(v.gl, ms(whole(v), 6)), opt(v.gl, ms(v.frame.median, 6)), opt(v.gl, ms(v.frame.min, 6)),
                opt(v.gl, ms(v.frame.max, 6)), std::to_string(v.frame.runs), opt(v.gl, ratio(v.frame.median, b.frame.median)),
                opt(v.gl, ratio(whole(v), whole(b))),
-               opt(r.v[0].gl && r.v[1].gl, ratio(r.v[1].frame.median, r.v[0].frame.median)),
+               opt(r.v[kTables].gl && r.v[kUnculled].gl, ratio(r.v[kUnculled].frame.median, r.v[kTables].frame.median)),
                opt(v.counted, num(v.steps, 4)), opt(v.counted, num(v.evaluations, 4)), opt(ns_eval(v) > 0, num(ns_eval(v), 4)),
-               num(mps(v), 4), ratio(b.interp.median, v.interp.median),
+               opt(mps(v) > 0, num(mps(v), 4)), opt(mps(v) > 0, ratio(b.interp.median, v.interp.median)),
                opt(r.difference >= 0, num(r.difference, 3))});
     }
   CsvWriter bcsv(o.out_dir + "/culling_balls.csv",
@@ -355,40 +366,48 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
      << "alternately. Steps and evaluations per pixel from the CPU twin at " << count_size << "x" << count_size
      << "; ns/eval = frame time / (evaluations per pixel x pixels). Interpreter: " << interp_points
      << " points over the city's volume, `Evaluator<float>::distances_parallel`. Ratios \"vs 10\" are against the 10-object "
-     << "city of the same variant; \"differs\": pixels more than 16 levels apart between the culled and unculled images.\n\n"
+     << "city of the same variant; \"differs\": pixels more than 16 levels apart between the images with tables and unculled. "
+     << "Variants: tables (culled, children of one shape as data: the default), written out (culled, `--no-tables`: one "
+     << "block of code per child), unculled (`--no-cull`); the interpreter and the CPU twin do not depend on how the "
+     << "shader writes the union, so they are measured culled and unculled only.\n\n"
      << "| objects | variant | GLSL KB | box tests | compile ms | link ms | first frame ms | whole render ms | whole vs 10 | frame ms | "
-        "frame vs 10 | unculled / culled | steps/px | evals/px | ns/eval | interp Mpts/s | differs |\n"
+        "frame vs 10 | unculled / tables | steps/px | evals/px | ns/eval | interp Mpts/s | differs |\n"
      << "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const CityRow& r : city)
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < kCityVariants; ++k) {
       const CityVariant& v = r.v[k];
       const CityVariant& b = base.v[k];
-      md << "| " << r.count << " | " << (k == 0 ? "culled" : "unculled") << " | " << num(static_cast<double>(v.glsl_bytes) / 1024.0, 3) << " | "
-         << (k == 0 ? std::to_string(v.box_tests) : "–") << " | " << ms(v.compile_s) << " | " << (v.gl ? ms(v.link_s) : "–")
+      md << "| " << r.count << " | " << kCityVariantNames[k] << " | " << num(static_cast<double>(v.glsl_bytes) / 1024.0, 3) << " | "
+         << (k != kUnculled ? std::to_string(v.box_tests) : "–") << " | " << ms(v.compile_s) << " | " << (v.gl ? ms(v.link_s) : "–")
          << " | " << (v.gl ? ms(v.first_frame_s) : "–") << " | " << (v.gl ? ms(whole(v)) : "–") << " | "
          << (v.gl ? x_ratio(whole(v), whole(b)) : "–") << " | "
          << (v.gl ? ms(v.frame.median) + " (" + ms(v.frame.min, 3) + "–" + ms(v.frame.max, 3) + ")" : "not drawn") << " | "
          << (v.gl ? x_ratio(v.frame.median, b.frame.median) : "–") << " | "
-         << (k == 0 && r.v[0].gl && r.v[1].gl ? x_ratio(r.v[1].frame.median, r.v[0].frame.median) : "") << " | "
-         << (v.counted ? num(v.steps, 3) : "–") << " | " << (v.counted ? num(v.evaluations, 3) : "–") << " | "
-         << (ns_eval(v) > 0 ? num(ns_eval(v), 3) : "–") << " | " << num(mps(v), 3) << " | "
-         << (k == 0 && r.difference >= 0 ? num(r.difference * 100, 2) + "%" : "") << " |\n";
+         << (k == kTables && r.v[kTables].gl && r.v[kUnculled].gl ? x_ratio(r.v[kUnculled].frame.median, r.v[kTables].frame.median) : "")
+         << " | " << (v.counted ? num(v.steps, 3) : "–") << " | " << (v.counted ? num(v.evaluations, 3) : "–") << " | "
+         << (ns_eval(v) > 0 ? num(ns_eval(v), 3) : "–") << " | " << (mps(v) > 0 ? num(mps(v), 3) : "–") << " | "
+         << (k == kTables && r.difference >= 0 ? num(r.difference * 100, 2) + "%" : "") << " |\n";
     }
   md << "\n";
   for (const CityRow& r : city) {
     if (r.count == base.count) continue;
-    const CityVariant& c = r.v[0];
-    md << "- city " << r.count << ", culled: ";
+    const CityVariant& c = r.v[kTables];
+    const CityVariant& u = r.v[kUnculled];
+    md << "- city " << r.count << ", culled with tables: ";
     if (c.gl)
-      md << "frame " << x_ratio(c.frame.median, base.v[0].frame.median) << " the 10-object city's (target at most 10x), whole render "
-         << x_ratio(whole(c), whole(base.v[0])) << " (target at most 10x); ";
+      md << "frame " << x_ratio(c.frame.median, base.v[kTables].frame.median) << " the 10-object city's (target at most 10x), whole render "
+         << x_ratio(whole(c), whole(base.v[kTables])) << " (target at most 10x), link " << x_ratio(c.link_s, base.v[kTables].link_s)
+         << "; ";
     else
       md << "not drawn on GL; ";
-    md << "interpreter " << num(mps(c), 3) << " Mpoints/s, " << x_ratio(c.interp.median > 0 ? r.v[1].interp.median : 0, c.interp.median)
+    md << "interpreter " << num(mps(c), 3) << " Mpoints/s, " << x_ratio(c.interp.median > 0 ? u.interp.median : 0, c.interp.median)
        << " the unculled interpreter's speed";
-    if (r.v[1].gl && c.gl)
-      md << "; unculled frame " << x_ratio(r.v[1].frame.median, base.v[1].frame.median) << " its 10-object city's, whole render "
-         << x_ratio(whole(r.v[1]), whole(base.v[1]));
+    if (r.v[kWritten].gl && c.gl)
+      md << "; written out: link " << x_ratio(r.v[kWritten].link_s, c.link_s) << " and frame "
+         << x_ratio(r.v[kWritten].frame.median, c.frame.median) << " the tables'";
+    if (u.gl && c.gl)
+      md << "; unculled frame " << x_ratio(u.frame.median, base.v[kUnculled].frame.median) << " its 10-object city's, whole render "
+         << x_ratio(whole(u), whole(base.v[kUnculled]));
     md << ".\n";
   }
   md << "\n**Bouncy balls** (`examples/bouncy_balls.json`, `max_count` raised to " << kMaxBalls << "; positions from Bullet after one "

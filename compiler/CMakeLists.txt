@@ -29,6 +29,7 @@ add_library(sdfc_compiler STATIC
   check/shrink.cpp
   glsl/emit.cpp
   glsl/kinds_glsl.cpp
+  glsl/union_tables.cpp
   glsl/full_shader.cpp
   glsl/targets.cpp
   glsl/validate_glslang.cpp

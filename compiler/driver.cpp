@@ -47,7 +47,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   out.module = options.optimize ? optimize(out.lowered, &out.stats) : out.lowered;
   RenderSettings render = scene.render_settings;
   render.cull = render.cull && options.cull;
-  SceneGlsl parts = emit_scene(out.module, options.target, render.cull);
+  SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables);
   GlslCode full = assemble_full_shader(parts, options.target, source_name, render, options.mode);
   GlslCode snippet = assemble_snippet(parts, options.target, source_name);
   if (options.full_shader || options.spirv) validate_generated(full, options.target, out.module, options.spirv ? &out.spirv : nullptr);

@@ -19,6 +19,7 @@ struct CompileOptions {
   bool spirv = false;        // also produce SPIR-V of the full shader (vulkan450 only)
   RenderMode mode = RenderMode::Shaded;  // full shader: shaded, or the steps-per-pixel heat map
   bool cull = true;  // bounds culling and ray clipping (also off when the render block says "cull": false)
+  bool tables = true;  // with culling: large groups of same-shaped union children as data
 };
 
 struct CompileOutput {

@@ -280,16 +280,18 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   auto compile = read_csv((dir / "compile.csv").string());
   CHECK(compile.size() == 1 + 4);
 
-  // Culling, quick: the city at 10 and 40 objects, culled and unculled, all drawn; balls 1, 40, 256.
+  // Culling, quick: the city at 10 and 40 objects, with tables, written out and unculled, all
+  // drawn; balls 1, 40, 256.
   auto city = read_csv((dir / "culling_city.csv").string());
-  REQUIRE(city.size() == 1 + 2 * 2);
+  REQUIRE(city.size() == 1 + 3 * 2);
   const auto& ch = city[0];
   for (std::size_t i = 1; i < city.size(); ++i) {
     const auto& row = city[i];
     auto v = [&](const char* name) { return std::stod(row[column(ch, name)]); };
-    bool culled = row[column(ch, "variant")] == "culled";
-    INFO(row[column(ch, "objects")] << " " << row[column(ch, "variant")]);
-    CHECK((culled || row[column(ch, "variant")] == "unculled"));
+    const std::string variant = row[column(ch, "variant")];
+    bool culled = variant == "tables" || variant == "written out";
+    INFO(row[column(ch, "objects")] << " " << variant);
+    CHECK((culled || variant == "unculled"));
     CHECK(v("glsl_bytes") > 0);
     CHECK((culled ? v("box_tests") > 0 : v("box_tests") == 0));
     CHECK(v("compile_ms") > 0);
@@ -302,16 +304,21 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
     if (row[column(ch, "objects")] == "10") {
       CHECK(v("frame_vs_10") == 1);
       CHECK(v("whole_render_vs_10") == 1);
-      CHECK(v("interp_vs_10") == 1);
     }
-    CHECK(v("unculled_over_culled_frame") > 0);
+    CHECK(v("unculled_over_tables_frame") > 0);
+    if (variant == "written out") {
+      // Measured on GL only: the interpreter does not depend on how the shader writes a union.
+      CHECK(std::isnan(v("interp_mpoints_per_s")));
+      continue;
+    }
+    if (row[column(ch, "objects")] == "10") CHECK(v("interp_vs_10") == 1);
     CHECK(v("steps_per_pixel") >= 1);
     CHECK(v("evaluations_per_pixel") >= v("steps_per_pixel"));
     CHECK(v("ns_per_evaluation") > 0);
     CHECK(v("interp_mpoints_per_s") > 0);
-    // A hard union of exact children: the culled values are the unculled ones, so the pictures match
-    // (ray clipping may move a silhouette pixel).
-    CHECK(v("image_difference") <= 0.01);
+    // A hard union: the culled values are the unculled ones, so the pictures match (ray clipping
+    // may move a silhouette pixel).
+    if (variant == "tables") CHECK(v("image_difference") <= 0.01);
   }
   auto cb = read_csv((dir / "culling_balls.csv").string());
   REQUIRE(cb.size() == 1 + 3);

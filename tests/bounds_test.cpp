@@ -179,29 +179,6 @@ TEST_CASE("huge and unbounded scenes get no culling that cannot be proven") {
 
 namespace {
 
-// A union (or smooth union) of n exact primitives scattered over a 40-unit square.
-json scattered_union(const std::string& op, std::size_t n, std::uint32_t seed, const std::string& kernel = "quadratic") {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(-20, 20), size(0.2, 1.5);
-  json kids = json::array();
-  const char* kinds[] = {"sphere", "box", "torus", "octahedron", "capped_cylinder"};
-  for (std::size_t i = 0; i < n; ++i) {
-    json child;
-    switch (i % 5) {
-      case 0: child = {{"op", "sphere"}, {"radius", size(rng)}}; break;
-      case 1: child = {{"op", "box"}, {"half_size", {size(rng), size(rng), size(rng)}}}; break;
-      case 2: child = {{"op", "torus"}, {"major_radius", size(rng)}, {"minor_radius", 0.2}}; break;
-      case 3: child = {{"op", "octahedron"}, {"size", size(rng)}}; break;
-      default: child = {{"op", "capped_cylinder"}, {"half_height", size(rng)}, {"radius", size(rng)}}; break;
-    }
-    (void)kinds;
-    kids.push_back({{"op", "translate"}, {"offset", {pos(rng), pos(rng) * 0.1, pos(rng)}}, {"child", child}});
-  }
-  json root = {{"op", op}, {"children", kids}};
-  if (op == "smooth_union") root["k"] = 0.5, root["kernel"] = kernel;
-  return {{"version", 1}, {"root", root}};
-}
-
 template <typename T>
 void require_identical_culled(const Module& m, const std::vector<glm::dvec3>& points) {
   Evaluator<T> culled(m, {}, true), plain(m, {}, false);
@@ -231,10 +208,12 @@ TEST_CASE("culled unions of exact children and polynomial smooth unions give the
 }
 
 TEST_CASE("a culled union evaluates its far children's boxes and not the children") {
-  // 1000 spheres: the generated code tests boxes before children, nested, and every child
-  // appears once.
+  // 1000 primitives written out (no tables): the generated code tests boxes before children,
+  // nested, and every child appears once.
   Scene s = scene_from(scattered_union("union", 1000, 3).dump());
-  CompileOutput culled = compile_scene(s, {}, "u.json");
+  CompileOptions written;
+  written.tables = false;
+  CompileOutput culled = compile_scene(s, written, "u.json");
   CompileOptions off;
   off.cull = false;
   CompileOutput plain = compile_scene(s, off, "u.json");

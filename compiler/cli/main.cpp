@@ -92,8 +92,11 @@ compile options:
   --no-opt           skip the optimization passes
   --no-cull          emit every union child unconditionally and march rays to max_distance (no
                      bounds culling or ray clipping; the render block's "cull": false does the same)
+  --no-tables        with culling, write out every union child instead of keeping eight or more
+                     children of one shape as data walked by a loop (spec/nodes.md, "Union tables")
   --stats            print node counts before and after each pass, the scene's Lipschitz bound,
-                     its bounding box and how many unions are culled (to standard error)
+                     its bounding box, how many unions are culled and how many children are in
+                     tables (to standard error)
   --dump-ir          print the IR as text to standard output instead of the GLSL
                      (the optimized IR; with --no-opt the lowered one)
 
@@ -191,7 +194,7 @@ int report(const DiagnosticSink& sink) {
 }
 
 int cmd_compile(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--stats", "--dump-ir"},
+  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir"},
                       {"--target", "--output", "--uniforms", "--spirv"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
@@ -199,6 +202,7 @@ int cmd_compile(int argc, char** argv) {
     throw UsageError{"unknown target '" + a.get("--target") + "' (glsl410, glsl300es or vulkan450)"};
   opt.optimize = !a.has("--no-opt");
   opt.cull = !a.has("--no-cull");
+  opt.tables = !a.has("--no-tables");
   opt.full_shader = a.has("--full-shader");
   opt.spirv = a.has("--spirv");
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
@@ -218,13 +222,17 @@ int cmd_compile(int argc, char** argv) {
     std::fprintf(stderr, "Lipschitz bound of the scene: %s\n", shortest_double(scene_lipschitz(out.module)).c_str());
     std::fprintf(stderr, "bounds of the scene: %s\n", describe_bounds(scene_bounds(out.module)).c_str());
     bool cull = opt.cull && scene.render_settings.cull;
-    CullPlan plan = cull ? plan_culling(out.module) : CullPlan{};
-    std::size_t groups = 0;
-    for (const auto& u : plan.unions) groups += u.groups.size();
+    CullPlan plan = cull ? plan_culling(out.module, opt.tables) : CullPlan{};
+    std::size_t groups = 0, rows = 0;
+    for (const auto& u : plan.unions) {
+      groups += u.groups.size();
+      for (const auto& t : u.tables) rows += t.end - t.begin;
+    }
     std::fprintf(stderr, "culling: %s\n",
                  !cull ? "off"
                        : (std::to_string(plan.culled_unions()) + " unions culled through " + std::to_string(groups) +
-                          " box tests; " + std::to_string(plan.culled_instances()) + " instances culled in groups")
+                          " box tests, " + std::to_string(rows) + " children in " + std::to_string(plan.tables()) + " tables; " +
+                          std::to_string(plan.culled_instances()) + " instances culled in groups")
                              .c_str());
   }
   if (a.has("--uniforms")) {

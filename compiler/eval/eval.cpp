@@ -249,13 +249,14 @@ void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& pla
   std::vector<std::uint32_t> all(count);
   for (std::size_t i = 0; i < count; ++i) all[i] = static_cast<std::uint32_t>(i);
   std::vector<T> di;
-  // Explicit stack of (group, points): the hierarchy is visited depth first, left before right.
+  // Explicit stack of (group, points): each hierarchy is visited depth first, left before right,
+  // the hierarchies in turn (a table's like the others: it is data only in the GLSL).
   struct Visit {
     std::int32_t group;
     std::vector<std::uint32_t> points;
   };
   std::vector<Visit> pending;
-  pending.push_back({0, std::move(all)});
+  for (auto root = plan.roots.rbegin(); root != plan.roots.rend(); ++root) pending.push_back({*root, all});
   while (!pending.empty()) {
     Visit v = std::move(pending.back());
     pending.pop_back();

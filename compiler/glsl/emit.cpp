@@ -93,6 +93,8 @@ std::string GlslWriter::array_global(NodeId id) {
   return name;
 }
 
+void GlslWriter::global(const std::string& line, NodeId owner) { globals_.add(line, owner); }
+
 std::string GlslWriter::instance_groups(NodeId positions, const InstancesCulling& plan) {
   const Node& n = node(positions);
   if (!n.is_const()) {
@@ -118,6 +120,7 @@ std::string GlslWriter::instance_groups(NodeId positions, const InstancesCulling
 std::string GlslWriter::value(NodeId v) {
   const Node& n = node(v);
   if (n.is_shape) throw InternalError("a shape used as a value");
+  if (auto o = overrides_.find(v); o != overrides_.end()) return o->second;
   auto known = value_names_.find(v);
   if (known != value_names_.end()) return known->second;
   std::string expr;
@@ -214,9 +217,9 @@ SceneGlsl GlslWriter::finish(NodeId root) {
   return out;
 }
 
-SceneGlsl emit_scene(const Module& m, Target target, bool cull) {
+SceneGlsl emit_scene(const Module& m, Target target, bool cull, bool tables) {
   CullPlan plan;
-  if (cull) plan = plan_culling(m);
+  if (cull) plan = plan_culling(m, tables);
   GlslWriter w(m, target, cull ? &plan : nullptr);
   SceneGlsl out = w.finish(m.root);
   out.lipschitz = scene_lipschitz(m);

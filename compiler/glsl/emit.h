@@ -46,7 +46,8 @@ struct SceneGlsl {
 };
 
 // With `cull`, large unions test their children's boxes before evaluating them (passes/culling.h).
-SceneGlsl emit_scene(const Module& m, Target target, bool cull = true);
+// With `tables` too, large groups of same-shaped union children become data (passes/culling.h).
+SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tables = true);
 
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
 // std140 block at set 0, binding 0.
@@ -105,6 +106,12 @@ class GlslWriter {
   void close_block(NodeId owner);
   void use_helper(const std::string& name);
   std::string array_global(NodeId const_array);           // name of a const vec3 array
+  void global(const std::string& line, NodeId owner);      // a line among the globals (const arrays)
+  // While set, value(v) is `expr`: how a union table's model child reads its row's constants
+  // (glsl/union_tables.cpp). Only constants are overridden.
+  void override_value(NodeId v, const std::string& expr) { overrides_[v] = expr; }
+  void clear_overrides() { overrides_.clear(); }
+  bool overridden(NodeId v) const { return overrides_.count(v) > 0; }
   // The group boxes of culled instances: a const array for a static one, else the param's groups
   // uniform (declared with the positions' default groups).
   std::string instance_groups(NodeId positions, const InstancesCulling& plan);
@@ -125,6 +132,7 @@ class GlslWriter {
   std::map<NodeId, std::string> arrays_;
   std::map<int, std::pair<std::size_t, std::size_t>> group_params_;  // param -> (group size, count)
   std::map<NodeId, std::string> group_arrays_;
+  std::map<NodeId, std::string> overrides_;
   GlslCode prelude_, body_, globals_;
   int indent_ = 1;
 };
@@ -171,6 +179,11 @@ std::string glsl_vec3_literal(const std::array<float, 3>& v);
 // The GLSL names of a param's uniform and of an array param's active-length uniform.
 std::string uniform_name(const Param& p);
 std::string uniform_count_name(const Param& p);
+
+// A union table (passes/culling.h) folded into the union's value `acc` at point p: its constants
+// and boxes as const arrays, its model child's code once, in a loop over the table's hierarchy.
+void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, const UnionCulling& plan, const UnionTable& table,
+                      const std::string& acc);
 
 // Per-kind GLSL: appends the code for shape node `id` at point `p`, returns its distance variable.
 std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p);

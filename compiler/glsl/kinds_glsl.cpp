@@ -142,30 +142,36 @@ std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const U
   w.use_helper("sdfc_box_distance");
   std::string acc = w.dist(w.shape(n.kids[plan.order[0]], p), id);
   std::string allowance = plan.reach > 0 ? acc + " + " + glsl_literal(plan.reach) : acc;
-  // Depth first, left before right; an explicit stack of (group, entering) keeps it iterative.
-  std::vector<std::pair<std::int32_t, bool>> pending{{0, true}};
-  while (!pending.empty()) {
-    auto [gi, entering] = pending.back();
-    pending.pop_back();
-    const CullGroup& g = plan.groups[static_cast<std::size_t>(gi)];
-    if (!entering) {
-      if (!g.box.always) w.close_block(id);
+  for (std::int32_t root : plan.roots) {
+    if (const UnionTable* table = plan.table_at(root)) {
+      emit_union_table(w, id, p, plan, *table, acc);
       continue;
     }
-    if (!g.box.always) {
-      std::string d = "sdfc_box_distance(" + p + ", " + glsl_vec3_literal(g.box.lo) + ", " + glsl_vec3_literal(g.box.hi) + ")";
-      if (g.box.growth != 1.0f) d = glsl_float(g.box.growth) + " * " + d;
-      w.open_block("if (" + d + " <= max(" + allowance + ", 0.0))", id);
-    }
-    pending.push_back({gi, false});
-    if (g.left >= 0) {
-      pending.push_back({g.right, true});
-      pending.push_back({g.left, true});
-      continue;
-    }
-    for (std::uint32_t c = g.begin; c < g.end; ++c) {
-      std::string di = w.shape(n.kids[plan.order[c]], p);
-      w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+    // Depth first, left before right; an explicit stack of (group, entering) keeps it iterative.
+    std::vector<std::pair<std::int32_t, bool>> pending{{root, true}};
+    while (!pending.empty()) {
+      auto [gi, entering] = pending.back();
+      pending.pop_back();
+      const CullGroup& g = plan.groups[static_cast<std::size_t>(gi)];
+      if (!entering) {
+        if (!g.box.always) w.close_block(id);
+        continue;
+      }
+      if (!g.box.always) {
+        std::string d = "sdfc_box_distance(" + p + ", " + glsl_vec3_literal(g.box.lo) + ", " + glsl_vec3_literal(g.box.hi) + ")";
+        if (g.box.growth != 1.0f) d = glsl_float(g.box.growth) + " * " + d;
+        w.open_block("if (" + d + " <= max(" + allowance + ", 0.0))", id);
+      }
+      pending.push_back({gi, false});
+      if (g.left >= 0) {
+        pending.push_back({g.right, true});
+        pending.push_back({g.left, true});
+        continue;
+      }
+      for (std::uint32_t c = g.begin; c < g.end; ++c) {
+        std::string di = w.shape(n.kids[plan.order[c]], p);
+        w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+      }
     }
   }
   return acc;
@@ -237,7 +243,7 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
     case KindId::Onion: return w.dist("abs(" + w.shape(n.kids[0], p) + ") - " + w.value(n.args[0]), id);
     case KindId::Mirror: {
       const Node& offset = w.node(n.args[0]);
-      bool zero = offset.is_const() && offset.data == std::vector<double>{0, 0, 0};
+      bool zero = offset.is_const() && !w.overridden(n.args[0]) && offset.data == std::vector<double>{0, 0, 0};
       std::string o = zero ? "" : w.value(n.args[0]);
       std::string comps[3];
       for (int a = 0; a < 3; ++a) {

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <string>
 
 #include "passes/pass.h"
 
@@ -110,6 +112,77 @@ struct Builder {
   }
 };
 
+// A child's shape for tables: a pre-order walk of its subtree in which each shape node gives its
+// kind, attributes and arity, each constant float, vec3 or mat3 gives only its type (its value may
+// differ between rows), any other value gives its node id (the rows must share it), and a node met
+// again gives a back-reference, so that rows with one key also share nodes alike. `constants` are
+// the first-met constants in walk order: a row's values for the columns.
+struct ChildShape {
+  std::string key;
+  std::vector<NodeId> constants;
+};
+
+bool shape_of(const Module& m, const CullPlan& plan, NodeId child, ChildShape& out) {
+  std::map<NodeId, std::size_t> seen;
+  std::vector<NodeId> pending{child};
+  std::size_t shapes = 0;
+  auto token = [&](NodeId id) -> bool {
+    auto [it, fresh] = seen.emplace(id, seen.size());
+    if (!fresh) {
+      out.key += "r" + std::to_string(it->second) + " ";
+      return false;
+    }
+    return true;
+  };
+  while (!pending.empty()) {
+    NodeId id = pending.back();
+    pending.pop_back();
+    if (!token(id)) continue;
+    const Node& n = m.node(id);
+    // Nested culling has code of its own; positions are arrays (not table columns).
+    if (plan.index[id] >= 0 || n.kind() == KindId::Instances) return false;
+    if (++shapes > kMaxTableChildNodes) return false;
+    out.key += "s" + std::to_string(n.op) + ":";
+    for (auto a : n.attrs) out.key += std::to_string(a) + ",";
+    out.key += std::to_string(n.args.size()) + "," + std::to_string(n.kids.size()) + " ";
+    for (NodeId a : n.args) {
+      if (!token(a)) continue;
+      const Node& v = m.node(a);
+      if (v.is_const() && (v.type == ValueType::Float || v.type == ValueType::Vec3 || v.type == ValueType::Mat3)) {
+        out.key += "c" + std::to_string(static_cast<int>(v.type)) + " ";
+        out.constants.push_back(a);
+      } else {
+        if (v.type == ValueType::Vec3Array) return false;
+        out.key += "v" + std::to_string(a) + " ";
+      }
+    }
+    for (auto k = n.kids.rbegin(); k != n.kids.rend(); ++k) pending.push_back(*k);
+  }
+  return true;
+}
+
+std::size_t components(ValueType t) { return t == ValueType::Float ? 1 : t == ValueType::Vec3 ? 3 : 9; }
+
+// Fills a built table's model, columns and rows from its children's shapes.
+void fill_table(const Module& m, const Node& n, const std::vector<ChildShape>& shapes, const UnionCulling& u, UnionTable& t) {
+  const ChildShape& model = shapes[u.order[t.begin]];
+  t.model = n.kids[u.order[t.begin]];
+  std::vector<bool> varies(model.constants.size(), false);
+  for (std::uint32_t r = t.begin; r < t.end; ++r)
+    for (std::size_t c = 0; c < varies.size(); ++c) varies[c] = varies[c] || shapes[u.order[r]].constants[c] != model.constants[c];
+  std::vector<std::size_t> used;
+  for (std::size_t c = 0; c < varies.size(); ++c) {
+    if (!varies[c]) continue;
+    ValueType type = m.node(model.constants[c]).type;
+    t.columns.push_back({model.constants[c], type, t.stride});
+    t.stride += static_cast<std::uint32_t>(components(type));
+    used.push_back(c);
+  }
+  for (std::uint32_t r = t.begin; r < t.end; ++r)
+    for (std::size_t c : used)
+      for (double v : m.node(shapes[u.order[r]].constants[c]).data) t.data.push_back(static_cast<float>(v));
+}
+
 }  // namespace
 
 std::size_t instance_group_size(std::size_t max_count) {
@@ -178,7 +251,57 @@ std::vector<std::size_t> spatial_order(const std::vector<double>& pos) {
   return order;
 }
 
-CullPlan plan_culling(const Module& m) {
+namespace {
+
+// A hard union's order and hierarchies: children of one shape, at least kMinTableRows of them, go
+// into tables (after the children written out, one table after another); the rest are written out,
+// those without a box first (they are evaluated anyway, and the first seeds the value).
+void plan_union_tables(const Module& m, const CullPlan& plan, const Node& n, const std::vector<Bounds>& kid_bounds, bool tables_on,
+                       Builder& b, UnionCulling& u) {
+  std::vector<ChildShape> shapes(n.kids.size());
+  std::map<std::string, std::vector<std::uint32_t>> by_key;  // ordered: the plan is deterministic
+  for (std::uint32_t i = 0; tables_on && i < n.kids.size(); ++i)
+    if (shape_of(m, plan, n.kids[i], shapes[i])) by_key[shapes[i].key].push_back(i);
+  std::vector<bool> tabled(n.kids.size(), false);
+  std::vector<std::vector<std::uint32_t>> tables;
+  for (auto& [key, rows] : by_key) {
+    if (rows.size() < kMinTableRows) continue;
+    for (std::uint32_t i : rows) tabled[i] = true;
+    tables.push_back(rows);
+  }
+  // Sorted by first child, so that the tables' order follows the scene's.
+  std::sort(tables.begin(), tables.end());
+  std::vector<std::uint32_t> written;
+  for (std::uint32_t i = 0; i < n.kids.size(); ++i)
+    if (!tabled[i]) written.push_back(i);
+  if (written.empty()) {  // the first child seeds the value, written out
+    written.push_back(tables[0].front());
+    tables[0].erase(tables[0].begin());
+  }
+  std::stable_partition(written.begin(), written.end(), [&](std::uint32_t i) { return !has_box(kid_bounds[i]); });
+  u.order = written;
+  if (written.size() > 1) u.roots.push_back(b.build(1, static_cast<std::uint32_t>(written.size())));
+  for (auto& rows : tables) {
+    std::stable_partition(rows.begin(), rows.end(), [&](std::uint32_t i) { return !has_box(kid_bounds[i]); });
+    UnionTable t;
+    t.begin = static_cast<std::uint32_t>(u.order.size());
+    u.order.insert(u.order.end(), rows.begin(), rows.end());
+    t.end = static_cast<std::uint32_t>(u.order.size());
+    std::size_t first_group = u.groups.size();
+    t.root = b.build(t.begin, t.end);
+    // One growth for the whole table (its loop tests every box alike): the smallest.
+    float growth = 1.0f;
+    for (std::size_t g = first_group; g < u.groups.size(); ++g) growth = std::min(growth, u.groups[g].box.growth);
+    for (std::size_t g = first_group; g < u.groups.size(); ++g) u.groups[g].box.growth = growth;
+    fill_table(m, n, shapes, u, t);
+    u.roots.push_back(t.root);
+    u.tables.push_back(std::move(t));
+  }
+}
+
+}  // namespace
+
+CullPlan plan_culling(const Module& m, bool tables) {
   CullPlan plan;
   plan.index.assign(m.size(), -1);
   plan.instances_node.assign(m.size(), false);
@@ -245,13 +368,12 @@ CullPlan plan_culling(const Module& m) {
     if (boxed < 2) continue;
     u.order.resize(n.kids.size());
     std::iota(u.order.begin(), u.order.end(), 0u);
-    if (!smooth) {
-      // Children without a box first: they are evaluated anyway, and the first seeds the value.
-      std::stable_partition(u.order.begin(), u.order.end(),
-                            [&](std::uint32_t i) { return !has_box(kid_bounds[i]); });
-    }
     Builder b{kid_bounds, kid_cost, !smooth, u};
-    b.build(1, static_cast<std::uint32_t>(u.order.size()));
+    if (smooth) {
+      u.roots.push_back(b.build(1, static_cast<std::uint32_t>(u.order.size())));
+    } else {
+      plan_union_tables(m, plan, n, kid_bounds, tables, b, u);
+    }
     plan.index[id] = static_cast<std::int32_t>(plan.unions.size());
     plan.unions.push_back(std::move(u));
   }

@@ -31,13 +31,42 @@ struct CullGroup {
   CullBox box;
 };
 
+// A run of a union's children that share one shape (the same kinds, structure and non-constant
+// values, differing only in constants): the generated code holds their differing constants in a
+// const array, one row per child, and evaluates them by one copy of the model child's code in a loop
+// over the table's hierarchy, so code size and driver compile time do not grow with the rows
+// (spec/nodes.md, "Union tables"). The evaluator walks the same hierarchy over the same children.
+struct TableColumn {
+  NodeId model_value = kNoNode;  // the model child's constant that this column replaces
+  ValueType type = ValueType::Float;
+  std::uint32_t offset = 0;  // first float of the column in a row
+};
+
+struct UnionTable {
+  std::uint32_t begin = 0, end = 0;  // its rows: positions order[begin, end)
+  std::int32_t root = -1;            // its hierarchy's root group (one of UnionCulling::roots)
+  NodeId model = kNoNode;            // the child whose code is emitted once (kids[order[begin]])
+  std::vector<TableColumn> columns;  // the model's constants that differ between rows
+  std::uint32_t stride = 0;          // floats per row
+  std::vector<float> data;           // rows * stride floats, in row order
+};
+
 struct UnionCulling {
   // Positions into the node's kids, in evaluation order. order[0] seeds the value unconditionally;
-  // groups[0] covers order[1..]. A union's children are reordered so that groups are compact in
-  // space (min is exact in any order); a smooth union keeps its order (its left fold depends on it).
+  // the hierarchies in `roots` cover order[1..], visited in turn: first the children that are
+  // written out one by one, then each table's. A union's children are reordered so that groups
+  // are compact in space (min is exact in any order); a smooth union keeps its order (its left fold
+  // depends on it) and has no tables.
   std::vector<std::uint32_t> order;
   std::vector<CullGroup> groups;
+  std::vector<std::int32_t> roots;
+  std::vector<UnionTable> tables;
   float reach = 0;  // the test's allowance: 0 for a union, the largest k for a smooth union
+  const UnionTable* table_at(std::int32_t root) const {
+    for (const auto& t : tables)
+      if (t.root == root) return &t;
+    return nullptr;
+  }
 };
 
 // Instances: the positions in contiguous groups of group_size (in array order, so the fold's order
@@ -61,6 +90,11 @@ struct CullPlan {
     return id < index.size() && index[id] >= 0 && is_instances(id) ? &instances[static_cast<std::size_t>(index[id])] : nullptr;
   }
   std::size_t culled_unions() const { return unions.size(); }
+  std::size_t tables() const {
+    std::size_t n = 0;
+    for (const auto& u : unions) n += u.tables.size();
+    return n;
+  }
   std::size_t culled_instances() const { return instances.size(); }
   std::vector<bool> instances_node;  // per IR node: index[] points into `instances`
   bool is_instances(NodeId id) const { return id < instances_node.size() && instances_node[id]; }
@@ -69,9 +103,14 @@ struct CullPlan {
 // Unions (and quadratic or cubic smooth unions whose k has a finite maximum) of at least
 // kMinCulledChildren children, of which at least two have a box, get a hierarchy.
 constexpr std::size_t kMinCulledChildren = 3;
+// Hard unions put at least this many children of one shape into a table.
+constexpr std::size_t kMinTableRows = 8;
+// A child of more nodes than this (counting shared ones again) stays written out.
+constexpr std::size_t kMaxTableChildNodes = 64;
 // Instances of at least this many positions (a param's max_count) are culled in groups.
 constexpr std::size_t kMinCulledInstances = 16;
-CullPlan plan_culling(const Module& m);
+// Without `tables`, every child is written out (how `sdfc compile --no-tables` compares them).
+CullPlan plan_culling(const Module& m, bool tables = true);
 
 // Positions per group for an array of max_count: about its square root (so a lookup costs about
 // 2 sqrt(n) box tests and children), from 4 to 32.

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "driver.h"
 
@@ -83,5 +84,25 @@ nlohmann::json sample_node(const NodeKind& k, int variant) {
 }
 
 nlohmann::json sample_scene(const NodeKind& k, int variant) { return wrap(sample_node(k, variant)); }
+
+nlohmann::json scattered_union(const std::string& op, std::size_t n, std::uint32_t seed, const std::string& kernel) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-20, 20), size(0.2, 1.5);
+  nlohmann::json kids = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    nlohmann::json child;
+    switch (i % 5) {
+      case 0: child = {{"op", "sphere"}, {"radius", size(rng)}}; break;
+      case 1: child = {{"op", "box"}, {"half_size", {size(rng), size(rng), size(rng)}}}; break;
+      case 2: child = {{"op", "torus"}, {"major_radius", size(rng)}, {"minor_radius", 0.2}}; break;
+      case 3: child = {{"op", "octahedron"}, {"size", size(rng)}}; break;
+      default: child = {{"op", "capped_cylinder"}, {"half_height", size(rng)}, {"radius", size(rng)}}; break;
+    }
+    kids.push_back({{"op", "translate"}, {"offset", {pos(rng), pos(rng) * 0.1, pos(rng)}}, {"child", child}});
+  }
+  nlohmann::json root = {{"op", op}, {"children", kids}};
+  if (op == "smooth_union") root["k"] = 0.5, root["kernel"] = kernel;
+  return {{"version", 1}, {"root", root}};
+}
 
 }  // namespace sdfc::test

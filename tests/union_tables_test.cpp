@@ -1,0 +1,158 @@
+// Union tables (passes/culling.h, glsl/union_tables.cpp): children of one shape kept as data and
+// evaluated by one copy of their code in a loop. The plan covers every child once, the code stays
+// the same size as the union grows, and the table shader gives the written-out shader's values.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+
+#include "check/sample_points.h"
+#include "passes/culling.h"
+#include "support/gl_fixture.h"
+#include "support/scene_samples.h"
+#include "support/test_util.h"
+
+using namespace sdfc;
+using namespace sdfc::test;
+using nlohmann::json;
+
+namespace {
+
+Module optimized(const Scene& s) { return optimize(lower_scene(s)); }
+
+// The lines of sceneSDF in a compiled snippet (the globals, where the tables are, excluded).
+std::size_t function_lines(const std::string& glsl) {
+  std::size_t at = glsl.find("float sceneSDF(vec3 p) {");
+  REQUIRE(at != std::string::npos);
+  return static_cast<std::size_t>(std::count(glsl.begin() + static_cast<std::ptrdiff_t>(at), glsl.end(), '\n'));
+}
+
+std::vector<double> shader_values(const Scene& s, const std::vector<glm::dvec3>& points, bool tables) {
+  CompileOptions o;
+  o.tables = tables;
+  CompileOutput out = compile_scene(s, o, "tables.json");
+  gl::DistanceEvaluator gpu(gl_context(), out.glsl, out.uniforms);
+  std::vector<glm::vec3> f;
+  for (const auto& p : points) f.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+  std::vector<float> d = gpu.evaluate(f);
+  return {d.begin(), d.end()};
+}
+
+// Rows whose shapes test what a table must get right: constants shared within a row in some rows
+// and not in others (two shapes), a mirror whose offset is zero in some rows, a param every row
+// reads, rotations, a nested union and a smooth blend whose k differs by row, and scales.
+json tricky_union() {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> pos(-12, 12), size(0.3, 1.2);
+  auto at = [&](double y = 0) { return json{pos(rng), y + 0.2 * pos(rng), pos(rng)}; };
+  json kids = json::array();
+  for (int i = 0; i < 10; ++i) {
+    // Offset equal to the half size (one constant node) in one shape, not in the other.
+    double c = size(rng), e = 2 * size(rng);
+    kids.push_back({{"op", "translate"}, {"offset", {c + 3 * i, c, c}}, {"child", {{"op", "box"}, {"half_size", {c, c, c}}}}});
+    kids.push_back({{"op", "translate"}, {"offset", {e, e, e}}, {"child", {{"op", "box"}, {"half_size", {e, e, e}}}}});
+    kids.push_back({{"op", "mirror"}, {"axes", "x"}, {"offset", i < 5 ? json{0, 0, 0} : json{size(rng), 0, 0}},
+                    {"child", {{"op", "translate"}, {"offset", at(4)}, {"child", {{"op", "sphere"}, {"radius", size(rng)}}}}}});
+    kids.push_back({{"op", "translate"}, {"offset", at(-4)}, {"child", {{"op", "sphere"}, {"radius", "r"}}}});
+    kids.push_back({{"op", "translate"}, {"offset", at(8)}, {"child", {{"op", "rotate"}, {"axis", {0, 1, 0.3}}, {"angle", 36 * i + 5},
+                    {"child", {{"op", "round_box"}, {"half_size", {size(rng), 0.4, 0.3}}, {"radius", 0.1}}}}}}});
+    kids.push_back({{"op", "union"}, {"children", {
+                      {{"op", "translate"}, {"offset", at(-8)}, {"child", {{"op", "sphere"}, {"radius", size(rng)}}}},
+                      {{"op", "translate"}, {"offset", at(-8)}, {"child", {{"op", "torus"}, {"major_radius", 0.8}, {"minor_radius", 0.2}}}}}}});
+    kids.push_back({{"op", "translate"}, {"offset", at(12)}, {"child", {{"op", "smooth_union"}, {"k", 0.1 + 0.05 * i}, {"children", {
+                      {{"op", "sphere"}, {"radius", 0.5}},
+                      {{"op", "translate"}, {"offset", {0.6, 0, 0}}, {"child", {{"op", "box"}, {"half_size", {0.3, 0.3, 0.3}}}}}}}}}});
+    kids.push_back({{"op", "translate"}, {"offset", at(-12)}, {"child", {{"op", "scale"}, {"factor", 0.5 + 0.2 * i},
+                    {"child", {{"op", "octahedron"}, {"size", 1}}}}}});
+  }
+  return {{"version", 1},
+          {"params", {{"r", {{"type", "float"}, {"default", 0.7}, {"min", 0.2}, {"max", 1.5}}}}},
+          {"root", {{"op", "union"}, {"children", kids}}}};
+}
+
+}  // namespace
+
+TEST_CASE("a union keeps eight or more children of one shape in tables and every child once") {
+  Module m = optimized(scene_from(scattered_union("union", 400, 7).dump()));
+  CullPlan plan = plan_culling(m);
+  REQUIRE(plan.culled_unions() == 1);
+  const UnionCulling& u = plan.unions[0];
+  // Five kinds of child, each a table; the first child seeds the value outside them.
+  REQUIRE(u.tables.size() == 5);
+  std::vector<std::uint32_t> order = u.order;
+  std::sort(order.begin(), order.end());
+  for (std::uint32_t i = 0; i < order.size(); ++i) CHECK(order[i] == i);
+  CHECK(order.size() == 400);
+  std::size_t rows = 0;
+  for (const UnionTable& t : u.tables) {
+    rows += t.end - t.begin;
+    // Every row holds its offset (3 floats) and at least one differing field of its primitive.
+    CHECK(t.stride >= 4);
+    CHECK(t.data.size() == (t.end - t.begin) * t.stride);
+  }
+  CHECK(rows == 399);
+  CHECK(plan_culling(m, false).tables() == 0);
+  // Fewer than eight children of a shape stay written out.
+  CHECK(plan_culling(optimized(scene_from(scattered_union("union", 35, 7).dump()))).tables() == 0);
+}
+
+TEST_CASE("the code of a union of tables does not grow with its children") {
+  CompileOutput small = compile_scene(scene_from(scattered_union("union", 200, 3).dump()), {}, "u.json");
+  CompileOutput big = compile_scene(scene_from(scattered_union("union", 2000, 3).dump()), {}, "u.json");
+  CompileOptions written;
+  written.tables = false;
+  CompileOutput big_written = compile_scene(scene_from(scattered_union("union", 2000, 3).dump()), written, "u.json");
+  // The same loops over longer arrays: the function's lines are the same in number.
+  CHECK(function_lines(big.glsl) == function_lines(small.glsl));
+  CHECK(function_lines(small.glsl) < 150);
+  CHECK(function_lines(big_written.glsl) > 2000);
+}
+
+TEST_CASE("table shaders give the values of the written-out shader and pass the differential check") {
+  for (const json& scene : {scattered_union("union", 300, 11), tricky_union()}) {
+    Scene s = scene_from(scene.dump());
+    Module m = optimized(s);
+    CullPlan plan = plan_culling(m);
+    INFO(scene.dump().substr(0, 200));
+    REQUIRE(plan.tables() >= 5);
+    PointSet pts = check_points(m, 20000, 5);
+    gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+    INFO(r.shader.summary());
+    CHECK(r.shader.outside == 0);
+    CHECK(r.shader.non_finite == 0);
+    CHECK(r.float_interpreter.outside == 0);
+    // The tables run each row's operations on the same float constants as the written-out code,
+    // and a union's minimum does not depend on the order or on the culled children (each is
+    // farther than the minimum): the two shaders agree to the last bit wherever the driver
+    // compiles both alike; allow 2 ulps of the value for a driver that contracts a product and a
+    // sum into one fused operation in one of them and not the other.
+    std::vector<double> with = shader_values(s, pts.points, true), without = shader_values(s, pts.points, false);
+    std::size_t differ = 0, identical = 0;
+    for (std::size_t i = 0; i < with.size(); ++i) {
+      double ulp = std::nextafter(static_cast<float>(std::fabs(without[i])), 1e30f) - static_cast<float>(std::fabs(without[i]));
+      differ += !(std::fabs(with[i] - without[i]) <= 2 * ulp);
+      identical += with[i] == without[i];
+    }
+    INFO("identical: " << identical << " of " << with.size());
+    CHECK(differ == 0);
+    // And the evaluator: culled (with the tables' order) and unculled values are identical.
+    Evaluator<double> culled(m, {}, true), plain(m, {}, false);
+    std::size_t eval_differ = 0;
+    for (const auto& p : pts.points) eval_differ += !(culled.distance({p.x, p.y, p.z}) == plain.distance({p.x, p.y, p.z}));
+    CHECK(eval_differ == 0);
+  }
+}
+
+TEST_CASE("tables compile for every target as snippets and full shaders") {
+  Scene s = scene_from(tricky_union().dump());
+  for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450, Target::Shadertoy}) {
+    for (bool full : {false, true}) {
+      CompileOptions o;
+      o.target = t;
+      o.full_shader = full;
+      INFO(target_name(t) << (full ? " full shader" : " snippet"));
+      CompileOutput out = compile_scene(s, o, "tables.json");  // glslang validates, or this throws
+      CHECK(out.glsl.find("sdfc_table0_boxes") != std::string::npos);
+    }
+  }
+}
