@@ -288,6 +288,21 @@ TEST_CASE("a number beyond a double is not a finite float rather than a parser m
   CHECK(a[0].location == "/root/half_size/1");
 }
 
+TEST_CASE("a number below every double is an underflow and not a silent 0 (issue 11)") {
+  // 1e-400 reads as 0 in double; its digits say it is not 0, so it is reported where it stands.
+  auto e = errors_of(scene_with_root(R"({"op": "sphere", "radius": 1e-400})"));
+  REQUIRE(e.size() == 1);
+  CHECK(e[0].location == "/root/radius");
+  CHECK(e[0].message == "number 1e-400 underflows a float (it is not 0, but below every double)");
+  auto a = errors_of(scene_with_root(R"({"op": "translate", "offset": [0, -2.5e-999, 0], "child": {"op": "sphere", "radius": 1}})"));
+  REQUIRE(a.size() == 1);
+  CHECK(a[0].location == "/root/offset/1");
+  CHECK(a[0].message.find("underflows a float") != std::string::npos);
+  // Zeros spelled with exponents stay zeros.
+  for (const char* zero : {"0e-400", "0.000e5", "-0.0", "0E-999"})
+    CHECK(scene_from(scene_with_root(std::string(R"({"op": "sphere", "radius": )") + zero + "}")).nodes.size() == 1);
+}
+
 TEST_CASE("numbers in messages print in shortest round-trip form") {
   CHECK(has_error(errors_of(scene_with_root(R"({"op": "sphere", "radius": 1e39})")), "/root/radius",
                   "radius 1e39 is not a finite float"));

@@ -168,3 +168,81 @@ TEST_CASE("culled unions and instances pass the differential check and match the
     CHECK(differ == 0);
   }
 }
+
+namespace {
+
+// translate(o, translate(o, ... sphere)), `n` deep, as named nodes (no deep JSON nesting).
+std::string translate_chain(int n, const std::string& offset) {
+  json nodes = json::object();
+  nodes["t0"] = json::parse(R"({"op": "sphere", "radius": 1})");
+  for (int i = 1; i <= n; ++i)
+    nodes["t" + std::to_string(i)] = {{"op", "translate"}, {"offset", json::parse(offset)}, {"child", "t" + std::to_string(i - 1)}};
+  return json{{"version", 1}, {"nodes", nodes}, {"root", "t" + std::to_string(n)}}.dump();
+}
+
+}  // namespace
+
+// Issue 11: the unoptimized float IR was held to the budget of the optimized IR's path ("longest
+// path 2 nodes"), so a chain of 200 translates (200 roundings of p - o there, one after folding)
+// failed the check falsely. Each comparison's budget now follows the IR its evaluator runs.
+TEST_CASE("each evaluator's budget follows its own IR: a chain of 200 translates") {
+  Scene s = scene_from(translate_chain(200, "[0.013, -0.021, 0.0071]"));
+  PointSet pts = check_points(optimized(s), 20000, 5);
+  gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+  require_within_policy(r.shader);
+  require_within_policy(r.float_interpreter);
+  require_within_policy(r.unoptimized);
+  CHECK(r.shader.policy.path_length == 2);
+  CHECK(r.unoptimized.policy.path_length == 201);
+  // The optimized IR's own budget is still the tight one: at the surface, a few ulps of the unit.
+  glm::dvec3 on_surface(2.6 + 1.0, -4.2, 1.42);
+  CHECK(r.shader.policy.budget(on_surface, 0.0) < 1e-4);
+}
+
+// Issue 11: the budget was scene-wide, M = 1 + S + |p| with S the largest constant: one translate
+// by 1e6 made it at least 6.7 units at every point, where float rounding near the moved sphere is a
+// few ulps of 1 (p - 1e6 is exact there). Now each node counts the magnitudes it works on.
+TEST_CASE("the budget follows the magnitudes on the path to each node") {
+  Module far = optimized(scene_from(R"({"version": 1, "root": {"op": "translate", "offset": [1000000, 0, 0],
+      "child": {"op": "sphere", "radius": 1}}})"));
+  TolerancePolicy t = tolerance_policy(far);
+  // Beside the sphere (p - o exact: 1000001.5 is a float): a sphere's budget at |q| = 1.5.
+  double near_sphere = t.budget({1000001.5, 0.25, 0}, 0.52);
+  CHECK(near_sphere < 1e-4);
+  CHECK(near_sphere > 8 * std::ldexp(1.0, -23));
+  // At the origin the distance is 1e6 itself: there the budget is ulps of 1e6, as it must be.
+  double at_origin = t.budget({0, 0, 0}, 999999.0);
+  CHECK(at_origin > 0.05);
+  CHECK(at_origin < 10.0);
+  // A float evaluation near the sphere is held to it.
+  std::vector<glm::dvec3> pts;
+  for (double dx : {-2.0, -1.0, -0.5, 0.0, 0.75, 1.0, 1.5})
+    for (double y : {-1.0, 0.0, 0.625}) pts.push_back({1000000.0 + dx, y, 0.25});
+  DifferentialReport r = compare_to_reference(far, pts, float_distances(far, pts), "float interpreter");
+  INFO(r.summary());
+  CHECK(r.ok());
+  CHECK(r.worst.budget < 1e-4);
+  // Three nested scale(1e-6) around a unit sphere: the sphere works on 1e18 |p|, but its errors are
+  // scaled back by 1e-18 on the way up, so the budget is ulps of |p|, not of 1e18 |p|.
+  Module tiny = optimize(lower_scene(scene_from(R"({"version": 1, "root": {"op": "scale", "factor": 1e-6, "child": {"op": "scale",
+      "factor": 1e-6, "child": {"op": "scale", "factor": 1e-6, "child": {"op": "sphere", "radius": 1}}}}})")));
+  for (const Module* m : {&tiny}) {
+    TolerancePolicy tt = tolerance_policy(*m);
+    double b = tt.budget({20, 0, 0}, 20.0);
+    CHECK(b < 1e-3);
+    CHECK(b > 20 * std::ldexp(1.0, -23));
+  }
+  Module tiny_lowered = lower_scene(scene_from(R"({"version": 1, "root": {"op": "scale", "factor": 1e-6, "child": {"op": "scale",
+      "factor": 1e-6, "child": {"op": "scale", "factor": 1e-6, "child": {"op": "sphere", "radius": 1}}}}})"));
+  CHECK(tolerance_policy(tiny_lowered).budget({20, 0, 0}, 20.0) < 1e-3);
+}
+
+// An honest budget still catches what is wrong: a sphere moved by 1e-3 beside a translate of 1e6.
+TEST_CASE("a path-following budget still catches a wrong shader near a far-translated shape") {
+  Scene right = scene_from(R"({"version": 1, "root": {"op": "translate", "offset": [1000000, 0, 0], "child": {"op": "sphere", "radius": 1}}})");
+  Scene wrong = scene_from(R"({"version": 1, "root": {"op": "translate", "offset": [1000000, 0, 0], "child": {"op": "sphere", "radius": 1.001}}})");
+  std::vector<glm::dvec3> pts;
+  for (double dx : {-2.0, -1.5, 0.0, 1.25, 2.0}) pts.push_back({1000000.0 + dx, 0.5, 0});
+  DifferentialReport r = compare_to_reference(optimized(right), pts, shader_distances(wrong, pts), "wrong shader");
+  CHECK(r.outside == pts.size());  // the old budget there (6.7 units) let all of them pass
+}

@@ -25,8 +25,9 @@ const char* kSphere = R"({"version": 1, "root": {"op": "sphere", "radius": 1}})"
 TEST_CASE("the snippet contains only the helpers the scene uses") {
   std::string s = compile_text(kSphere);
   CHECK(s.find("float sdfc_sphere(") != std::string::npos);
+  CHECK(s.find("float sdfc_length(") != std::string::npos);  // the sphere's overflow-free length
   for (const auto& h : helper_sources())
-    if (h.name != "sdfc_sphere") CHECK(s.find(h.name + "(") == std::string::npos);
+    if (h.name != "sdfc_sphere" && h.name != "sdfc_length") CHECK(s.find(h.name + "(") == std::string::npos);
   CHECK(s.find("#version") == std::string::npos);
   CHECK(s.find("uniform") == std::string::npos);
 }

@@ -2,8 +2,10 @@
 // every result finite and correct. Tolerances are stated per test.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "check/sample_points.h"
+#include "eval/value_math.h"
 #include "support/gl_fixture.h"
 #include "support/test_util.h"
 
@@ -149,6 +151,20 @@ TEST_CASE("a repeat period of 0 leaves that axis alone") {
   std::vector<glm::dvec3> pts = {{5, 0, 0}, {5, 3, 0}, {0, 4.5, 0}, {-7, -6, 2}};
   Values v = evaluate_all(scene, pts);
   require_near(v, {4.0, 4.0, 0.5, std::sqrt(49.0 + 4.0) - 1.0}, 1e-5);  // float ulps at |p| ~ 7
+  // The same from a uniform period with zero components (bounds [0, 0]: no other interval from 0 is
+  // a valid period), so the shader's and the interpreter's own guards decide, not the optimizer; and
+  // repeat_finite's, whose zero period leaves the axis alone whatever the count.
+  for (const char* uniform : {
+           R"({"version": 1, "params": {"c": {"type": "vec3", "default": [0, 3, 0], "min": [0, 0.001, 0], "max": [0, 5, 0]}},
+               "root": {"op": "repeat", "period": {"param": "c"}, "child": {"op": "sphere", "radius": 1}}})",
+           R"({"version": 1, "params": {"c": {"type": "float", "default": 0, "min": 0, "max": 0}},
+               "root": {"op": "repeat", "period": [{"param": "c"}, 3, {"param": "c"}], "child": {"op": "sphere", "radius": 1}}})",
+           R"({"version": 1, "params": {"c": {"type": "vec3", "default": [0, 3, 0], "min": [0, 0.001, 0], "max": [0, 5, 0]}},
+               "root": {"op": "repeat_finite", "period": {"param": "c"}, "count": [5, 1001, 3], "child": {"op": "sphere", "radius": 1}}})"}) {
+    INFO(uniform);
+    Values u = evaluate_all(uniform, pts);
+    require_near(u, {4.0, 4.0, 0.5, std::sqrt(49.0 + 4.0) - 1.0}, 1e-5);
+  }
 }
 
 TEST_CASE("finite repetition equals the brute-force union of all its instances") {
@@ -293,4 +309,155 @@ TEST_CASE("extreme but valid sizes stay finite and within the policy") {
     INFO(r.shader.summary());
     CHECK(r.ok());
   }
+}
+
+// Issue 11: on dual numbers the polynomial blends followed min()'s branch derivative, so on the seam
+// (children equal) the gradient was (3a' - b') / 2: (2, 0, 0) at the origin between two unit spheres
+// at x = -1 and x = 1 where it is 0, and a norm of 1.80 at (0, 0.5, 0.3) where it is
+// (0, 0.5, 0.3) / sqrt(1.34) = (0, 0.432, 0.259).
+TEST_CASE("dual-number gradients of smooth blends are exact on the seam and around it") {
+  for (const char* kernel : kKernels) {
+    for (const char* op : {"smooth_union", "smooth_intersection", "smooth_subtraction"}) {
+      for (double k : {0.1, 0.5, 2.0}) {
+        std::string json = std::string(R"({"version": 1, "root": {"op": ")") + op + R"(", "k": )" + std::to_string(k) +
+                           R"(, "kernel": ")" + kernel + R"(", "children": [
+            {"op": "translate", "offset": [-1, 0, 0], "child": {"op": "sphere", "radius": 1}},
+            {"op": "translate", "offset": [1, 0, 0], "child": {"op": "sphere", "radius": 1}}]}})";
+        INFO(kernel << " " << op << " k = " << k);
+        Module m = optimize(lower_scene(scene_from(json)));
+        Evaluator<Dual<double>> dual(m);
+        Evaluator<double> plain(m);
+        if (std::string(op) == "smooth_union") {
+          // The children are equal on x = 0 and their gradients mirror each other: the blend's
+          // gradient is their mean, exactly (to double rounding: 1e-12).
+          DistanceGradient o = gradient_at(dual, {0, 0, 0});
+          CHECK(glm::length(o.gradient) <= 1e-12);
+          DistanceGradient g = gradient_at(dual, {0, 0.5, 0.3});
+          glm::dvec3 expected = glm::dvec3(0, 0.5, 0.3) / std::sqrt(1.34);
+          CHECK(glm::length(g.gradient - expected) <= 1e-12);
+        }
+        // On the seam and beside it (inside and outside the blend band), against central differences:
+        // the field is smooth there (polynomial in the children's distances, which are smooth off the
+        // spheres' centres), so h = 1e-6 gives O(h^2) + 1e-16 / h, well within 1e-6.
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> u(-2.0, 2.0);
+        std::size_t compared = 0;
+        for (int i = 0; i < 300; ++i) {
+          glm::dvec3 p(i % 3 == 0 ? 0.0 : u(rng) * 0.1, u(rng), u(rng));
+          DistanceGradient g = gradient_at(dual, p);
+          glm::dvec3 fd = finite_difference_gradient(plain, p, 1e-6);
+          // Kinks of the blend's band edge are C1 (quadratic) or C2 (cubic); only the hard kernel
+          // limit and the spheres' centres are not differentiable, and no point here is near those.
+          INFO("at " << p.x << " " << p.y << " " << p.z << ": dual " << g.gradient.x << " " << g.gradient.y << " "
+                     << g.gradient.z << ", differences " << fd.x << " " << fd.y << " " << fd.z);
+          CHECK(glm::length(g.gradient - fd) <= 1e-6);
+          ++compared;
+        }
+        CHECK(compared == 300);
+      }
+    }
+  }
+}
+
+// Issue 11: length() of a vector past about 1.8e19 overflowed float (three nested scale(1e-6) make
+// the sphere's point 1e18 |p|, so |p| >= 18.5 gave +inf). Every kind's lengths now scale by 2^-66
+// from 2^62 up.
+TEST_CASE("lengths past 1.8e19 do not overflow: nested tiny scales around every primitive") {
+  const char* leaves[] = {
+      R"({"op": "sphere", "radius": 1})",
+      R"({"op": "box", "half_size": [1, 0.5, 0.25]})",
+      R"({"op": "round_box", "half_size": 0.5, "radius": 0.1})",
+      R"({"op": "torus", "major_radius": 1, "minor_radius": 0.25})",
+      R"({"op": "capsule", "a": [0, -1, 0], "b": [0, 1, 0], "radius": 0.5})",
+      R"({"op": "capped_cylinder", "half_height": 1, "radius": 0.5})",
+      R"({"op": "capped_cone", "half_height": 1, "bottom_radius": 0.5, "top_radius": 0.2})",
+      R"({"op": "ellipsoid", "radii": [1, 0.5, 0.25]})",
+      R"({"op": "octahedron", "size": 1})",
+  };
+  std::vector<glm::dvec3> pts;
+  for (double r : {18.5, 20.0, 100.0, 1e3, 1e4}) pts.push_back({r, -0.3 * r, 0.2 * r});
+  for (const char* leaf : leaves) {
+    std::string json = std::string(R"({"version": 1, "root": {"op": "scale", "factor": 1e-6, "child": {"op": "scale", "factor": 1e-6,
+        "child": {"op": "scale", "factor": 1e-6, "child": )") + leaf + "}}}}";
+    INFO(leaf);
+    Values v = evaluate_all(json, pts);
+    require_finite(v);
+    // Against the double reference (which never overflowed: 1e22 is a small double). Float: p / 1e-18
+    // (up to three divisions, 2.5 ulp each on the GPU), the lengths (3 ulp) and the products back:
+    // within 2e-6 relative, that is 16 ulps of float.
+    std::vector<double> unopt = float_distances(lower_scene(scene_from(json)), pts);  // the three scales kept
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      double expected = v.f64[i];
+      INFO("point " << i << ": f64 " << v.f64[i] << " f32 " << v.f32[i] << " shader " << v.shader[i] << " unoptimized " << unopt[i]);
+      // At 1e18 |p| an exact shape is a point, so its distance is |p| to within its size times 1e-18
+      // (the ellipsoid's bound scales the components instead).
+      if (std::string(leaf).find("ellipsoid") == std::string::npos)
+        CHECK(std::fabs(expected - glm::length(pts[i])) <= 1e-12 * glm::length(pts[i]));
+      CHECK(std::fabs(v.f32[i] - expected) <= 2e-6 * std::fabs(expected));
+      CHECK(std::fabs(v.shader[i] - expected) <= 2e-6 * std::fabs(expected));
+      CHECK(std::fabs(unopt[i] - expected) <= 2e-6 * std::fabs(expected));
+    }
+  }
+}
+
+TEST_CASE("sdf_length equals length below 2^62 and stays finite and within 2 ulp above") {
+  using cpu::V3;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    V3<float> v(u(rng), u(rng), u(rng));
+    for (float s : {1.0f, 1e10f, 1e18f, 2e18f}) {
+      V3<float> w = v * s;
+      if (cpu::length(w) < 0x1p62f) CHECK(cpu::sdf_length(w) == cpu::length(w));  // bit for bit
+    }
+    for (float s : {5e18f, 1e19f, 1e25f, 1e37f}) {
+      V3<float> w = v * s;
+      double exact = std::sqrt(double(w.x) * w.x + double(w.y) * w.y + double(w.z) * w.z);
+      float l = cpu::sdf_length(w);
+      REQUIRE(std::isfinite(l));
+      CHECK(std::fabs(double(l) - exact) <= 2.0 * std::ldexp(1.0, std::ilogb(exact) - 23));  // 2 ulp: the sum and the sqrt
+    }
+  }
+  CHECK(cpu::sdf_length(V3<float>(3e38f, 0, 0)) == 3e38f);
+  CHECK(std::isinf(cpu::sdf_length(V3<float>(3e38f, 3e38f, 0))));  // 4.2e38 is past every float
+}
+
+// Issue 11: sin and cos of a float angle of 1e6 degrees (17453.293 radians, float ulp 0.002) were
+// visibly off, and only the unoptimized IR computed them in float. Constant angles are now reduced
+// mod 360 in double at lowering, uniform ones in float (GLSL mod) before the radians.
+TEST_CASE("large rotation angles are reduced before they reach float") {
+  const char* scenes[] = {
+      R"({"version": 1, "root": {"op": "rotate", "axis": [0, 0, 1], "angle": 1000000, "child": {"op": "box", "half_size": [2, 0.5, 0.25]}}})",
+      R"({"version": 1, "root": {"op": "rotate", "axis": [1, 2, 3], "angle": 30000, "child": {"op": "box", "half_size": [2, 0.5, 0.25]}}})",
+      R"({"version": 1, "root": {"op": "rotate", "euler": [1000000.3, -30000, 7200045], "child": {"op": "box", "half_size": [2, 0.5, 0.25]}}})",
+      R"({"version": 1, "params": {"a": {"type": "float", "default": 1000000, "min": -2000000, "max": 2000000}},
+          "root": {"op": "rotate", "axis": [0, 1, 0], "angle": {"param": "a"}, "child": {"op": "box", "half_size": [2, 0.5, 0.25]}}})",
+      R"({"version": 1, "params": {"e": {"type": "vec3", "default": [30000, -1000000, 90000]}},
+          "root": {"op": "rotate", "euler": {"param": "e"}, "child": {"op": "box", "half_size": [2, 0.5, 0.25]}}})",
+  };
+  for (const char* json : scenes) {
+    INFO(json);
+    Scene s = scene_from(json);
+    Module m = optimize(lower_scene(s));
+    PointSet pts = check_points(m, 3000, 2);
+    gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+    INFO(r.shader.summary() << "\n" << r.float_interpreter.summary() << "\n" << r.unoptimized.summary());
+    CHECK(r.ok());
+  }
+  // The lowered constant is the reduced angle (exact: fmod), so every evaluator sees 280 degrees.
+  Module lowered = lower_scene(scene_from(scenes[0]));
+  bool found = false;
+  for (const auto& n : lowered.nodes())
+    if (n.is_const() && n.data.size() == 1 && n.data[0] == 280.0) found = true;
+  CHECK(found);
+  // A turn of 1e6 degrees is one of 280 degrees, in every precision (the float path reduces
+  // 1e6 exactly: 360 * 2777 is a float).
+  float sf, cf, s280f, c280f;
+  degree_sincos(1e6f, sf, cf);
+  degree_sincos(280.0f, s280f, c280f);
+  CHECK(sf == s280f);
+  CHECK(cf == c280f);
+  double sd, cd;
+  degree_sincos(1e6, sd, cd);
+  CHECK(std::fabs(sd - std::sin(280.0 * 3.14159265358979323846 / 180.0)) <= 1e-15);
 }

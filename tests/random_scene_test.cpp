@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "check/differential.h"
 #include "check/random_scene.h"
 #include "check/shrink.h"
 #include "eval/eval.h"
@@ -258,4 +259,94 @@ TEST_CASE("the shrinker only returns valid scenes and only asks about valid ones
   }
   json invalid = {{"version", 1}, {"root", {{"op", "sphere"}, {"radius", -1}}}};
   CHECK_THROWS_AS(shrink_scene(invalid, [](const json&) { return true; }), std::invalid_argument);
+}
+
+namespace {
+
+// Calls f(field name, param definition, component or -1) for every param reference under a node
+// field, wherever it is in the document (components of a vec3 array of scalars get their index).
+template <typename F>
+void for_param_refs(const json& j, const json& params, const F& f, const std::string& field = "") {
+  if (j.is_object()) {
+    if (j.contains("param") && j["param"].is_string() && params.contains(j["param"].get<std::string>())) {
+      f(field, params[j["param"].get<std::string>()], -1);
+      return;
+    }
+    for (const auto& [key, v] : j.items()) for_param_refs(v, params, f, key);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const json& v = j[i];
+      if (v.is_object() && v.contains("param") && j.size() == 3 && params.contains(v["param"].get<std::string>()))
+        f(field, params[v["param"].get<std::string>()], static_cast<int>(i));
+      else
+        for_param_refs(v, params, f, field);
+    }
+  }
+}
+
+}  // namespace
+
+// Issue 11: the generator's param bounds started at 1e-3 for periods, so a uniform period never had
+// a zero component and a wrong period-0 guard in the repetition code survived every semantic test.
+TEST_CASE("random scenes give uniform params every value the spec allows with exact 0 periods included") {
+  RandomSceneOptions o;
+  o.param_probability = 0.6;
+  o.edge_probability = 0.3;
+  int zero_uniform_periods = 0, pinned = 0, edge_defaults = 0;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) {
+    json scene = random_scene(seed, o);
+    INFO("seed " << seed << ": " << scene.dump());
+    if (!scene.contains("params")) continue;
+    const json& params = scene["params"];
+    for_param_refs(scene["root"], params, [&](const std::string& field, const json& p, int component) {
+      bool is_static = p.contains("static") && p["static"].get<bool>();
+      if (p["type"] == "vec3_array") return;
+      const json& d = p["default"];
+      auto component_of = [&](const json& v, int c) { return v.is_array() ? v[static_cast<std::size_t>(std::max(c, 0))] : v; };
+      bool any_zero = false;
+      if (d.is_array()) {
+        for (std::size_t c = 0; c < d.size(); ++c) any_zero |= d[c].get<double>() == 0.0;
+      } else {
+        any_zero = d.get<double>() == 0.0;
+      }
+      for (double e : {1e-30, -1e-30, 1e6, 1e-6})
+        if (d.is_array() ? std::any_of(d.begin(), d.end(), [&](const json& x) { return x.get<double>() == e; }) : d.get<double>() == e)
+          ++edge_defaults;
+      if (field == "period" && any_zero && !is_static) ++zero_uniform_periods;
+      if (!is_static && p.contains("min") && p.contains("max")) {
+        const json& lo = p["min"];
+        const json& hi = p["max"];
+        for (int c = 0; c < (d.is_array() ? 3 : 1); ++c)
+          if (component_of(lo, c) == component_of(hi, c)) ++pinned;
+      }
+      (void)component;
+    });
+  }
+  CHECK(zero_uniform_periods >= 3);
+  CHECK(pinned >= 3);  // [0, 0] bounds: the only interval from 0 a period allows
+  CHECK(edge_defaults >= 5);
+}
+
+TEST_CASE("random scenes with uniform zero periods pass the interpreter against the double reference") {
+  // The period-0 guard: a uniform zero component leaves that axis alone in float as in double.
+  RandomSceneOptions o;
+  o.param_probability = 0.6;
+  o.edge_probability = 0.3;
+  std::size_t checked = 0;
+  for (std::uint64_t seed = 0; seed < 400 && checked < 10; ++seed) {
+    json scene = random_scene(seed, o);
+    std::string text = scene.dump();
+    if (text.find("\"period\"") == std::string::npos || !scene.contains("params")) continue;
+    Scene s = scene_from(text);
+    Module m = optimize(lower_scene(s));
+    Evaluator<float> f(m);
+    std::vector<glm::dvec3> pts = random_points(static_cast<std::uint32_t>(seed), 300, 3.0);
+    std::vector<double> got;
+    for (const auto& p : pts) got.push_back(f.distance_at(p));
+    DifferentialReport r = compare_to_reference(m, pts, got, "float interpreter");
+    INFO("seed " << seed << ": " << text << "\n" << r.summary());
+    CHECK(r.ok());
+    ++checked;
+  }
+  CHECK(checked >= 5);
 }

@@ -24,17 +24,23 @@ std::string DifferentialReport::summary() const {
   s += "\n  worst: error " + fmt(worst.error) + " at (" + fmt(worst.point.x) + ", " + fmt(worst.point.y) + ", " +
        fmt(worst.point.z) + "), reference " + fmt(worst.reference) + ", tested " + fmt(worst.tested) + ", budget " +
        fmt(worst.budget) + " (" + fmt(worst.budget > 0 ? 100.0 * worst.error / worst.budget : 0.0) + "% of budget)";
-  s += "\n  policy: budget(p) = " + fmt(policy.ulps_per_unit) + " ulp(1) * M";
-  if (policy.uniform_rotations) s += " + " + std::to_string(policy.uniform_rotations) + " * 2^-11 * M";
-  s += ", M = 1 + " + fmt(policy.scene_scale) + " + max|p_i|; longest path " + std::to_string(policy.path_length) + " nodes";
+  s += "\n  policy: budget(p) = 32 ulp(1 + |reference|) + along the worst path of the evaluated IR (longest " +
+       std::to_string(policy.path_length) + " nodes) 8 ulp of each node's magnitude 1 + |its point| + its values";
+  if (policy.uniform_rotations) s += " + " + std::to_string(policy.uniform_rotations) + " rotations * 2^-11 * (1 + |point|)";
+  s += " (scene scale S " + fmt(policy.scene_scale) + ")";
   return s;
 }
 
 DifferentialReport compare_to_reference(const Module& m, const std::vector<glm::dvec3>& points,
                                         const std::vector<double>& tested, const std::string& tested_name) {
+  return compare_to_reference(m, m, points, tested, tested_name);
+}
+
+DifferentialReport compare_to_reference(const Module& m, const Module& tested_module, const std::vector<glm::dvec3>& points,
+                                        const std::vector<double>& tested, const std::string& tested_name) {
   DifferentialReport r;
   r.tested_name = tested_name;
-  r.policy = tolerance_policy(m);
+  r.policy = tolerance_policy(tested_module);
   r.points = points.size();
   Evaluator<double> ref(m);
   std::vector<cpu::V3<double>> pts;
@@ -42,14 +48,14 @@ DifferentialReport compare_to_reference(const Module& m, const std::vector<glm::
   for (const auto& p : points) pts.push_back({p.x, p.y, p.z});
   std::vector<double> expected(points.size());
   ref.distances_parallel(pts.data(), pts.size(), expected.data());
+  const std::vector<double> budgets = r.policy.budgets(points, expected);
   double worst_ratio = -1;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    PointResult pr{points[i], expected[i], tested[i], std::fabs(tested[i] - expected[i]), r.policy.budget(points[i])};
+    PointResult pr{points[i], expected[i], tested[i], std::fabs(tested[i] - expected[i]), budgets[i]};
     bool finite = std::isfinite(pr.reference) && std::isfinite(pr.tested);
     bool pass = finite && pr.error <= pr.budget;
     if (finite && !pass) {
-      double m_p = 1.0 + r.policy.scene_scale + std::max({std::fabs(points[i].x), std::fabs(points[i].y), std::fabs(points[i].z)});
-      double delta = 4.0 * std::ldexp(1.0, -23) * m_p;
+      double delta = 4.0 * std::ldexp(1.0, -23) * r.policy.magnitude(points[i]);
       for (int axis = 0; axis < 3 && !pass; ++axis) {
         for (double sign : {-1.0, 1.0}) {
           cpu::V3<double> q = pts[i];

@@ -140,7 +140,8 @@ std::vector<const NodeKind*> kinds_where(bool leaves) {
 class Generator {
  public:
   Generator(std::uint64_t seed, const RandomSceneOptions& options)
-      : rng_(seed), options_(options), inner_(kinds_where(false)), leaves_(kinds_where(true)) {
+      : rng_(seed), edge_rng_(seed ^ 0x9E3779B97F4A7C15ull), options_(options), inner_(kinds_where(false)),
+        leaves_(kinds_where(true)) {
     if (leaves_.empty()) throw InternalError("random_scene: the catalogue has no leaf kind");
     placeholder_ = make_placeholder();
   }
@@ -156,6 +157,9 @@ class Generator {
 
  private:
   std::mt19937_64 rng_;
+  // The draws of edge values for params come from a stream of their own, so the rest of a seed's
+  // scene is what it was before params could take them.
+  std::mt19937_64 edge_rng_;
   const RandomSceneOptions& options_;
   std::vector<const NodeKind*> inner_, leaves_;  // kinds with children, and without
   json placeholder_;
@@ -210,12 +214,27 @@ class Generator {
   static json ref(const std::string& name) { return json{{"param", name}}; }
 
   // A float or vec3 param for a field with range r. Static ones are folded at compile time and
-  // exercise the other path through lowering.
+  // exercise the other path through lowering. With the edge probability a component takes an edge
+  // value of the range (0, the minimum, the maximum, 1e-30, FLT_MIN...), its bounds widened to hold
+  // it, or pinned to it where no wider interval is allowed: a uniform period of exactly 0 has bounds
+  // [0, 0], since every interval from 0 to more would hold periods below 1e-3 (issue 11: the
+  // generator never gave a uniform period a zero component, so a wrong period-0 guard survived).
   json value_param(const Range& r, bool vec_component, std::size_t components) {
     Interval b = param_bounds(r);
     json def = json::array();
-    for (std::size_t c = 0; c < components; ++c)
-      def.push_back(std::clamp(usual_value(r, vec_component), b.lo, b.hi));
+    std::vector<Interval> bounds_of(components, b);
+    const std::vector<double> edges = edge_values(r);
+    for (std::size_t c = 0; c < components; ++c) {
+      double v = std::clamp(usual_value(r, vec_component), b.lo, b.hi);
+      if (!edges.empty() && edge_unit() < options_.edge_probability) {
+        v = edges[static_cast<std::size_t>(edge_rng_() % edges.size())];
+        Interval wide{std::min(v, b.lo), std::max(v, b.hi)};
+        bounds_of[c] = r.contains_all(wide.lo, wide.hi) ? wide : Interval{v, v};
+      }
+      def.push_back(v);
+    }
+    bool same_bounds = std::all_of(bounds_of.begin(), bounds_of.end(),
+                                   [&](const Interval& i) { return i.lo == bounds_of[0].lo && i.hi == bounds_of[0].hi; });
     json p = {{"type", components == 1 ? "float" : "vec3"}, {"default", components == 1 ? def[0] : def}};
     bool is_static = chance(0.2);
     if (is_static) p["static"] = true;
@@ -223,12 +242,19 @@ class Generator {
     // by their default alone: both may go without bounds.
     bool bounds = !(unbounded(r) || is_static) || chance(0.5);
     if (bounds) {
-      bool as_arrays = components == 3 && chance(0.5);
-      p["min"] = as_arrays ? json::array({b.lo, b.lo, b.lo}) : json(b.lo);
-      p["max"] = as_arrays ? json::array({b.hi, b.hi, b.hi}) : json(b.hi);
+      bool as_arrays = components == 3 && (chance(0.5) || !same_bounds);
+      json lo = json::array(), hi = json::array();
+      for (const Interval& i : bounds_of) {
+        lo.push_back(i.lo);
+        hi.push_back(i.hi);
+      }
+      p["min"] = as_arrays ? lo : json(bounds_of[0].lo);
+      p["max"] = as_arrays ? hi : json(bounds_of[0].hi);
     }
     return ref(add_param(std::move(p)));
   }
+
+  double edge_unit() { return double(edge_rng_() >> 11) * 0x1.0p-53; }
 
   // Count fields accept a static float param with a whole default.
   json count_scalar(const Range& r) {

@@ -2,35 +2,295 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "eval/eval.h"
+#include "eval/value_math.h"
 
 namespace sdfc {
 
-double TolerancePolicy::budget(const glm::dvec3& p) const {
-  double m = 1.0 + scene_scale + std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-  return ulps_per_unit * std::ldexp(1.0, -23) * m + static_cast<double>(uniform_rotations) * std::ldexp(1.0, -11) * m;
+namespace {
+
+constexpr double kUlp = 0x1p-23;  // ulp(1) in float
+
+using V3d = cpu::V3<double>;
+
+double max_abs(const V3d& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
+
+}  // namespace
+
+// What the walk needs of each node, computed once per module.
+struct PathBudget {
+  Module module;
+  std::vector<std::vector<double>> values;  // value nodes, in double, params at their defaults
+  // Per shape node: C (the largest magnitude among its values), E (the largest error of a value as
+  // the float evaluator computes it) and the rotations computed among its values.
+  std::vector<double> largest, error;
+  std::vector<std::size_t> rotations;
+};
+
+namespace {
+
+// The float values of every value node, as Evaluator<float> computes them (eval/eval.cpp), next to
+// the double ones: their differences are the rounding the float evaluator starts from.
+void value_errors(const Module& m, const std::vector<std::vector<double>>& values, std::vector<double>& err,
+                  std::vector<std::size_t>& rot) {
+  std::vector<std::vector<float>> f(m.size());
+  err.assign(m.size(), 0.0);
+  rot.assign(m.size(), 0);
+  for (NodeId id = 0; id < m.size(); ++id) {
+    const Node& n = m.node(id);
+    if (n.is_shape) continue;
+    switch (n.value_op()) {
+      case ValueOp::Const:
+        for (double d : n.data) f[id].push_back(static_cast<float>(d));
+        break;
+      case ValueOp::Uniform:
+        for (double d : m.params[static_cast<std::size_t>(n.attrs[attr::kParam])].default_value)
+          f[id].push_back(static_cast<float>(d));
+        break;
+      default: {
+        std::vector<const std::vector<float>*> operands;
+        for (NodeId a : n.args) {
+          operands.push_back(&f[a]);
+          rot[id] += rot[a];
+        }
+        f[id] = apply_value_op<float>(n.value_op(), operands);
+        if (n.value_op() == ValueOp::RotAxisAngle) rot[id] += 1;
+        if (n.value_op() == ValueOp::RotEuler) rot[id] += 3;
+      }
+    }
+    for (std::size_t i = 0; i < f[id].size() && i < values[id].size(); ++i)
+      err[id] = std::max(err[id], std::fabs(static_cast<double>(f[id][i]) - values[id][i]));
+  }
+}
+
+// The walk at one point: an explicit stack (graphs may be as deep as the format allows), and a memo
+// of each node's result at the last point it was reached with (shared nodes reached again with the
+// same point, as the evaluator memoizes them).
+class Walker {
+ public:
+  explicit Walker(const PathBudget& b) : b_(b), memo_(b.module.size()) {}
+
+  struct Result {
+    double w, magnitude;
+  };
+
+  Result run(const glm::dvec3& p) {
+    ++epoch_;
+    branches_.clear();
+    frames_.clear();
+    enter(b_.module.root, V3d(p.x, p.y, p.z));
+    Result last{0, 0};
+    while (!frames_.empty()) {
+      Frame& f = frames_.back();
+      if (f.next < f.end) {
+        const Branch br = branches_[f.next];
+        const Memo& m = memo_[br.child];
+        if (m.epoch == epoch_ && m.q.x == br.q.x && m.q.y == br.q.y && m.q.z == br.q.z) {
+          fold(f, br, {m.w, m.magnitude});
+          continue;
+        }
+        enter(br.child, br.q);
+        continue;
+      }
+      Result r{f.own + f.best, f.magnitude};
+      Memo& m = memo_[f.id];
+      m = {epoch_, f.q, r.w, r.magnitude};
+      branches_.resize(f.begin);
+      frames_.pop_back();
+      if (frames_.empty()) {
+        last = r;
+        break;
+      }
+      Frame& parent = frames_.back();
+      fold(parent, branches_[parent.next], r);
+    }
+    return last;
+  }
+
+ private:
+  struct Branch {
+    NodeId child;
+    V3d q;
+    double factor, extra;
+  };
+  struct Frame {
+    NodeId id;
+    V3d q;
+    double own, best, magnitude;
+    std::size_t begin, end, next;
+  };
+  struct Memo {
+    std::uint64_t epoch = 0;
+    V3d q;
+    double w = 0, magnitude = 0;
+  };
+
+  const PathBudget& b_;
+  std::vector<Memo> memo_;
+  std::vector<Branch> branches_;
+  std::vector<Frame> frames_;
+  std::uint64_t epoch_ = 0;
+
+  static void fold(Frame& f, const Branch& br, Result r) {
+    f.best = std::max(f.best, br.extra + br.factor * r.w);
+    f.magnitude = std::max(f.magnitude, br.factor * r.magnitude);
+    ++f.next;
+  }
+
+  const std::vector<double>& val(NodeId v) const { return b_.values[v]; }
+  V3d v3(NodeId v) const { return {val(v)[0], val(v)[1], val(v)[2]}; }
+
+  void enter(NodeId id, const V3d& q) {
+    const Node& n = b_.module.node(id);
+    const double mq = max_abs(q);
+    const double c = b_.largest[id], e = b_.error[id];
+    double m = 1.0 + mq + c;  // M(X, q)
+    double sens = 2.0;
+    std::size_t begin = branches_.size();
+    auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double extra = 0.0) {
+      branches_.push_back({kid, to, factor, extra});
+    };
+    switch (n.kind()) {
+      case KindId::Translate: {
+        V3d to = q - v3(n.args[0]);
+        m = 1.0 + max_abs(to);
+        branch(n.kids[0], to);
+        break;
+      }
+      case KindId::Rotate: {
+        const auto& k = val(n.args[0]);
+        V3d to(k[0] * q.x + k[3] * q.y + k[6] * q.z, k[1] * q.x + k[4] * q.y + k[7] * q.z,
+               k[2] * q.x + k[5] * q.y + k[8] * q.z);
+        m = 1.0 + mq;
+        sens = 6.0 * (1.0 + mq);
+        branch(n.kids[0], to);
+        break;
+      }
+      case KindId::Plane: sens = 6.0 * (1.0 + mq); break;
+      case KindId::Scale: {
+        double s = val(n.args[0])[0];
+        sens = s != 0.0 ? 3.0 * (1.0 + mq) / std::fabs(s) : 0.0;
+        branch(n.kids[0], q / s, std::fabs(s));
+        break;
+      }
+      case KindId::Mirror: {
+        V3d o = v3(n.args[0]), to = q;
+        int axes = n.attrs[attr::kAxes];
+        for (int a = 0; a < 3; ++a)
+          if (axes & (1 << a)) to[a] = std::fabs(to[a] - o[a]) + o[a];
+        branch(n.kids[0], to);
+        break;
+      }
+      case KindId::Repeat: {
+        V3d p = v3(n.args[0]);
+        branch(n.kids[0], V3d(cpu::repeat_axis(q.x, p.x), cpu::repeat_axis(q.y, p.y), cpu::repeat_axis(q.z, p.z)));
+        break;
+      }
+      case KindId::RepeatFinite: {
+        V3d s = v3(n.args[0]), k = v3(n.args[1]);
+        branch(n.kids[0], V3d(cpu::repeat_finite_axis(q.x, s.x, k.x), cpu::repeat_finite_axis(q.y, s.y, k.y),
+                              cpu::repeat_finite_axis(q.z, s.z, k.z)));
+        break;
+      }
+      case KindId::Instances: {
+        // Each position is a branch: a translate to it, then the blend into the value so far.
+        const auto& pos = val(n.args[0]);
+        double k = n.attrs[attr::kCombine] == 1 ? std::fabs(val(n.args[1])[0]) : 0.0;
+        m = 1.0 + mq;
+        for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
+          V3d to = q - V3d(pos[j], pos[j + 1], pos[j + 2]);
+          branch(n.kids[0], to, 1.0, 8.0 * kUlp * (1.0 + max_abs(to) + k));
+        }
+        break;
+      }
+      default:
+        for (NodeId kid : n.kids) branch(kid, q);  // booleans, blends, round, onion; leaves have none
+    }
+    double own = 8.0 * kUlp * m + sens * e + std::ldexp(1.0, -11) * static_cast<double>(b_.rotations[id]) * (1.0 + mq);
+    frames_.push_back({id, q, own, 0.0, m, begin, branches_.size(), begin});
+  }
+};
+
+}  // namespace
+
+double TolerancePolicy::budget(const glm::dvec3& p, double reference) const {
+  return budgets({p}, {reference}, 1)[0];
+}
+
+std::vector<double> TolerancePolicy::budgets(const std::vector<glm::dvec3>& points, const std::vector<double>& reference,
+                                             unsigned threads) const {
+  std::vector<double> out(points.size());
+  auto work = [&](std::size_t begin, std::size_t end) {
+    Walker w(*paths);
+    for (std::size_t i = begin; i < end; ++i) {
+      const glm::dvec3& p = points[i];
+      double ref = i < reference.size() && std::isfinite(reference[i]) ? std::fabs(reference[i]) : 0.0;
+      double rounding = std::max({std::fabs(double(float(p.x)) - p.x), std::fabs(double(float(p.y)) - p.y),
+                                  std::fabs(double(float(p.z)) - p.z)});
+      out[i] = 32.0 * kUlp * (1.0 + ref) + 2.0 * rounding + w.run(p).w;
+    }
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  if (threads == 1 || points.size() < 2048) {
+    work(0, points.size());
+    return out;
+  }
+  std::size_t per = (points.size() + threads - 1) / threads;
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) {
+    std::size_t begin = t * per, end = std::min(points.size(), begin + per);
+    if (begin >= end) break;
+    pool.emplace_back(work, begin, end);
+  }
+  for (auto& th : pool) th.join();
+  return out;
+}
+
+double TolerancePolicy::magnitude(const glm::dvec3& p) const {
+  Walker w(*paths);
+  return w.run(p).magnitude;
 }
 
 TolerancePolicy tolerance_policy(const Module& m) {
   TolerancePolicy t;
-  // Scale nodes multiply what lies beneath them: s * f(p / s) carries f's constants times s into
-  // the result. So each constant counts at its magnitude times the product of the scale factors
-  // above it (the largest over all paths). Found by random scenes: scale(1e6) of a union holding
-  // another scale(1e6) makes distances of 1e12 that a budget from the largest constant (1e6) missed.
+  auto b = std::make_shared<PathBudget>();
+  b->module = m;
+  b->values = value_defaults(m);
+  std::vector<double> value_error;
+  std::vector<std::size_t> value_rotations;
+  value_errors(m, b->values, value_error, value_rotations);
+  b->largest.assign(m.size(), 0.0);
+  b->error.assign(m.size(), 0.0);
+  b->rotations.assign(m.size(), 0);
+  for (NodeId id = 0; id < m.size(); ++id) {
+    const Node& n = m.node(id);
+    if (!n.is_shape) continue;
+    for (std::size_t i = 0; i < n.args.size(); ++i) {
+      NodeId a = n.args[i];
+      b->error[id] = std::max(b->error[id], value_error[a]);
+      b->rotations[id] += value_rotations[a];
+      // A translate's offset and an instance's positions count through the points they make.
+      bool offset = (n.kind() == KindId::Translate || n.kind() == KindId::Instances) && i == 0;
+      if (!offset)
+        for (double d : b->values[a]) b->largest[id] = std::max(b->largest[id], std::fabs(d));
+    }
+  }
+
+  // S, as reported (and as the check points size their box): scale nodes multiply what lies beneath
+  // them, s * f(p / s), so each constant counts at its magnitude times the product of the scale
+  // factors above it (the largest over all paths). Found by random scenes: scale(1e6) of a union
+  // holding another scale(1e6) makes distances of 1e12.
   std::vector<double> above(m.size(), 0.0);  // product of scale factors on the way down (0: unreached)
   above[m.root] = 1.0;
-  const std::vector<std::vector<double>> values = value_defaults(m);
-  auto value_of = [&](NodeId v) -> const std::vector<double>* { return &values[v]; };
   for (NodeId id = static_cast<NodeId>(m.size()); id-- > 0;) {  // parents come after their children
     const Node& n = m.node(id);
     if (!n.is_shape || above[id] == 0.0) continue;
     double factor = 1.0;
-    if (n.kind() == KindId::Scale)
-      if (const auto* f = value_of(n.args[0])) factor = std::max(1.0, std::fabs((*f)[0]));
+    if (n.kind() == KindId::Scale) factor = std::max(1.0, std::fabs(b->values[n.args[0]][0]));
     for (NodeId a : n.args)
-      if (const auto* v = value_of(a))
-        for (double d : *v) t.scene_scale = std::max(t.scene_scale, above[id] * std::fabs(d));
+      for (double d : b->values[a]) t.scene_scale = std::max(t.scene_scale, above[id] * std::fabs(d));
     for (NodeId k : n.kids) above[k] = std::max(above[k], above[id] * factor);
   }
   std::vector<std::size_t> path(m.size(), 0);
@@ -45,7 +305,7 @@ TolerancePolicy tolerance_policy(const Module& m) {
     }
   }
   t.path_length = path[m.root];
-  t.ulps_per_unit = 32.0 + 8.0 * static_cast<double>(t.path_length);
+  t.paths = std::move(b);
   return t;
 }
 

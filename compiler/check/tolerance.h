@@ -2,25 +2,49 @@
 // The tolerance policy for comparing a float evaluation (the shader, or the float interpreter) with
 // the double-precision reference. Derivation in spec/tolerance.md.
 #include <glm/glm.hpp>
+#include <memory>
+#include <vector>
 
 #include "ir/ir.h"
 
 namespace sdfc {
 
-struct TolerancePolicy {
-  double scene_scale = 0;        // S: the largest magnitude among the constants and param values, each times the scale factors above it
-  std::size_t path_length = 0;   // L: shape nodes on the longest root-to-leaf path
-  std::size_t uniform_rotations = 0;  // rotations computed in the shader from uniforms (sin/cos)
-  double ulps_per_unit = 0;      // (32 + 8 L): the budget in float ulps of the magnitude M
+struct PathBudget;  // the per-node data of the walk (tolerance.cpp)
 
-  // budget(p) = (32 + 8 L) * 2^-23 * M + R * 2^-11 * M, with M = 1 + S + max(|p.x|, |p.y|, |p.z|)
-  // and R the uniform rotations (GLSL leaves sin/cos precision undefined; Vulkan's 2^-11 is used).
-  double budget(const glm::dvec3& p) const;
+struct TolerancePolicy {
+  double scene_scale = 0;        // S: the largest magnitude among the constants and param values, each times the scale factors above it (reported; sizes the sample box)
+  std::size_t path_length = 0;   // L: shape nodes on the longest root-to-leaf path of the evaluated IR
+  std::size_t uniform_rotations = 0;  // rotations computed in the evaluated IR from values (sin/cos)
+
+  // The budget at p for a float evaluation of the IR this policy was made from, against a reference
+  // value `reference` at p:
+  //   32 * 2^-23 * (1 + |reference|) + 2 * max_i |float(p_i) - p_i|  +  W(root, p)
+  // where W walks the IR from the root at p, mapping the point through each transform as the
+  // evaluator does (in double), and W(X, q) = own(X, q) + max over X's branches of
+  // factor * W(child, q_child) (factor: |s| below a scale node, else 1), with
+  //   own(X, q) = 8 * 2^-23 * M(X, q) + sens(X, q) * E(X) + 2^-11 * rotations(X) * (1 + |q|)
+  //   M(X, q)   = 1 + |q| + C(X)  (C: the largest magnitude among X's values), for a translate
+  //               1 + |q - offset| (an instance: 1 + |q - position| + k)
+  //   E(X)      = the largest |float value - double value| among X's values, as the float
+  //               evaluator computes them; sens = 6 (1 + |q|) for values that multiply the point
+  //               (rotation matrices, plane normals), 3 (1 + |q|) / |s| for scale factors, 2 else.
+  // |v| is the largest component. See spec/tolerance.md.
+  double budget(const glm::dvec3& p, double reference) const;
+  // The same at many points (the reference values beside them), over `threads` threads (0: all).
+  std::vector<double> budgets(const std::vector<glm::dvec3>& points, const std::vector<double>& reference,
+                              unsigned threads = 0) const;
+  // The largest magnitude on the walked paths at p (factor times M): the distance float rounding
+  // inside the evaluation can move a point, in ulps of it (the neighbours of differential.h).
+  double magnitude(const glm::dvec3& p) const;
   // Magnitudes of the reference past which the comparison is relative: 1e30 "nothing here" values
   // compare equal when both sides are at least this large.
   static constexpr double kFar = 1e29;
+
+  std::shared_ptr<const PathBudget> paths;  // set by tolerance_policy
 };
 
+// The policy for a float evaluation of `m` (the IR that evaluator runs: the optimized module for the
+// shader and the float interpreter, the lowered one for the unoptimized interpreter).
 TolerancePolicy tolerance_policy(const Module& m);
 
 }  // namespace sdfc

@@ -40,39 +40,53 @@ template <typename T> V3<T> vmax(V3<T> v, T m) { return {max_(v.x, m), max_(v.y,
 template <typename T> V2<T> vmax(V2<T> v, T m) { return {max_(v.x, m), max_(v.y, m)}; }
 template <typename T> V3<T> vabs(V3<T> v) { return {abs_(v.x), abs_(v.y), abs_(v.z)}; }
 
+// length() that does not overflow: the squares of components beyond about 1.8e19 overflow a float
+// (three nested scale(1e-6) around a unit sphere gave +inf at |p| >= 18.5). At or past 2^62 the
+// vector is scaled by 2^-66 first and the length by 2^66 after: powers of two, so the scaling itself
+// is exact, and below 2^62 the result is length()'s, bit for bit. The twin of the GLSL helper
+// sdfc_length (glsl/kinds_glsl.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
+template <typename T> T sdf_length(V3<T> v) {
+  T l = length(v);
+  return l < lit<T>(0x1p62) ? l : length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66);
+}
+template <typename T> T sdf_length(V2<T> v) {
+  T l = length(v);
+  return l < lit<T>(0x1p62) ? l : length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66);
+}
+
 constexpr double kMinBlend = 1.17549435e-38;  // below this a blend is hard (catalogue.h)
 
-template <typename T> T sphere(V3<T> p, T r) { return length(p) - r; }
+template <typename T> T sphere(V3<T> p, T r) { return sdf_length(p) - r; }
 
 template <typename T> T box(V3<T> p, V3<T> b) {
   V3<T> q = vabs(p) - b;
-  return length(vmax(q, T(0))) + min_(max_(q.x, max_(q.y, q.z)), T(0));
+  return sdf_length(vmax(q, T(0))) + min_(max_(q.x, max_(q.y, q.z)), T(0));
 }
 
 template <typename T> T round_box(V3<T> p, V3<T> b, T r) {
   V3<T> q = vabs(p) - b + V3<T>(r);
-  return length(vmax(q, T(0))) + min_(max_(q.x, max_(q.y, q.z)), T(0)) - r;
+  return sdf_length(vmax(q, T(0))) + min_(max_(q.x, max_(q.y, q.z)), T(0)) - r;
 }
 
 template <typename T> T torus(V3<T> p, T major, T minor) {
-  V2<T> q(length(V2<T>(p.x, p.z)) - major, p.y);
-  return length(q) - minor;
+  V2<T> q(sdf_length(V2<T>(p.x, p.z)) - major, p.y);
+  return sdf_length(q) - minor;
 }
 
 template <typename T> T capsule(V3<T> p, V3<T> a, V3<T> b, T r) {
   V3<T> pa = p - a, ba = b - a;
   T dd = dot(ba, ba);
   T h = dd > T(0) ? clamp(dot(pa, ba) / dd, T(0), T(1)) : T(0);
-  return length(pa - ba * h) - r;
+  return sdf_length(pa - ba * h) - r;
 }
 
 template <typename T> T capped_cylinder(V3<T> p, T h, T r) {
-  V2<T> d = V2<T>(length(V2<T>(p.x, p.z)), abs_(p.y)) - V2<T>(r, h);
-  return min_(max_(d.x, d.y), T(0)) + length(vmax(d, T(0)));
+  V2<T> d = V2<T>(sdf_length(V2<T>(p.x, p.z)), abs_(p.y)) - V2<T>(r, h);
+  return min_(max_(d.x, d.y), T(0)) + sdf_length(vmax(d, T(0)));
 }
 
 template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
-  V2<T> q(length(V2<T>(p.x, p.z)), p.y);
+  V2<T> q(sdf_length(V2<T>(p.x, p.z)), p.y);
   V2<T> k1(r2, h);
   V2<T> k2(r2 - r1, T(2) * h);
   V2<T> ca(q.x - min_(q.x, q.y < T(0) ? r1 : r2), abs_(q.y) - h);
@@ -81,7 +95,12 @@ template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
   T kk = dot(k2, k2);
   V2<T> cb = q - k1 + k2 * (kk > T(0) ? clamp(dot(k1 - q, k2) / kk, T(0), T(1)) : T(0));
   T s = (cb.x < T(0) && ca.y < T(0)) ? T(-1) : T(1);
-  return s * sqrt_(min_(dot(ca, ca), dot(cb, cb)));
+  // The smaller length, as sdf_length scales it: past 2^124 (or an overflowed inf) the squares are
+  // taken again of the vectors times 2^-66.
+  T dd = min_(dot(ca, ca), dot(cb, cb));
+  if (dd < lit<T>(0x1p124)) return s * sqrt_(dd);
+  V2<T> sa = ca * lit<T>(0x1p-66), sb = cb * lit<T>(0x1p-66);
+  return s * (sqrt_(min_(dot(sa, sa), dot(sb, sb))) * lit<T>(0x1p66));
 }
 
 template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - offset; }
@@ -93,7 +112,7 @@ template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - o
 // float for a radius of 1e-30 (found by sdfc fuzz, seed 6).
 template <typename T> T ellipsoid(V3<T> p, V3<T> r) {
   T m = min_(r.x, min_(r.y, r.z));
-  return length(p * (V3<T>(m) / r)) - m;
+  return sdf_length(p * (V3<T>(m) / r)) - m;
 }
 
 template <typename T> T octahedron(V3<T> p, T s) {
@@ -105,7 +124,7 @@ template <typename T> T octahedron(V3<T> p, T s) {
   else if (T(3) * p.z < m) q = V3<T>(p.z, p.x, p.y);
   else return m * lit<T>(0.57735026918962573);  // 1/sqrt(3), rounded down in float: never over 1-Lipschitz
   T k = clamp(lit<T>(0.5) * (q.z - q.y + s), T(0), s);
-  return length(V3<T>(q.x, q.y - s + k, q.z - k));
+  return sdf_length(V3<T>(q.x, q.y - s + k, q.z - k));
 }
 
 // As the GLSL helpers: branch-free, k below kMinBlend divides by kMinBlend instead (h stays below 1
@@ -126,6 +145,28 @@ template <typename T> T smin_exponential(T a, T b, T k) {
   T m = min_(a, b);
   return m - k * log2_(exp2_((m - a) / k) + exp2_((m - b) / k));
 }
+
+// On dual numbers the polynomial blends take their derivative from the smooth formula, not from the
+// branches min() and abs() pick: where a == b, min(a, b) takes a's derivative while abs(a - b) takes
+// the side where a > b (so min should have been b's), and the gradient came out as (3a' - b') / 2
+// instead of (a' + b') / 2 (on the seam of two unit spheres, (2, 0, 0) where it is 0). With u =
+// |a - b| and h = max(k - u, 0) / k, the value is min(a, b) - c(h) k, and its partials are
+//   quadratic (c = h^2 / 4): d/d(larger) = h / 2,   d/d(smaller) = 1 - h / 2,   d/dk = -h (2 - h) / 4
+//   cubic     (c = h^3 / 6): d/d(larger) = h^2 / 2, d/d(smaller) = 1 - h^2 / 2, d/dk = -h^2 (3 - 2h) / 6
+// and on the seam both children weigh 1/2. The value is the scalar formula's, bit for bit.
+template <typename S> Dual<S> smin_polynomial_dual(bool cubic, Dual<S> a, Dual<S> b, Dual<S> k) {
+  S v = cubic ? smin_cubic(a.v, b.v, k.v) : smin_quadratic(a.v, b.v, k.v);
+  S h = max_(k.v - abs_(a.v - b.v), S(0)) / max_(k.v, lit<S>(kMinBlend));
+  S w_larger = cubic ? h * h * S(0.5) : h * S(0.5);
+  S wa = a.v < b.v ? S(1) - w_larger : b.v < a.v ? w_larger : S(0.5);
+  S wb = S(1) - wa;
+  S wk = cubic ? -(h * h * (S(3) - S(2) * h)) / S(6) : -(h * (S(2) - h)) / S(4);
+  Dual<S> r(v);
+  for (int i = 0; i < 3; ++i) r.d[i] = wa * a.d[i] + wb * b.d[i] + wk * k.d[i];
+  return r;
+}
+template <typename S> Dual<S> smin_quadratic(Dual<S> a, Dual<S> b, Dual<S> k) { return smin_polynomial_dual(false, a, b, k); }
+template <typename S> Dual<S> smin_cubic(Dual<S> a, Dual<S> b, Dual<S> k) { return smin_polynomial_dual(true, a, b, k); }
 
 template <typename T> T smin(int kernel, T a, T b, T k) {
   switch (kernel) {
@@ -151,7 +192,7 @@ template <typename T> T repeat_finite_axis(T x, T s, T n) {
 // the test around it spell it: visit where growth * distance(p, [lo, hi]) <= max(best + reach, 0).
 template <typename T> T box_distance(V3<T> p, V3<T> lo, V3<T> hi) {
   V3<T> o(max_(lo.x - p.x, p.x - hi.x), max_(lo.y - p.y, p.y - hi.y), max_(lo.z - p.z, p.z - hi.z));
-  return length(vmax(o, T(0)));
+  return sdf_length(vmax(o, T(0)));
 }
 template <typename T> bool cull_visits(V3<T> p, V3<T> lo, V3<T> hi, T growth, T best, T reach) {
   return growth * box_distance(p, lo, hi) <= max_(best + reach, T(0));

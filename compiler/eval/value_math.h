@@ -10,10 +10,20 @@
 
 namespace sdfc {
 
+// An angle in degrees brought into (-360, 360) before it is turned into radians: sin and cos of
+// 1e6 degrees in float read 17453.293 radians, whose float ulp (0.002) is already a visible turn.
+// In double the reduction is fmod, which is exact (lowering reduces constant angles so, before they
+// are rounded to float: ir/lower.cpp). In float it is GLSL's mod(x, 360.0) = x - 360 * floor(x / 360),
+// as the shader's sdfc_rotation_axis_angle spells it: exact below 2^27 (360 * floor(x / 360) is a
+// float there and the difference is exact), and a value in [0, 360) or a turn off it.
+inline double reduce_degrees(double degrees) { return std::fmod(degrees, 360.0); }
+inline float reduce_degrees(float degrees) { return degrees - 360.0f * std::floor(degrees / 360.0f); }
+
 // sin and cos of an angle in degrees, exact at multiples of 90 degrees (cos(radians(90)) is 6e-17,
 // which would leave a quarter turn a hair off the axis-aligned result users expect).
 template <typename T>
 void degree_sincos(T degrees, T& s, T& c) {
+  degrees = reduce_degrees(degrees);
   T quarter = degrees / T(90);
   if (quarter == std::floor(quarter) && std::fabs(quarter) < T(1e6)) {
     long q = static_cast<long>(quarter) % 4;

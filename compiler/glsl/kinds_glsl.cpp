@@ -8,6 +8,15 @@ namespace sdfc {
 const std::vector<HelperSource>& helper_sources() {
   // Listed in output order: a helper comes after the helpers it calls.
   static const std::vector<HelperSource> helpers = {
+      {"sdfc_length", {}, R"(// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+})"},
       {"sdfc_safe_normalize", {}, R"(// Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
 vec3 sdfc_safe_normalize(vec3 v) {
   float m = max(abs(v.x), max(abs(v.y), abs(v.z)));
@@ -16,9 +25,10 @@ vec3 sdfc_safe_normalize(vec3 v) {
   return w / length(w);
 })"},
       {"sdfc_rotation_axis_angle", {"sdfc_safe_normalize"}, R"(// The matrix applied to points: the child turns by +degrees about axis.
+// The angle is reduced mod 360 first: 1e6 degrees read as radians is 17453.293, its ulp a visible turn.
 mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   vec3 k = sdfc_safe_normalize(axis);
-  float r = degrees * 0.0174532924;
+  float r = mod(degrees, 360.0) * 0.0174532924;
   float c = cos(r);
   float s = sin(r);
   float t = 1.0 - c;
@@ -31,49 +41,53 @@ mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
          sdfc_rotation_axis_angle(vec3(0.0, 1.0, 0.0), degrees.y) *
          sdfc_rotation_axis_angle(vec3(0.0, 0.0, 1.0), degrees.z);
 })"},
-      {"sdfc_sphere", {}, R"(float sdfc_sphere(vec3 p, float r) {
-  return length(p) - r;
+      {"sdfc_sphere", {"sdfc_length"}, R"(float sdfc_sphere(vec3 p, float r) {
+  return sdfc_length(p) - r;
 })"},
-      {"sdfc_box", {}, R"(float sdfc_box(vec3 p, vec3 b) {
+      {"sdfc_box", {"sdfc_length"}, R"(float sdfc_box(vec3 p, vec3 b) {
   vec3 q = abs(p) - b;
-  return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
 })"},
-      {"sdfc_round_box", {}, R"(float sdfc_round_box(vec3 p, vec3 b, float r) {
+      {"sdfc_round_box", {"sdfc_length"}, R"(float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
-  return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 })"},
-      {"sdfc_torus", {}, R"(float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
-  vec2 q = vec2(length(p.xz) - major_radius, p.y);
-  return length(q) - minor_radius;
+      {"sdfc_torus", {"sdfc_length"}, R"(float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
+  vec2 q = vec2(sdfc_length(p.xz) - major_radius, p.y);
+  return sdfc_length(q) - minor_radius;
 })"},
-      {"sdfc_capsule", {}, R"(float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
+      {"sdfc_capsule", {"sdfc_length"}, R"(float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
   vec3 pa = p - a;
   vec3 ba = b - a;
   float dd = dot(ba, ba);
   float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return length(pa - ba * h) - r;
+  return sdfc_length(pa - ba * h) - r;
 })"},
-      {"sdfc_capped_cylinder", {}, R"(float sdfc_capped_cylinder(vec3 p, float half_height, float r) {
-  vec2 d = abs(vec2(length(p.xz), p.y)) - vec2(r, half_height);
-  return min(max(d.x, d.y), 0.0) + length(max(d, 0.0));
+      {"sdfc_capped_cylinder", {"sdfc_length"}, R"(float sdfc_capped_cylinder(vec3 p, float half_height, float r) {
+  vec2 d = abs(vec2(sdfc_length(p.xz), p.y)) - vec2(r, half_height);
+  return min(max(d.x, d.y), 0.0) + sdfc_length(max(d, 0.0));
 })"},
-      {"sdfc_capped_cone", {}, R"(float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
-  vec2 q = vec2(length(p.xz), p.y);
+      {"sdfc_capped_cone", {"sdfc_length"}, R"(float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
+  vec2 q = vec2(sdfc_length(p.xz), p.y);
   vec2 k1 = vec2(r2, h);
   vec2 k2 = vec2(r2 - r1, 2.0 * h);
   vec2 ca = vec2(q.x - min(q.x, q.y < 0.0 ? r1 : r2), abs(q.y) - h);
   float kk = dot(k2, k2);  // 0 in float for a tiny point-like cone
   vec2 cb = q - k1 + k2 * (kk > 0.0 ? clamp(dot(k1 - q, k2) / kk, 0.0, 1.0) : 0.0);
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
-  return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
+  float dd = min(dot(ca, ca), dot(cb, cb));
+  if (dd < 2.1267648e37) return s * sqrt(dd);
+  vec2 sa = ca * 1.3552527e-20;  // past 2^124 (or inf), as sdfc_length: squares of the vectors times 2^-66
+  vec2 sb = cb * 1.3552527e-20;
+  return s * (sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19);
 })"},
-      {"sdfc_ellipsoid", {}, R"(// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
+      {"sdfc_ellipsoid", {"sdfc_length"}, R"(// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
-  return length(p * (vec3(m) / r)) - m;
+  return sdfc_length(p * (vec3(m) / r)) - m;
 })"},
-      {"sdfc_octahedron", {}, R"(float sdfc_octahedron(vec3 p, float s) {
+      {"sdfc_octahedron", {"sdfc_length"}, R"(float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);
   float m = p.x + p.y + p.z - s;
   vec3 q;
@@ -82,7 +96,7 @@ float sdfc_ellipsoid(vec3 p, vec3 r) {
   else if (3.0 * p.z < m) q = p.zxy;
   else return m * 0.577350259;  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz)
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
-  return length(vec3(q.x, q.y - s + k, q.z - k));
+  return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
 })"},
       // Blends: k below the smallest normal float is the hard operation (no division by ~0). The
       // polynomial kernels get there without a branch (h is 0 unless |a - b| < k, and the correction
@@ -101,9 +115,9 @@ float sdfc_smin_exponential(float a, float b, float k) {
   float m = min(a, b);
   return m - k * log2(exp2((m - a) / k) + exp2((m - b) / k));
 })"},
-      {"sdfc_box_distance", {}, R"(// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+      {"sdfc_box_distance", {"sdfc_length"}, R"(// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return length(max(max(lo - p, p - hi), 0.0));
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 })"},
       {"sdfc_repeat", {}, R"(// Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {

@@ -1,5 +1,6 @@
 // Scene → IR: each scene node becomes one shape node (iterate becomes its expansion); each numeric
 // field becomes a value node, constant for literals and static params, uniform otherwise.
+#include <cmath>
 #include <map>
 
 #include "ir/ir.h"
@@ -24,11 +25,22 @@ class Lowering {
   const Scene& scene_;
   Module& m_;
   std::map<int, NodeId> memo_;
+  // While a rotation's angles are lowered: constants (literals and static params) are reduced mod
+  // 360 in double (fmod, exact) before they become float constants, so no evaluator turns a large
+  // float angle into radians (1e6 degrees is 17453.293 radians, whose float ulp is 0.002). Uniform
+  // angles are reduced in float where they are used (eval/value_math.h, sdfc_rotation_axis_angle).
+  bool degrees_ = false;
+
+  double constant_of(double v) const { return degrees_ ? std::fmod(v, 360.0) : v; }
+  std::vector<double> constants_of(std::vector<double> v) const {
+    for (double& d : v) d = constant_of(d);
+    return v;
+  }
 
   NodeId scalar(const Scalar& s, const std::string& ptr) {
-    if (s.param < 0) return m_.constant_float(s.literal, ptr);
+    if (s.param < 0) return m_.constant_float(constant_of(s.literal), ptr);
     const Param& p = scene_.params[static_cast<std::size_t>(s.param)];
-    if (p.is_static) return m_.constant_float(p.default_value[0], ptr);
+    if (p.is_static) return m_.constant_float(constant_of(p.default_value[0]), ptr);
     return uniform(s.param, ptr);
   }
 
@@ -45,7 +57,7 @@ class Lowering {
     if (spec.type == FieldType::Float || spec.type == FieldType::Count) return scalar(fv.scalars.at(0), ptr);
     if (fv.vec_param >= 0) {
       const Param& p = scene_.params[static_cast<std::size_t>(fv.vec_param)];
-      if (p.is_static) return m_.constant(ValueType::Vec3, p.default_value, ptr);
+      if (p.is_static) return m_.constant(ValueType::Vec3, constants_of(p.default_value), ptr);
       return uniform(fv.vec_param, ptr);
     }
     bool all_literal = true;
@@ -54,7 +66,7 @@ class Lowering {
       std::vector<double> v;
       for (const auto& s : fv.scalars)
         v.push_back(s.param < 0 ? s.literal : scene_.params[static_cast<std::size_t>(s.param)].default_value[0]);
-      return m_.constant(ValueType::Vec3, v, ptr);
+      return m_.constant(ValueType::Vec3, constants_of(v), ptr);
     }
     std::vector<NodeId> comps;
     for (const auto& s : fv.scalars) comps.push_back(scalar(s, ptr));
@@ -65,6 +77,12 @@ class Lowering {
     const FieldSpec* spec = sn.kind->field(name);
     return field_value(*spec, sn.field(name), pointer_join(sn.pointer, name));
   }
+  NodeId degrees_of(const SceneNode& sn, const std::string& name) {
+    degrees_ = true;
+    NodeId v = value_of(sn, name);
+    degrees_ = false;
+    return v;
+  }
 
   NodeId lower_node(const SceneNode& sn) {
     if (!sn.kind) throw InternalError("lowering a node that failed validation: " + sn.pointer);
@@ -74,10 +92,10 @@ class Lowering {
         Node n = shape_node(KindId::Rotate);
         NodeId matrix;
         if (sn.field("euler").present) {
-          matrix = m_.value(ValueOp::RotEuler, ValueType::Mat3, {value_of(sn, "euler")}, sn.pointer);
+          matrix = m_.value(ValueOp::RotEuler, ValueType::Mat3, {degrees_of(sn, "euler")}, sn.pointer);
         } else {
           matrix = m_.value(ValueOp::RotAxisAngle, ValueType::Mat3,
-                            {value_of(sn, "axis"), value_of(sn, "angle")}, sn.pointer);
+                            {value_of(sn, "axis"), degrees_of(sn, "angle")}, sn.pointer);
         }
         n.args = {matrix};
         n.kids = {shape(sn.field("child").children.at(0))};

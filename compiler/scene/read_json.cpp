@@ -69,18 +69,28 @@ class SceneSax : public nlohmann::json_sax<nlohmann::json> {
   using json = nlohmann::json;
   explicit SceneSax(json& root) : root_(root) {}
 
-  enum class Stop { None, TooDeep, Duplicate, Syntax, NumberOverflow };
+  enum class Stop { None, TooDeep, Duplicate, Syntax, NumberOverflow, NumberUnderflow };
   Stop stop = Stop::None;
   std::string duplicate_at;
   std::size_t error_byte = 0;
   std::string syntax_message;
-  std::string overflow_at, overflow_token;  // for NumberOverflow: the value's pointer and its text
+  std::string overflow_at, overflow_token;  // for NumberOverflow and NumberUnderflow: the value's pointer and its text
 
   bool null() override { return scalar(nullptr); }
   bool boolean(bool v) override { return scalar(v); }
   bool number_integer(number_integer_t v) override { return scalar(v); }
   bool number_unsigned(number_unsigned_t v) override { return scalar(v); }
-  bool number_float(number_float_t v, const string_t&) override { return scalar(v); }
+  // A number whose digits are not all zero but that reads as 0 (1e-400 is below every double) would
+  // silently become 0: it is reported as an underflow, as a float field reports 1e-40.
+  bool number_float(number_float_t v, const string_t& text) override {
+    if (v == 0.0 && has_nonzero_digit(text)) {
+      stop = Stop::NumberUnderflow;
+      overflow_at = here();
+      overflow_token = text;
+      return false;
+    }
+    return scalar(v);
+  }
   bool string(string_t& v) override { return scalar(std::move(v)); }
   bool binary(binary_t& v) override { return scalar(json::binary(std::move(v))); }
 
@@ -120,6 +130,15 @@ class SceneSax : public nlohmann::json_sax<nlohmann::json> {
   std::vector<json*> stack_;
   std::vector<Frame> frames_;
   json* slot_ = nullptr;
+
+  // Whether the significand (the text before any exponent) has a digit other than 0.
+  static bool has_nonzero_digit(const string_t& text) {
+    for (char c : text) {
+      if (c == 'e' || c == 'E') break;
+      if (c >= '1' && c <= '9') return true;
+    }
+    return false;
+  }
 
   std::string here() const {
     std::string ptr;
@@ -223,6 +242,11 @@ bool read_scene_json(const std::string& bytes, DiagnosticSink& sink, nlohmann::j
     case SceneSax::Stop::NumberOverflow:
       sink.error(sax.overflow_at.empty() ? "/" : sax.overflow_at, "number " + sax.overflow_token + " is not a finite float",
                  "magnitudes up to 3.4028235e38");
+      return false;
+    case SceneSax::Stop::NumberUnderflow:
+      sink.error(sax.overflow_at.empty() ? "/" : sax.overflow_at,
+                 "number " + sax.overflow_token + " underflows a float (it is not 0, but below every double)",
+                 "0, or a magnitude of at least 1.17549435e-38");
       return false;
     case SceneSax::Stop::TooDeep:
       sink.error("/", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",

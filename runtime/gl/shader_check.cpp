@@ -32,7 +32,10 @@ ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vec
   r.shader = compare_to_reference(compiled.module, points, {shader_values.begin(), shader_values.end()},
                                   "shader (" + ctx.renderer() + ")");
   r.float_interpreter = compare_to_reference(compiled.module, points, evaluate_float(compiled.module, points), "float interpreter");
-  r.unoptimized = compare_to_reference(compiled.module, points, evaluate_float(compiled.lowered, points), "unoptimized float interpreter");
+  // Each comparison's budget follows the IR that evaluator runs: the unoptimized interpreter walks the
+  // lowered IR (a chain of 200 translates, folded into one by the optimizer, is 200 nodes there).
+  r.unoptimized = compare_to_reference(compiled.module, compiled.lowered, points, evaluate_float(compiled.lowered, points),
+                                       "unoptimized float interpreter");
   return r;
 }
 

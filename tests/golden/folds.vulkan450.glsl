@@ -3,23 +3,32 @@
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   float u_period;
 };
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
 float sdfc_sphere(vec3 p, float r) {
-  return length(p) - r;
+  return sdfc_length(p) - r;
 }
 float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
-  return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 }
 float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
   vec3 pa = p - a;
   vec3 ba = b - a;
   float dd = dot(ba, ba);
   float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return length(pa - ba * h) - r;
+  return sdfc_length(pa - ba * h) - r;
 }
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return length(max(max(lo - p, p - hi), 0.0));
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 // Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {

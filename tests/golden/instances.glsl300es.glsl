@@ -4,12 +4,21 @@ uniform vec3 u_balls[16];
 uniform int sdfc_count_balls;
 uniform vec3 sdfc_groups_balls[8];
 const vec3 sdfc_points0[3] = vec3[3](vec3(0.0, 3.0, 0.0), vec3(0.8, 3.0, 0.0), vec3(1.6, 3.0, 0.0));
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
 float sdfc_sphere(vec3 p, float r) {
-  return length(p) - r;
+  return sdfc_length(p) - r;
 }
 float sdfc_box(vec3 p, vec3 b) {
   vec3 q = abs(p) - b;
-  return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
 }
 // Shifted by the minimum so one term is exp2(0) = 1: no underflow to log2(0) far away.
 float sdfc_smin_exponential(float a, float b, float k) {
@@ -19,7 +28,7 @@ float sdfc_smin_exponential(float a, float b, float k) {
 }
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return length(max(max(lo - p, p - hi), 0.0));
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;

@@ -3,6 +3,15 @@
 uniform float u_shift;
 uniform float u_spin;
 uniform vec3 u_tilt;
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
 // Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
 vec3 sdfc_safe_normalize(vec3 v) {
   float m = max(abs(v.x), max(abs(v.y), abs(v.z)));
@@ -11,9 +20,10 @@ vec3 sdfc_safe_normalize(vec3 v) {
   return w / length(w);
 }
 // The matrix applied to points: the child turns by +degrees about axis.
+// The angle is reduced mod 360 first: 1e6 degrees read as radians is 17453.293, its ulp a visible turn.
 mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   vec3 k = sdfc_safe_normalize(axis);
-  float r = degrees * 0.0174532924;
+  float r = mod(degrees, 360.0) * 0.0174532924;
   float c = cos(r);
   float s = sin(r);
   float t = 1.0 - c;
@@ -27,31 +37,35 @@ mat3 sdfc_rotation_euler(vec3 degrees) {
          sdfc_rotation_axis_angle(vec3(0.0, 0.0, 1.0), degrees.z);
 }
 float sdfc_sphere(vec3 p, float r) {
-  return length(p) - r;
+  return sdfc_length(p) - r;
 }
 float sdfc_box(vec3 p, vec3 b) {
   vec3 q = abs(p) - b;
-  return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
 }
 float sdfc_capped_cylinder(vec3 p, float half_height, float r) {
-  vec2 d = abs(vec2(length(p.xz), p.y)) - vec2(r, half_height);
-  return min(max(d.x, d.y), 0.0) + length(max(d, 0.0));
+  vec2 d = abs(vec2(sdfc_length(p.xz), p.y)) - vec2(r, half_height);
+  return min(max(d.x, d.y), 0.0) + sdfc_length(max(d, 0.0));
 }
 float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
-  vec2 q = vec2(length(p.xz), p.y);
+  vec2 q = vec2(sdfc_length(p.xz), p.y);
   vec2 k1 = vec2(r2, h);
   vec2 k2 = vec2(r2 - r1, 2.0 * h);
   vec2 ca = vec2(q.x - min(q.x, q.y < 0.0 ? r1 : r2), abs(q.y) - h);
   float kk = dot(k2, k2);  // 0 in float for a tiny point-like cone
   vec2 cb = q - k1 + k2 * (kk > 0.0 ? clamp(dot(k1 - q, k2) / kk, 0.0, 1.0) : 0.0);
   float s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
-  return s * sqrt(min(dot(ca, ca), dot(cb, cb)));
+  float dd = min(dot(ca, ca), dot(cb, cb));
+  if (dd < 2.1267648e37) return s * sqrt(dd);
+  vec2 sa = ca * 1.3552527e-20;  // past 2^124 (or inf), as sdfc_length: squares of the vectors times 2^-66
+  vec2 sb = cb * 1.3552527e-20;
+  return s * (sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19);
 }
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
-  return length(p * (vec3(m) / r)) - m;
+  return sdfc_length(p * (vec3(m) / r)) - m;
 }
 float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);
@@ -62,11 +76,11 @@ float sdfc_octahedron(vec3 p, float s) {
   else if (3.0 * p.z < m) q = p.zxy;
   else return m * 0.577350259;  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz)
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
-  return length(vec3(q.x, q.y - s + k, q.z - k));
+  return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
 }
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return length(max(max(lo - p, p - hi), 0.0));
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   mat3 v0 = sdfc_rotation_axis_angle(vec3(0.0, 1.0, 0.0), u_spin);

@@ -7,8 +7,17 @@ layout(std140, set = 0, binding = 0) uniform SdfcParams {
   float u_blending;
   float u_visible_size;
 };
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
 float sdfc_sphere(vec3 p, float r) {
-  return length(p) - r;
+  return sdfc_length(p) - r;
 }
 float sdfc_smin_quadratic(float a, float b, float k) {
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
@@ -16,7 +25,7 @@ float sdfc_smin_quadratic(float a, float b, float k) {
 }
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return length(max(max(lo - p, p - hi), 0.0));
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;

@@ -3,9 +3,18 @@
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   vec3 u_spacing;
 };
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
 float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
-  return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 }
 // Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {

@@ -3,21 +3,30 @@
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   float u_blend;
 };
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+float sdfc_length(vec3 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
+float sdfc_length(vec2 v) {
+  float l = length(v);
+  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+}
 float sdfc_sphere(vec3 p, float r) {
-  return length(p) - r;
+  return sdfc_length(p) - r;
 }
 float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
   vec3 pa = p - a;
   vec3 ba = b - a;
   float dd = dot(ba, ba);
   float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return length(pa - ba * h) - r;
+  return sdfc_length(pa - ba * h) - r;
 }
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
 float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
-  return length(p * (vec3(m) / r)) - m;
+  return sdfc_length(p * (vec3(m) / r)) - m;
 }
 float sdfc_smin_cubic(float a, float b, float k) {
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
