@@ -220,15 +220,13 @@ TEST_CASE("a file name with a newline and a define cannot inject code into the s
 }
 
 TEST_CASE("eval takes only finite float coordinates and exits 2 otherwise") {
-  for (const char* bad : {"1e39", "-1e39", "3.4028236e38", "nan", "inf", "1e400", "0x", "1,5"}) {
+  for (const char* bad : {"1e39", "-1e39", "3.4028236e38", "nan", "inf", "-inf", "-nan", "1e400", "0x", "1,5"}) {
     INFO(bad);
     auto r = run_sdfc("eval " + example("primitives.json") + " 0 " + bad + " 0");
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("coordinate '" + std::string(bad) + "' is not a finite float") != std::string::npos);
     CHECK(r.out.empty());
   }
-  // "-inf" reads as an option, and is bad usage too.
-  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 -inf 0").exit_code == 2);
   // The largest float is a coordinate still.
   CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3.4028235e38 0 --double").exit_code == 0);
 }

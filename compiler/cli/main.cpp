@@ -159,7 +159,11 @@ Args parse_args(int argc, char** argv, int first, const std::vector<std::string>
   for (int i = first; i < argc; ++i) {
     std::string s = argv[i];
     if (s == "-o") s = "--output";
-    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.'))) {
+    // Anything strtod reads whole is a (negative) number, not an option: "-1", "-.5", "-inf", "-nan".
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    const bool number = end != s.c_str() && *end == '\0';
+    if (s.size() > 1 && s[0] == '-' && !number) {
       if (std::find(flags.begin(), flags.end(), s) != flags.end()) {
         a.options.push_back({s, ""});
       } else if (std::find(valued.begin(), valued.end(), s) != valued.end()) {

@@ -13,8 +13,10 @@ namespace sdfc {
 
 namespace {
 
+// w is an index (or -1), printed as one: "20.0" rather than the shortest "2e+01".
 std::string vec4_literal(const std::array<float, 3>& v, float w) {
-  return "vec4(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ", " + glsl_float(w) + ")";
+  return "vec4(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ", " +
+         std::to_string(static_cast<long long>(w)) + ".0)";
 }
 
 // The table's hierarchy in depth-first order, two vec4 per box: (lower corner, skip) and (upper
