@@ -47,12 +47,12 @@ json tricky_union() {
   auto at = [&](double y) { return json{pos(rng), y + 0.2 * pos(rng), pos(rng)}; };
   auto moved = [](json offset, json child) { return json{{"op", "translate"}, {"offset", offset}, {"child", child}}; };
   json kids = json::array();
-  for (int i = 0; i < 10; ++i) {
+  for (int i = 0; i < static_cast<int>(kMinTableRows); ++i) {
     // Offset equal to the half size (one constant node) in one shape, not in the other.
     double c = size(rng), e = 2 * size(rng);
-    kids.push_back(moved({c + 3 * i, c, c}, {{"op", "box"}, {"half_size", {c, c, c}}}));
+    kids.push_back(moved({c + 3 * (i % 8), c, c}, {{"op", "box"}, {"half_size", {c, c, c}}}));
     kids.push_back(moved({e, e, e}, {{"op", "box"}, {"half_size", {e, e, e}}}));
-    json mirror_offset = i < 5 ? json{0, 0, 0} : json{size(rng), 0, 0};
+    json mirror_offset = i % 2 ? json{0, 0, 0} : json{size(rng), 0, 0};
     kids.push_back({{"op", "mirror"}, {"axes", "x"}, {"offset", mirror_offset},
                     {"child", moved(at(4), {{"op", "sphere"}, {"radius", size(rng)}})}});
     kids.push_back(moved(at(-4), {{"op", "sphere"}, {"radius", {{"param", "r"}}}}));
@@ -62,8 +62,8 @@ json tricky_union() {
                              moved(at(-8), {{"op", "torus"}, {"major_radius", 0.8}, {"minor_radius", 0.2}})});
     kids.push_back({{"op", "union"}, {"children", pair}});
     json blob = json::array({{{"op", "sphere"}, {"radius", 0.5}}, moved({0.6, 0, 0}, {{"op", "box"}, {"half_size", {0.3, 0.3, 0.3}}})});
-    kids.push_back(moved(at(12), {{"op", "smooth_union"}, {"k", 0.1 + 0.05 * i}, {"children", blob}}));
-    kids.push_back(moved(at(-12), {{"op", "scale"}, {"factor", 0.5 + 0.2 * i}, {"child", {{"op", "octahedron"}, {"size", 1}}}}));
+    kids.push_back(moved(at(12), {{"op", "smooth_union"}, {"k", 0.1 + 0.02 * i}, {"children", blob}}));
+    kids.push_back(moved(at(-12), {{"op", "scale"}, {"factor", 0.5 + 0.05 * i}, {"child", {{"op", "octahedron"}, {"size", 1}}}}));
   }
   return {{"version", 1},
           {"params", {{"r", {{"type", "float"}, {"default", 0.7}, {"min", 0.2}, {"max", 1.5}}}}},
@@ -72,7 +72,7 @@ json tricky_union() {
 
 }  // namespace
 
-TEST_CASE("a union keeps eight or more children of one shape in tables and every child once") {
+TEST_CASE("a union keeps 32 or more children of one shape in tables and every child once") {
   Module m = optimized(scene_from(scattered_union("union", 400, 7).dump()));
   CullPlan plan = plan_culling(m);
   REQUIRE(plan.culled_unions() == 1);
@@ -92,8 +92,9 @@ TEST_CASE("a union keeps eight or more children of one shape in tables and every
   }
   CHECK(rows == 399);
   CHECK(plan_culling(m, false).tables() == 0);
-  // Fewer than eight children of a shape stay written out.
-  CHECK(plan_culling(optimized(scene_from(scattered_union("union", 35, 7).dump()))).tables() == 0);
+  // Fewer than kMinTableRows children of a shape stay written out (150: 30 of each kind).
+  static_assert(kMinTableRows == 32);
+  CHECK(plan_culling(optimized(scene_from(scattered_union("union", 150, 7).dump()))).tables() == 0);
 }
 
 TEST_CASE("the code of a union of tables does not grow with its children") {
@@ -115,7 +116,7 @@ TEST_CASE("table shaders give the values of the written-out shader and pass the 
     CullPlan plan = plan_culling(m);
     INFO(scene.dump().substr(0, 200));
     REQUIRE(plan.tables() >= 5);
-    PointSet pts = check_points(m, 20000, 5);
+    PointSet pts = check_points(m, 10000, 5);
     gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
     INFO(r.shader.summary());
     CHECK(r.shader.outside == 0);

@@ -68,8 +68,9 @@ Usage:
                                  shader (frames), time against error over the march settings vs a
                                  double-precision reference with its Pareto front (accuracy), interpreter
                                  throughput vs native C++ (interp), compile time against graph size
-                                 (compile), and what bounds culling buys on a generated city and on
-                                 1 to 1024 balls, culled vs unculled vs hand-written (culling).
+                                 (compile), and what bounds culling buys on a generated city (culled with
+                                 union tables, culled and written out, unculled) and on 1 to 1024
+                                 balls, culled vs unculled vs hand-written (culling).
                                  Writes CSV files, gnuplot PNG plots and summary.md into DIR
                                  (default bench-out); progress goes to standard error. --only takes a
                                  comma-separated list of the sections; --quick takes about 90 seconds
@@ -92,7 +93,7 @@ compile options:
   --no-opt           skip the optimization passes
   --no-cull          emit every union child unconditionally and march rays to max_distance (no
                      bounds culling or ray clipping; the render block's "cull": false does the same)
-  --no-tables        with culling, write out every union child instead of keeping eight or more
+  --no-tables        with culling, write out every union child instead of keeping 32 or more
                      children of one shape as data walked by a loop (spec/nodes.md, "Union tables")
   --stats            print node counts before and after each pass, the scene's Lipschitz bound,
                      its bounding box, how many unions are culled and how many children are in

@@ -10,7 +10,10 @@ namespace sdfc {
 template <typename T>
 Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides, bool cull)
     : module_(m), values_(m.size()), users_(m.size(), 0) {
-  if (cull) cull_ = plan_culling(m);
+  // Without tables: they are how the shader writes a union's children, and one hierarchy over all
+  // of them culls best here. A hard union's value does not depend on the hierarchy (a skipped child
+  // is farther than the minimum), so the values are the shader's either way.
+  if (cull) cull_ = plan_culling(m, false);
   for (NodeId id = 0; id < m.size(); ++id) {
     const Node& n = m.node(id);
     for (NodeId k : n.kids) ++users_[k];
@@ -250,7 +253,7 @@ void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& pla
   for (std::size_t i = 0; i < count; ++i) all[i] = static_cast<std::uint32_t>(i);
   std::vector<T> di;
   // Explicit stack of (group, points): each hierarchy is visited depth first, left before right,
-  // the hierarchies in turn (a table's like the others: it is data only in the GLSL).
+  // the hierarchies in turn.
   struct Visit {
     std::int32_t group;
     std::vector<std::uint32_t> points;

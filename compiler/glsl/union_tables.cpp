@@ -67,12 +67,20 @@ void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, cons
   w.use_helper("sdfc_box_distance");
   const std::string name = w.fresh("sdfc_table");
   const std::size_t rows = t.end - t.begin;
+  // Rows of vec4s (the last one padded with zeros): a quarter of the array reads and elements of
+  // floats, which is what drivers that index a constant array by a chain of selects pay for.
+  const std::size_t quads = (t.stride + 3) / 4;
   if (t.stride > 0) {
-    const std::string size = std::to_string(t.data.size());
-    w.global("const float " + name + "[" + size + "] = float[" + size + "](", union_id);
+    const std::string size = std::to_string(rows * quads);
+    w.global("const vec4 " + name + "[" + size + "] = vec4[" + size + "](", union_id);
     for (std::size_t r = 0; r < rows; ++r) {
       std::string line = "  ";
-      for (std::size_t c = 0; c < t.stride; ++c) line += (c ? ", " : "") + glsl_float(t.data[r * t.stride + c]);
+      for (std::size_t q = 0; q < quads; ++q) {
+        line += q ? ", vec4(" : "vec4(";
+        for (std::size_t c = 4 * q; c < 4 * q + 4; ++c)
+          line += (c > 4 * q ? ", " : "") + (c < t.stride ? glsl_float(t.data[r * t.stride + c]) : std::string("0.0"));
+        line += ")";
+      }
       w.global(line + (r + 1 < rows ? "," : ");"), union_id);
     }
   }
@@ -100,7 +108,7 @@ void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, cons
 
   const float growth = plan.groups[static_cast<std::size_t>(t.root)].box.growth;
   const std::string i = w.fresh("t"), lo = w.fresh("lo"), hi = w.fresh("hi"), near = w.fresh("near");
-  const std::string r = w.fresh("r"), b = w.fresh("b");
+  const std::string r = w.fresh("r");
   w.open_block("for (int " + i + " = 0; " + i + " < " + std::to_string(boxes.size()) + ";)", union_id);
   w.statement("vec4 " + lo + " = " + box_name + "[2 * " + i + "];", union_id);
   w.statement("vec4 " + hi + " = " + box_name + "[2 * " + i + " + 1];", union_id);
@@ -109,15 +117,23 @@ void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, cons
   w.statement("bool " + near + " = " + d + " <= max(" + acc + ", 0.0);", union_id);
   w.open_block("if (" + near + " && " + hi + ".w >= 0.0)", union_id);
   w.open_block("for (int " + r + " = int(" + lo + ".w); " + r + " < int(" + hi + ".w); ++" + r + ")", union_id);
-  if (t.stride > 0) w.statement("int " + b + " = " + r + " * " + std::to_string(t.stride) + ";", union_id);
+  // The row's vec4s, read once.
+  std::vector<std::string> row;
+  for (std::size_t q = 0; q < quads; ++q) {
+    std::string index = r + (quads > 1 ? " * " + std::to_string(quads) : "") + (q ? " + " + std::to_string(q) : "");
+    row.push_back(w.fresh("row"));
+    w.statement("vec4 " + row.back() + " = " + name + "[" + index + "];", union_id);
+  }
   for (const TableColumn& c : t.columns) {
     auto at = [&](std::uint32_t k) {
       std::uint32_t o = c.offset + k;
-      return name + "[" + b + (o ? " + " + std::to_string(o) : "") + "]";
+      return row[o / 4] + "." + "xyzw"[o % 4];
     };
     std::string expr;
     if (c.type == ValueType::Float) {
       expr = at(0);
+    } else if (c.type == ValueType::Vec3 && c.offset % 4 < 2) {
+      expr = row[c.offset / 4] + (c.offset % 4 == 0 ? ".xyz" : ".yzw");  // within one vec4
     } else {
       expr = c.type == ValueType::Vec3 ? "vec3(" : "mat3(";
       for (std::uint32_t k = 0; k < (c.type == ValueType::Vec3 ? 3u : 9u); ++k) expr += (k ? ", " : "") + at(k);

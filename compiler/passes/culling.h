@@ -35,7 +35,7 @@ struct CullGroup {
 // values, differing only in constants): the generated code holds their differing constants in a
 // const array, one row per child, and evaluates them by one copy of the model child's code in a loop
 // over the table's hierarchy, so code size and driver compile time do not grow with the rows
-// (spec/nodes.md, "Union tables"). The evaluator walks the same hierarchy over the same children.
+// (spec/nodes.md, "Union tables"). The evaluator has no tables (it plans with tables off).
 struct TableColumn {
   NodeId model_value = kNoNode;  // the model child's constant that this column replaces
   ValueType type = ValueType::Float;
@@ -103,8 +103,12 @@ struct CullPlan {
 // Unions (and quadratic or cubic smooth unions whose k has a finite maximum) of at least
 // kMinCulledChildren children, of which at least two have a box, get a hierarchy.
 constexpr std::size_t kMinCulledChildren = 3;
-// Hard unions put at least this many children of one shape into a table.
-constexpr std::size_t kMinTableRows = 8;
+// Hard unions put at least this many children of one shape into a table. Fewer are written out:
+// llvmpipe runs a few written-out children faster than a loop over them (it executes a loop body
+// for every lane while any lane is in the loop), and a driver compiles a few quickly anyway. With
+// tables from 8 rows, the 100-object city (about seven children per shape) drew 1.8x slower than
+// written out though it compiled 5x faster (docs/benchmarks.md, section 6).
+constexpr std::size_t kMinTableRows = 32;
 // A child of more nodes than this (counting shared ones again) stays written out.
 constexpr std::size_t kMaxTableChildNodes = 64;
 // Instances of at least this many positions (a param's max_count) are culled in groups.
