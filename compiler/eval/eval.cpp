@@ -55,7 +55,7 @@ void Evaluator<T>::distances(const vec3* points, std::size_t n, T* out) const {
     std::size_t count = std::min(kBatch, n - start);
     Run run;
     Points pts{0, std::vector<vec3>(points + start, points + start + count)};
-    shape(run, module_.root, pts, out + start);
+    run_task(shape(run, module_.root, pts, out + start));
   }
 }
 
@@ -74,20 +74,25 @@ void Evaluator<T>::distances_parallel(const vec3* points, std::size_t n, T* out,
 }
 
 template <typename T>
-void Evaluator<T>::shape(Run& run, NodeId id, const Points& pts, T* out) const {
+Task<> Evaluator<T>::shape(Run& run, NodeId id, const Points& pts, T* out) const {
   if (users_[id] <= 1) return compute(run, id, pts, out);
+  return shared(run, id, pts, out);
+}
+
+template <typename T>
+Task<> Evaluator<T>::shared(Run& run, NodeId id, const Points& pts, T* out) const {
   auto key = std::make_pair(id, pts.id);
   auto it = run.memo.find(key);
   if (it == run.memo.end()) {
     std::vector<T> result(pts.p.size());
-    compute(run, id, pts, result.data());
+    co_await compute(run, id, pts, result.data());
     it = run.memo.emplace(key, std::move(result)).first;
   }
   std::copy(it->second.begin(), it->second.end(), out);
 }
 
 template <typename T>
-void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const {
+Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const {
   const Node& n = module_.node(id);
   const std::size_t count = pts.p.size();
   const auto& p = pts.p;
@@ -95,57 +100,60 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
   auto a0 = [&] { return T(f1(n.args[0])); };
   auto a1 = [&] { return T(f1(n.args[1])); };
   auto a2 = [&] { return T(f1(n.args[2])); };
-  // Children evaluated at transformed points: `map` fills the new points.
-  auto child_at = [&](std::size_t kid, auto map, T* dst) {
+  // The points a child is evaluated at: `map` of each point (co_await shape(run, kid, q, out) then).
+  auto mapped = [&](auto map) {
     Points q = derive(run, count);
     for (std::size_t i = 0; i < count; ++i) q.p[i] = map(p[i]);
-    shape(run, n.kids[kid], q, dst);
+    return q;
   };
   switch (n.kind()) {
-    case KindId::Sphere: { T r = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::sphere(p[i], r); return; }
-    case KindId::Box: { vec3 b = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::box(p[i], b); return; }
+    case KindId::Sphere: { T r = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::sphere(p[i], r); co_return; }
+    case KindId::Box: { vec3 b = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::box(p[i], b); co_return; }
     case KindId::RoundBox: {
       vec3 b = lift(v3(n.args[0]));
       T r = a1();
       for (std::size_t i = 0; i < count; ++i) out[i] = cpu::round_box(p[i], b, r);
-      return;
+      co_return;
     }
-    case KindId::Torus: { T R = a0(), r = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::torus(p[i], R, r); return; }
+    case KindId::Torus: { T R = a0(), r = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::torus(p[i], R, r); co_return; }
     case KindId::Capsule: {
       vec3 a = lift(v3(n.args[0])), b = lift(v3(n.args[1]));
       T r = a2();
       for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capsule(p[i], a, b, r);
-      return;
+      co_return;
     }
-    case KindId::CappedCylinder: { T h = a0(), r = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capped_cylinder(p[i], h, r); return; }
+    case KindId::CappedCylinder: { T h = a0(), r = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capped_cylinder(p[i], h, r); co_return; }
     case KindId::CappedCone: {
       T h = a0(), r1 = a1(), r2 = a2();
       for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capped_cone(p[i], h, r1, r2);
-      return;
+      co_return;
     }
     case KindId::Plane: {
       vec3 nn = lift(v3(n.args[0]));
       T o = a1();
       for (std::size_t i = 0; i < count; ++i) out[i] = cpu::plane(p[i], nn, o);
-      return;
+      co_return;
     }
-    case KindId::Ellipsoid: { vec3 r = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::ellipsoid(p[i], r); return; }
-    case KindId::Octahedron: { T s = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::octahedron(p[i], s); return; }
+    case KindId::Ellipsoid: { vec3 r = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::ellipsoid(p[i], r); co_return; }
+    case KindId::Octahedron: { T s = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::octahedron(p[i], s); co_return; }
     case KindId::Union:
     case KindId::SmoothUnion:
-      if (const UnionCulling* plan = cull_.find(id)) return culled_union(run, n, *plan, pts, out);
+      if (const UnionCulling* plan = cull_.find(id)) {
+        co_await culled_union(run, n, *plan, pts, out);
+        co_return;
+      }
       [[fallthrough]];
     case KindId::Intersection:
     case KindId::Subtraction:
     case KindId::SmoothIntersection:
     case KindId::SmoothSubtraction: {
-      shape(run, n.kids[0], pts, out);
+      co_await shape(run, n.kids[0], pts, out);
       std::vector<T> di(count);
       KindId k = n.kind();
       T blend = n.args.empty() ? T(0) : a0();
       int kernel = n.attrs.empty() ? 0 : n.attrs[attr::kKernel];
       for (std::size_t c = 1; c < n.kids.size(); ++c) {
-        shape(run, n.kids[c], pts, di.data());
+        co_await shape(run, n.kids[c], pts, di.data());
         for (std::size_t i = 0; i < count; ++i) {
           T& d = out[i];
           switch (k) {
@@ -158,62 +166,75 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
           }
         }
       }
-      return;
+      co_return;
     }
     case KindId::Translate: {
       vec3 o = lift(v3(n.args[0]));
-      return child_at(0, [&](const vec3& q) { return q - o; }, out);
+      Points q = mapped([&](const vec3& x) { return x - o; });
+      co_await shape(run, n.kids[0], q, out);
+      co_return;
     }
     case KindId::Rotate: {
       const auto& m = values_[n.args[0]];
       T c[9];
       for (int i = 0; i < 9; ++i) c[i] = T(m[static_cast<std::size_t>(i)]);
       // Column-major, as GLSL: (M * q).x = c[0]*q.x + c[3]*q.y + c[6]*q.z.
-      return child_at(0, [&](const vec3& q) {
-        return vec3(c[0] * q.x + c[3] * q.y + c[6] * q.z, c[1] * q.x + c[4] * q.y + c[7] * q.z,
-                    c[2] * q.x + c[5] * q.y + c[8] * q.z);
-      }, out);
+      Points q = mapped([&](const vec3& x) {
+        return vec3(c[0] * x.x + c[3] * x.y + c[6] * x.z, c[1] * x.x + c[4] * x.y + c[7] * x.z,
+                    c[2] * x.x + c[5] * x.y + c[8] * x.z);
+      });
+      co_await shape(run, n.kids[0], q, out);
+      co_return;
     }
     case KindId::Scale: {
       T s = a0();
-      child_at(0, [&](const vec3& q) { return q / s; }, out);
+      Points q = mapped([&](const vec3& x) { return x / s; });
+      co_await shape(run, n.kids[0], q, out);
       for (std::size_t i = 0; i < count; ++i) out[i] = out[i] * s;
-      return;
+      co_return;
     }
     case KindId::Round:
     case KindId::Onion: {
       T r = a0();
-      shape(run, n.kids[0], pts, out);
+      co_await shape(run, n.kids[0], pts, out);
       bool onion = n.kind() == KindId::Onion;
       for (std::size_t i = 0; i < count; ++i) out[i] = (onion ? cpu::abs_(out[i]) : out[i]) - r;
-      return;
+      co_return;
     }
     case KindId::Mirror: {
       vec3 o = lift(v3(n.args[0]));
       int axes = n.attrs[attr::kAxes];
-      return child_at(0, [&](const vec3& q) {
-        vec3 r = q;
+      Points q = mapped([&](const vec3& x) {
+        vec3 r = x;
         for (int a = 0; a < 3; ++a)
           if (axes & (1 << a)) r[a] = cpu::abs_(r[a] - o[a]) + o[a];
         return r;
-      }, out);
+      });
+      co_await shape(run, n.kids[0], q, out);
+      co_return;
     }
     case KindId::Repeat: {
       vec3 c = lift(v3(n.args[0]));
-      return child_at(0, [&](const vec3& q) {
-        return vec3(cpu::repeat_axis(q.x, c.x), cpu::repeat_axis(q.y, c.y), cpu::repeat_axis(q.z, c.z));
-      }, out);
+      Points q = mapped([&](const vec3& x) {
+        return vec3(cpu::repeat_axis(x.x, c.x), cpu::repeat_axis(x.y, c.y), cpu::repeat_axis(x.z, c.z));
+      });
+      co_await shape(run, n.kids[0], q, out);
+      co_return;
     }
     case KindId::RepeatFinite: {
       vec3 s = lift(v3(n.args[0])), c = lift(v3(n.args[1]));
-      return child_at(0, [&](const vec3& q) {
-        return vec3(cpu::repeat_finite_axis(q.x, s.x, c.x), cpu::repeat_finite_axis(q.y, s.y, c.y),
-                    cpu::repeat_finite_axis(q.z, s.z, c.z));
-      }, out);
+      Points q = mapped([&](const vec3& x) {
+        return vec3(cpu::repeat_finite_axis(x.x, s.x, c.x), cpu::repeat_finite_axis(x.y, s.y, c.y),
+                    cpu::repeat_finite_axis(x.z, s.z, c.z));
+      });
+      co_await shape(run, n.kids[0], q, out);
+      co_return;
     }
     case KindId::Instances: {
-      if (const InstancesCulling* plan = cull_.find_instances(id))
-        return culled_instances(run, n, *plan, instance_groups_.at(id), pts, out);
+      if (const InstancesCulling* plan = cull_.find_instances(id)) {
+        co_await culled_instances(run, n, *plan, instance_groups_.at(id), pts, out);
+        co_return;
+      }
       const auto& pos = values_[n.args[0]];
       T k = a1();
       bool smooth = n.attrs[attr::kCombine] == 1;
@@ -223,11 +244,12 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
       std::vector<T> di(count);
       for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
         vec3 o{T(pos[j]), T(pos[j + 1]), T(pos[j + 2])};  // braces: clang reads the parenthesized form as a function declaration
-        child_at(0, [&](const vec3& q) { return q - o; }, j == 0 ? out : di.data());
+        Points q = mapped([&](const vec3& x) { return x - o; });
+        co_await shape(run, n.kids[0], q, j == 0 ? out : di.data());
         if (j == 0) continue;
         for (std::size_t i = 0; i < count; ++i) out[i] = smooth ? cpu::smin(kernel, out[i], di[i], k) : cpu::min_(out[i], di[i]);
       }
-      return;
+      co_return;
     }
     case KindId::Iterate:
     case KindId::Count: break;
@@ -239,9 +261,9 @@ void Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const
 // value, then each group of the hierarchy is tested, in order, against the value so far, for the
 // points still in it; a leaf's children are evaluated at its points and folded in.
 template <typename T>
-void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const {
+Task<> Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const {
   const std::size_t count = pts.p.size();
-  shape(run, n.kids[plan.order[0]], pts, out);
+  co_await shape(run, n.kids[plan.order[0]], pts, out);
   const bool smooth = n.kind() == KindId::SmoothUnion;
   const T blend = smooth ? T(f1(n.args[0])) : T(0);
   const int kernel = smooth ? n.attrs[attr::kKernel] : 0;
@@ -283,7 +305,7 @@ void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& pla
       for (std::size_t j = 0; j < v.points.size(); ++j) sub.p[j] = pts.p[v.points[j]];
     di.resize(v.points.size());
     for (std::uint32_t c = g.begin; c < g.end; ++c) {
-      shape(run, n.kids[plan.order[c]], whole ? pts : sub, di.data());
+      co_await shape(run, n.kids[plan.order[c]], whole ? pts : sub, di.data());
       for (std::size_t j = 0; j < v.points.size(); ++j) {
         T& d = out[v.points[j]];
         d = smooth ? cpu::smin(kernel, d, di[j], blend) : cpu::min_(d, di[j]);
@@ -296,13 +318,13 @@ void Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& pla
 // group of consecutive positions is tested, in order, against the value so far, and its positions
 // are folded in at the points within reach.
 template <typename T>
-void Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCulling& plan, const std::vector<float>& groups,
-                                    const Points& pts, T* out) const {
+Task<> Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCulling& plan, const std::vector<float>& groups,
+                                      const Points& pts, T* out) const {
   const std::size_t count = pts.p.size();
   const auto& pos = values_[n.args[0]];
   const std::size_t active = pos.size() / 3;
   std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
-  if (active == 0) return;
+  if (active == 0) co_return;
   const bool smooth = n.attrs[attr::kCombine] == 1;
   const T k = T(f1(n.args[1]));
   const int kernel = n.attrs[attr::kInstancesKernel];
@@ -311,7 +333,7 @@ void Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCull
     vec3 o = at(0);
     Points q = derive(run, count);
     for (std::size_t i = 0; i < count; ++i) q.p[i] = pts.p[i] - o;
-    shape(run, n.kids[0], q, out);
+    co_await shape(run, n.kids[0], q, out);
   }
   auto lift = [](float v) { return T(static_cast<S>(v)); };
   const vec3 clo(lift(plan.child.lo[0]), lift(plan.child.lo[1]), lift(plan.child.lo[2]));
@@ -335,7 +357,7 @@ void Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCull
       vec3 o = at(j);
       Points q = derive(run, near.size());
       for (std::size_t i = 0; i < near.size(); ++i) q.p[i] = pts.p[near[i]] - o;
-      shape(run, n.kids[0], q, di.data());
+      co_await shape(run, n.kids[0], q, di.data());
       for (std::size_t i = 0; i < near.size(); ++i) {
         T& d = out[near[i]];
         d = smooth ? cpu::smin(kernel, d, di[i], k) : cpu::min_(d, di[i]);

@@ -16,6 +16,7 @@
 #include "eval/kinds_cpu.h"
 #include "ir/ir.h"
 #include "passes/culling.h"
+#include "support/task.h"
 
 namespace sdfc {
 
@@ -59,13 +60,16 @@ class Evaluator {
   CullPlan cull_;                       // empty without culling
   std::map<NodeId, std::vector<float>> instance_groups_;  // culled instances: their group boxes
 
-  void culled_instances(Run& run, const Node& n, const InstancesCulling& plan, const std::vector<float>& groups,
-                        const Points& pts, T* out) const;
+  // The walk is coroutines (support/task.h), one per node reached, so that a graph 1,000 levels deep
+  // does not recurse on the native stack: a kind's code reaches a child with co_await shape(...).
+  Task<> culled_instances(Run& run, const Node& n, const InstancesCulling& plan, const std::vector<float>& groups,
+                          const Points& pts, T* out) const;
 
-  void culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const;
+  Task<> culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const;
 
-  void shape(Run& run, NodeId id, const Points& pts, T* out) const;
-  void compute(Run& run, NodeId id, const Points& pts, T* out) const;
+  Task<> shape(Run& run, NodeId id, const Points& pts, T* out) const;
+  Task<> shared(Run& run, NodeId id, const Points& pts, T* out) const;
+  Task<> compute(Run& run, NodeId id, const Points& pts, T* out) const;
   Points derive(Run& run, std::size_t n) const { return Points{run.next_id++, std::vector<vec3>(n)}; }
   cpu::V3<S> v3(NodeId value) const {
     const auto& v = values_[value];

@@ -123,6 +123,29 @@ std::string GlslWriter::value(NodeId v) {
   if (auto o = overrides_.find(v); o != overrides_.end()) return o->second;
   auto known = value_names_.find(v);
   if (known != value_names_.end()) return known->second;
+  if (!n.is_const() && n.value_op() != ValueOp::Uniform) {
+    // Value chains can be as long as the graph is deep (simplify merges 1,000 nested translates into
+    // one of 999 additions): the operands are named first, without recursion, by an explicit
+    // post-order walk, so that the expression below only reads names. Operands are visited last
+    // first, the order in which the recursive form (`value(a) + " + " + value(b)`) was evaluated by
+    // g++, which the golden outputs keep.
+    std::vector<std::pair<NodeId, bool>> pending{{v, false}};  // (node, operands done)
+    while (!pending.empty()) {
+      auto [id, ready] = pending.back();
+      const Node& x = node(id);
+      if (x.is_const() || x.value_op() == ValueOp::Uniform || overrides_.count(id) || value_names_.count(id)) {
+        pending.pop_back();
+        continue;
+      }
+      if (ready) {
+        pending.pop_back();
+        if (id != v) value(id);  // its operands are named: no deeper than one level
+        continue;
+      }
+      pending.back().second = true;
+      for (NodeId a : x.args) pending.push_back({a, false});  // the last operand on top: visited first
+    }
+  }
   std::string expr;
   switch (n.value_op()) {
     case ValueOp::Const:
@@ -168,18 +191,18 @@ std::string GlslWriter::value(NodeId v) {
   return name;
 }
 
-std::string GlslWriter::shape(NodeId id, const std::string& p) {
+Task<std::string> GlslWriter::shape(NodeId id, std::string p) {
   for (auto it = memo_.rbegin(); it != memo_.rend(); ++it) {
     auto found = it->find({id, p});
-    if (found != it->end()) return found->second;
+    if (found != it->end()) co_return found->second;
   }
-  std::string d = emit_shape_kind(*this, id, p);
+  std::string d = co_await emit_shape_kind(*this, id, p);
   memo_.back()[{id, p}] = d;
-  return d;
+  co_return d;
 }
 
 SceneGlsl GlslWriter::finish(NodeId root) {
-  std::string d = shape(root, "p");
+  std::string d = run_task(shape(root, "p"));
   SceneGlsl out;
   for (int param : uniform_params_) {
     const Param& p = module_.params[static_cast<std::size_t>(param)];

@@ -10,6 +10,7 @@
 #include "ir/ir.h"
 #include "passes/culling.h"
 #include "scene/render_settings.h"
+#include "support/task.h"
 
 namespace sdfc {
 
@@ -97,7 +98,9 @@ class GlslWriter {
   Target target() const { return target_; }
 
   std::string value(NodeId v);                           // an expression for a value node
-  std::string shape(NodeId id, const std::string& p);    // the distance variable of a shape at point p
+  // The distance variable of a shape at point p: `co_await w.shape(kid, p)` from a kind's code (a
+  // coroutine, so that a graph 1,000 levels deep does not recurse on the native stack).
+  Task<std::string> shape(NodeId id, std::string p);
   std::string point(const std::string& expr, NodeId owner);  // declares a vec3 temporary
   std::string dist(const std::string& expr, NodeId owner);   // declares a float temporary
   std::string fresh(const std::string& prefix);
@@ -182,11 +185,12 @@ std::string uniform_count_name(const Param& p);
 
 // A union table (passes/culling.h) folded into the union's value `acc` at point p: its constants
 // and boxes as const arrays, its model child's code once, in a loop over the table's hierarchy.
-void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, const UnionCulling& plan, const UnionTable& table,
-                      const std::string& acc);
+Task<void> emit_union_table(GlslWriter& w, NodeId union_id, std::string p, const UnionCulling& plan, const UnionTable& table,
+                            std::string acc);
 
 // Per-kind GLSL: appends the code for shape node `id` at point `p`, returns its distance variable.
-std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p);
+// A coroutine (support/task.h): it reaches its children with `co_await w.shape(kid, q)`.
+Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p);
 // The source of a helper and the helpers it calls (which come first in the output).
 struct HelperSource {
   std::string name;

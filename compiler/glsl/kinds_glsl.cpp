@@ -147,18 +147,18 @@ const char* kSminHelpers[] = {"sdfc_smin_quadratic", "sdfc_smin_cubic", "sdfc_sm
 // A union culled by its plan (passes/culling.h), as the evaluator walks it (eval/eval.cpp): the
 // first child seeds the value; each group's children are evaluated only where the group's box is
 // within reach of the value so far.
-std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const UnionCulling& plan) {
+Task<std::string> culled_union(GlslWriter& w, NodeId id, std::string p, const UnionCulling& plan) {
   const Node& n = w.node(id);
   bool smooth = n.kind() == KindId::SmoothUnion;
   const char* smin = smooth ? kSminHelpers[n.attrs[attr::kKernel]] : "";
   std::string k = smooth ? w.value(n.args[0]) : "";
   if (smooth) w.use_helper(smin);
   w.use_helper("sdfc_box_distance");
-  std::string acc = w.dist(w.shape(n.kids[plan.order[0]], p), id);
+  std::string acc = w.dist(co_await w.shape(n.kids[plan.order[0]], p), id);
   std::string allowance = plan.reach > 0 ? acc + " + " + glsl_literal(plan.reach) : acc;
   for (std::int32_t root : plan.roots) {
     if (const UnionTable* table = plan.table_at(root)) {
-      emit_union_table(w, id, p, plan, *table, acc);
+      co_await emit_union_table(w, id, p, plan, *table, acc);
       continue;
     }
     // Depth first, left before right; an explicit stack of (group, entering) keeps it iterative.
@@ -183,12 +183,12 @@ std::string culled_union(GlslWriter& w, NodeId id, const std::string& p, const U
         continue;
       }
       for (std::uint32_t c = g.begin; c < g.end; ++c) {
-        std::string di = w.shape(n.kids[plan.order[c]], p);
+        std::string di = co_await w.shape(n.kids[plan.order[c]], p);
         w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
       }
     }
   }
-  return acc;
+  co_return acc;
 }
 
 std::string call(GlslWriter& w, const std::string& helper, const std::string& p, const Node& n) {
@@ -200,25 +200,26 @@ std::string call(GlslWriter& w, const std::string& helper, const std::string& p,
 
 }  // namespace
 
-std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
+// Each case co_returns the node's distance variable; children are reached with co_await w.shape.
+Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
   const Node& n = w.node(id);
   switch (n.kind()) {
-    case KindId::Sphere: return w.dist(call(w, "sdfc_sphere", p, n), id);
-    case KindId::Box: return w.dist(call(w, "sdfc_box", p, n), id);
-    case KindId::RoundBox: return w.dist(call(w, "sdfc_round_box", p, n), id);
-    case KindId::Torus: return w.dist(call(w, "sdfc_torus", p, n), id);
-    case KindId::Capsule: return w.dist(call(w, "sdfc_capsule", p, n), id);
-    case KindId::CappedCylinder: return w.dist(call(w, "sdfc_capped_cylinder", p, n), id);
-    case KindId::CappedCone: return w.dist(call(w, "sdfc_capped_cone", p, n), id);
-    case KindId::Plane: return w.dist("dot(" + p + ", " + w.value(n.args[0]) + ") - " + w.value(n.args[1]), id);
-    case KindId::Ellipsoid: return w.dist(call(w, "sdfc_ellipsoid", p, n), id);
-    case KindId::Octahedron: return w.dist(call(w, "sdfc_octahedron", p, n), id);
+    case KindId::Sphere: co_return w.dist(call(w, "sdfc_sphere", p, n), id);
+    case KindId::Box: co_return w.dist(call(w, "sdfc_box", p, n), id);
+    case KindId::RoundBox: co_return w.dist(call(w, "sdfc_round_box", p, n), id);
+    case KindId::Torus: co_return w.dist(call(w, "sdfc_torus", p, n), id);
+    case KindId::Capsule: co_return w.dist(call(w, "sdfc_capsule", p, n), id);
+    case KindId::CappedCylinder: co_return w.dist(call(w, "sdfc_capped_cylinder", p, n), id);
+    case KindId::CappedCone: co_return w.dist(call(w, "sdfc_capped_cone", p, n), id);
+    case KindId::Plane: co_return w.dist("dot(" + p + ", " + w.value(n.args[0]) + ") - " + w.value(n.args[1]), id);
+    case KindId::Ellipsoid: co_return w.dist(call(w, "sdfc_ellipsoid", p, n), id);
+    case KindId::Octahedron: co_return w.dist(call(w, "sdfc_octahedron", p, n), id);
     case KindId::Union:
     case KindId::Intersection:
     case KindId::Subtraction: {
-      if (const UnionCulling* plan = w.culling(id)) return culled_union(w, id, p, *plan);
+      if (const UnionCulling* plan = w.culling(id)) co_return co_await culled_union(w, id, p, *plan);
       std::vector<std::string> ds;
-      for (NodeId k : n.kids) ds.push_back(w.shape(k, p));
+      for (NodeId k : n.kids) ds.push_back(co_await w.shape(k, p));
       std::string acc = ds[0];
       for (std::size_t i = 1; i < ds.size(); ++i) {
         if (n.kind() == KindId::Union) acc = "min(" + acc + ", " + ds[i] + ")";
@@ -227,34 +228,44 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
         // Long n-ary folds are split into one statement per step, to keep lines and nesting short.
         if (i + 1 < ds.size() && i % 8 == 0) acc = w.dist(acc, id);
       }
-      return ds.size() == 1 ? ds[0] : w.dist(acc, id);
+      co_return ds.size() == 1 ? ds[0] : w.dist(acc, id);
     }
     case KindId::SmoothUnion:
     case KindId::SmoothIntersection:
     case KindId::SmoothSubtraction: {
-      if (const UnionCulling* plan = w.culling(id)) return culled_union(w, id, p, *plan);
+      if (const UnionCulling* plan = w.culling(id)) co_return co_await culled_union(w, id, p, *plan);
       const char* smin = kSminHelpers[n.attrs[attr::kKernel]];
       w.use_helper(smin);
       std::string k = w.value(n.args[0]);
-      std::string acc = w.shape(n.kids[0], p);
+      std::string acc = co_await w.shape(n.kids[0], p);
       for (std::size_t i = 1; i < n.kids.size(); ++i) {
-        std::string di = w.shape(n.kids[i], p);
+        std::string di = co_await w.shape(n.kids[i], p);
         std::string f = std::string(smin) + "(";
         if (n.kind() == KindId::SmoothUnion) acc = w.dist(f + acc + ", " + di + ", " + k + ")", id);
         else if (n.kind() == KindId::SmoothIntersection) acc = w.dist("-" + f + "-" + acc + ", -" + di + ", " + k + ")", id);
         else acc = w.dist("-" + f + "-" + acc + ", " + di + ", " + k + ")", id);
       }
-      return acc;
+      co_return acc;
     }
-    case KindId::Translate: return w.shape(n.kids[0], w.point(p + " - " + w.value(n.args[0]), id));
-    case KindId::Rotate: return w.shape(n.kids[0], w.point(w.value(n.args[0]) + " * " + p, id));
+    case KindId::Translate: co_return co_await w.shape(n.kids[0], w.point(p + " - " + w.value(n.args[0]), id));
+    case KindId::Rotate: co_return co_await w.shape(n.kids[0], w.point(w.value(n.args[0]) + " * " + p, id));
     case KindId::Scale: {
       std::string s = w.value(n.args[0]);
-      std::string d = w.shape(n.kids[0], w.point(p + " / " + s, id));
-      return w.dist(d + " * " + s, id);
+      std::string d = co_await w.shape(n.kids[0], w.point(p + " / " + s, id));
+      co_return w.dist(d + " * " + s, id);
     }
-    case KindId::Round: return w.dist(w.shape(n.kids[0], p) + " - " + w.value(n.args[0]), id);
-    case KindId::Onion: return w.dist("abs(" + w.shape(n.kids[0], p) + ") - " + w.value(n.args[0]), id);
+    // The value before the child: the order the recursive emitter's `shape(..) + " - " + value(..)`
+    // was evaluated in by g++ (the goldens keep it).
+    case KindId::Round: {
+      std::string r = w.value(n.args[0]);
+      std::string d = co_await w.shape(n.kids[0], p);
+      co_return w.dist(d + " - " + r, id);
+    }
+    case KindId::Onion: {
+      std::string r = w.value(n.args[0]);
+      std::string d = co_await w.shape(n.kids[0], p);
+      co_return w.dist("abs(" + d + ") - " + r, id);
+    }
     case KindId::Mirror: {
       const Node& offset = w.node(n.args[0]);
       bool zero = offset.is_const() && !w.overridden(n.args[0]) && offset.data == std::vector<double>{0, 0, 0};
@@ -266,17 +277,17 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
         else if (zero) comps[a] = "abs(" + c + ")";  // abs(x - 0) + 0 is abs(x), bit for bit
         else comps[a] = "abs(" + c + " - " + o + "." + "xyz"[a] + ") + " + o + "." + "xyz"[a];
       }
-      return w.shape(n.kids[0], w.point("vec3(" + comps[0] + ", " + comps[1] + ", " + comps[2] + ")", id));
+      co_return co_await w.shape(n.kids[0], w.point("vec3(" + comps[0] + ", " + comps[1] + ", " + comps[2] + ")", id));
     }
-    case KindId::Repeat: return w.shape(n.kids[0], w.point(call(w, "sdfc_repeat", p, n), id));
-    case KindId::RepeatFinite: return w.shape(n.kids[0], w.point(call(w, "sdfc_repeat_finite", p, n), id));
+    case KindId::Repeat: co_return co_await w.shape(n.kids[0], w.point(call(w, "sdfc_repeat", p, n), id));
+    case KindId::RepeatFinite: co_return co_await w.shape(n.kids[0], w.point(call(w, "sdfc_repeat_finite", p, n), id));
     case KindId::Instances: {
       const Node& positions = w.node(n.args[0]);
       std::string arr = w.value(n.args[0]);
       std::string bound;
       if (positions.is_const()) {
         std::size_t count = positions.data.size() / 3;
-        if (count == 0) return w.dist("1e+30", id);  // an empty set of instances is nowhere
+        if (count == 0) co_return w.dist("1e+30", id);  // an empty set of instances is nowhere
         bound = std::to_string(count);
       } else {
         const Param& param = w.module().params[static_cast<std::size_t>(positions.attrs[attr::kParam])];
@@ -299,7 +310,7 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
         w.open_block("if (" + n_active + " > 0)", id);
         bound = n_active;
       }
-      std::string first = w.shape(n.kids[0], w.point(p + " - " + arr + "[0]", id));
+      std::string first = co_await w.shape(n.kids[0], w.point(p + " - " + arr + "[0]", id));
       w.statement(acc + " = " + first + ";", id);
       if (const InstancesCulling* plan = w.instances_culling(id)) {
         // Groups of consecutive positions, each visited where its box (the hull of its positions
@@ -318,7 +329,7 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
         w.open_block("if (" + test + " <= max(" + allowance + ", 0.0))", id);
         w.open_block("for (int " + i + " = max(" + first_i + ", 1); " + i + " < min(" + first_i + " + " + size + ", " + bound +
                          "); ++" + i + ")", id);
-        std::string di = w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
+        std::string di = co_await w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
         w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
         w.close_block(id);
         w.close_block(id);
@@ -326,12 +337,12 @@ std::string emit_shape_kind(GlslWriter& w, NodeId id, const std::string& p) {
       } else if (bound != "1") {
         std::string i = w.fresh("i");
         w.open_block("for (int " + i + " = 1; " + i + " < " + bound + "; ++" + i + ")", id);
-        std::string di = w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
+        std::string di = co_await w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
         w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
         w.close_block(id);
       }
       if (!positions.is_const()) w.close_block(id);
-      return acc;
+      co_return acc;
     }
     case KindId::Iterate:
     case KindId::Count: break;

@@ -62,8 +62,8 @@ std::vector<FlatBox> flatten(const UnionCulling& plan, const UnionTable& t) {
 
 }  // namespace
 
-void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, const UnionCulling& plan, const UnionTable& t,
-                      const std::string& acc) {
+Task<void> emit_union_table(GlslWriter& w, NodeId union_id, std::string p, const UnionCulling& plan, const UnionTable& t,
+                            std::string acc) {
   w.use_helper("sdfc_box_distance");
   const std::string name = w.fresh("sdfc_table");
   const std::size_t rows = t.end - t.begin;
@@ -127,7 +127,7 @@ void emit_union_table(GlslWriter& w, NodeId union_id, const std::string& p, cons
   }
   // A point of its own: nothing emitted at `p` outside the loop may stand in for a row's code.
   std::string q = w.point(p, union_id);
-  std::string di = w.shape(t.model, q);
+  std::string di = co_await w.shape(t.model, q);
   w.clear_overrides();
   w.statement(acc + " = min(" + acc + ", " + di + ");", union_id);
   w.close_block(union_id);

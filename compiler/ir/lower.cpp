@@ -4,6 +4,7 @@
 #include <map>
 
 #include "ir/ir.h"
+#include "support/task.h"
 
 namespace sdfc {
 
@@ -13,12 +14,14 @@ class Lowering {
  public:
   Lowering(const Scene& s, Module& m) : scene_(s), m_(m) {}
 
-  NodeId shape(int index) {
+  // Coroutines (support/task.h), so that a graph 1,000 levels deep does not recurse on the native
+  // stack: a node reaches its children with co_await shape(child).
+  Task<NodeId> shape(int index) {
     auto it = memo_.find(index);
-    if (it != memo_.end()) return it->second;
-    NodeId id = lower_node(scene_.nodes[static_cast<std::size_t>(index)]);
+    if (it != memo_.end()) co_return it->second;
+    NodeId id = co_await lower_node(scene_.nodes[static_cast<std::size_t>(index)]);
     memo_[index] = id;
-    return id;
+    co_return id;
   }
 
  private:
@@ -84,10 +87,10 @@ class Lowering {
     return v;
   }
 
-  NodeId lower_node(const SceneNode& sn) {
+  Task<NodeId> lower_node(const SceneNode& sn) {
     if (!sn.kind) throw InternalError("lowering a node that failed validation: " + sn.pointer);
     switch (sn.kind->id) {
-      case KindId::Iterate: return lower_iterate(sn);
+      case KindId::Iterate: co_return co_await lower_iterate(sn);
       case KindId::Rotate: {
         Node n = shape_node(KindId::Rotate);
         NodeId matrix;
@@ -98,16 +101,18 @@ class Lowering {
                             {value_of(sn, "axis"), degrees_of(sn, "angle")}, sn.pointer);
         }
         n.args = {matrix};
-        n.kids = {shape(sn.field("child").children.at(0))};
-        return m_.add(std::move(n), sn.pointer);
+        NodeId child = co_await shape(sn.field("child").children.at(0));
+        n.kids = {child};
+        co_return m_.add(std::move(n), sn.pointer);
       }
       case KindId::Instances: {
         Node n = shape_node(KindId::Instances);
         n.args = {uniform_or_const_array(sn.field("positions").array_param, pointer_join(sn.pointer, "positions")),
                   value_of(sn, "k")};
         n.attrs = {sn.field("combine").choice, sn.field("kernel").choice};
-        n.kids = {shape(sn.field("child").children.at(0))};
-        return m_.add(std::move(n), sn.pointer);
+        NodeId child = co_await shape(sn.field("child").children.at(0));
+        n.kids = {child};
+        co_return m_.add(std::move(n), sn.pointer);
       }
       default: break;
     }
@@ -131,12 +136,12 @@ class Lowering {
         case FieldType::Axes: n.attrs.push_back(static_cast<std::int32_t>(fv.axes)); break;
         case FieldType::Node:
         case FieldType::NodeList:
-          for (int c : fv.children) n.kids.push_back(shape(c));
+          for (int c : fv.children) n.kids.push_back(co_await shape(c));
           break;
         case FieldType::ArrayParam: throw InternalError("array param outside instances");
       }
     }
-    return m_.add(std::move(n), sn.pointer);
+    co_return m_.add(std::move(n), sn.pointer);
   }
 
   NodeId uniform_or_const_array(int param, const std::string& ptr) {
@@ -154,12 +159,12 @@ class Lowering {
   }
 
   // iterate → combine(...combine(base, scale(s^0, body))..., scale(s^(count-1), body)).
-  NodeId lower_iterate(const SceneNode& sn) {
+  Task<NodeId> lower_iterate(const SceneNode& sn) {
     const std::string& ptr = sn.pointer;
     const Scalar& count_s = sn.field("count").scalars.at(0);
     double count = count_s.param < 0 ? count_s.literal : scene_.params[static_cast<std::size_t>(count_s.param)].default_value[0];
-    NodeId acc = shape(sn.field("base").children.at(0));
-    NodeId body = shape(sn.field("body").children.at(0));
+    NodeId acc = co_await shape(sn.field("base").children.at(0));
+    NodeId body = co_await shape(sn.field("body").children.at(0));
     NodeId step = value_of(sn, "scale");
     NodeId k = value_of(sn, "k");
     static const KindId combine_kinds[] = {KindId::Union, KindId::Intersection, KindId::Subtraction,
@@ -181,7 +186,7 @@ class Lowering {
       c.kids = {acc, scaled_id};
       acc = m_.add(std::move(c), ptr);
     }
-    return acc;
+    co_return acc;
   }
 };
 
@@ -192,7 +197,7 @@ Module lower_scene(const Scene& scene) {
   m.file = scene.file;
   m.params = scene.params;
   Lowering lowering(scene, m);
-  m.root = lowering.shape(scene.root);
+  m.root = run_task(lowering.shape(scene.root));
   verify_module(m, "lowering");
   return m;
 }

@@ -8,6 +8,7 @@
 #include "scene/json_checks.h"
 #include "scene/scene.h"
 #include "support/float_format.h"
+#include "support/task.h"
 
 namespace sdfc {
 
@@ -88,7 +89,7 @@ class Validator {
     if (!doc_.contains("root")) {
       sink_.error("/", "missing \"root\"", "\"root\" is the scene's top node: an inline node or a node name");
     } else {
-      scene_.root = node_ref(doc_["root"], "/root");
+      scene_.root = run_task(node_ref(doc_["root"], "/root"));
     }
     if (!sink_.has_errors()) check_graph();
   }
@@ -301,29 +302,31 @@ class Validator {
                     "a node object with an \"op\"");
         continue;
       }
-      parse_node(it.value(), pointer_join("/nodes", it.key()), slot->second);
+      run_task(parse_node(it.value(), pointer_join("/nodes", it.key()), slot->second));
     }
   }
 
+  // Inline nodes nest as deep as the JSON does (512 levels): node_ref, parse_node and read_children
+  // are coroutines (support/task.h), so that nesting costs heap rather than the native stack.
   // A child: an inline node object, or the name of a named node.
-  int node_ref(const json& j, const std::string& ptr) {
+  Task<int> node_ref(const json& j, std::string ptr) {
     if (j.is_string()) {
       std::string name = j.get<std::string>();
       auto it = named_.find(name);
-      if (it != named_.end()) return it->second;
+      if (it != named_.end()) co_return it->second;
       std::vector<std::string> names;
       for (const auto& [n, _] : named_) names.push_back(n);
       std::string hint = did_you_mean(name, names);
       sink_.error(ptr, "no node named " + in_quotes(name) + (hint.empty() ? "" : "; did you mean " + in_quotes(hint) + "?"),
                   names.empty() ? "define it under \"nodes\"" : "a name defined under \"nodes\", or an inline node");
-      return -1;
+      co_return -1;
     }
-    if (j.is_object()) return parse_node(j, ptr, -1);
+    if (j.is_object()) co_return co_await parse_node(j, ptr, -1);
     sink_.error(ptr, "a child is " + json_kind(j), "an inline node object or the name of a named node");
-    return -1;
+    co_return -1;
   }
 
-  int parse_node(const json& j, const std::string& ptr, int slot) {
+  Task<int> parse_node(const json& j, std::string ptr, int slot) {
     if (scene_.nodes.size() >= kMaxSceneNodes && slot < 0) {
       sink_.error(ptr, "the scene has more than " + std::to_string(kMaxSceneNodes) + " nodes",
                   "at most " + std::to_string(kMaxSceneNodes) + " nodes; use repeat, instances or iterate");
@@ -344,12 +347,12 @@ class Validator {
     if (!j.contains("op")) {
       sink_.error(ptr, "node has no \"op\"", "\"op\" names the node kind, e.g. \"sphere\"");
       scene_.nodes[index] = std::move(node);
-      return index;
+      co_return index;
     }
     if (!j["op"].is_string()) {
       sink_.error(pointer_join(ptr, "op"), "\"op\" is " + json_kind(j["op"]), "a string naming a node kind");
       scene_.nodes[index] = std::move(node);
-      return index;
+      co_return index;
     }
     std::string op = j["op"].get<std::string>();
     const NodeKind* kind = find_kind(op);
@@ -359,7 +362,7 @@ class Validator {
                   "unknown op " + in_quotes(op) + (hint.empty() ? "" : "; did you mean " + in_quotes(hint) + "?"),
                   "see spec/nodes.md for the node kinds");
       scene_.nodes[index] = std::move(node);
-      return index;
+      co_return index;
     }
     node.kind = kind;
     std::vector<std::string> allowed = {"op", "description"};
@@ -381,11 +384,12 @@ class Validator {
         continue;
       }
       fv.present = true;
-      read_field(j[spec.name], fptr, spec, fv);
+      if (spec.type == FieldType::Node || spec.type == FieldType::NodeList) co_await read_children(j[spec.name], fptr, spec, fv);
+      else read_field(j[spec.name], fptr, spec, fv);
     }
     check_node(node);
     scene_.nodes[index] = std::move(node);
-    return index;
+    co_return index;
   }
 
   static void fill_default(const FieldSpec& spec, FieldValue& fv) {
@@ -469,6 +473,29 @@ class Validator {
     return true;
   }
 
+  // A node or node list field: its children.
+  Task<> read_children(const json& j, std::string ptr, const FieldSpec& spec, FieldValue& fv) {
+    if (spec.type == FieldType::Node) {
+      int c = co_await node_ref(j, ptr);
+      if (c >= 0) fv.children = {c};
+      co_return;
+    }
+    if (!j.is_array()) {
+      sink_.error(ptr, spec.name + " is " + json_kind(j), "an array of nodes");
+      co_return;
+    }
+    if (j.size() < spec.min_children) {
+      sink_.error(ptr, spec.name + " has " + std::to_string(j.size()) + " entries",
+                  "at least " + std::to_string(spec.min_children));
+      co_return;
+    }
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      int c = co_await node_ref(j[i], pointer_join(ptr, i));
+      if (c >= 0) fv.children.push_back(c);
+    }
+  }
+
+  // Any other field.
   void read_field(const json& j, const std::string& ptr, const FieldSpec& spec, FieldValue& fv) {
     switch (spec.type) {
       case FieldType::Float:
@@ -553,27 +580,8 @@ class Validator {
         fv.choice = static_cast<int>(it - spec.choices.begin());
         return;
       }
-      case FieldType::Node: {
-        int c = node_ref(j, ptr);
-        if (c >= 0) fv.children = {c};
-        return;
-      }
-      case FieldType::NodeList: {
-        if (!j.is_array()) {
-          sink_.error(ptr, spec.name + " is " + json_kind(j), "an array of nodes");
-          return;
-        }
-        if (j.size() < spec.min_children) {
-          sink_.error(ptr, spec.name + " has " + std::to_string(j.size()) + " entries",
-                      "at least " + std::to_string(spec.min_children));
-          return;
-        }
-        for (std::size_t i = 0; i < j.size(); ++i) {
-          int c = node_ref(j[i], pointer_join(ptr, i));
-          if (c >= 0) fv.children.push_back(c);
-        }
-        return;
-      }
+      case FieldType::Node:
+      case FieldType::NodeList: throw InternalError("read_field of a node field (read_children reads them)");
       case FieldType::ArrayParam: {
         if (!j.is_string()) {
           sink_.error(ptr, spec.name + " is " + json_kind(j), "the name of a vec3_array param");
