@@ -20,12 +20,18 @@ using nlohmann::json;
 
 namespace {
 
-// The stack the deep scenes run on. glibc carves the thread's static TLS (and its descriptor) out of
-// the size asked for, and a debug or sanitizer build of glslang uses a good part of it for one
-// shader, so 256 KiB is the honest small stack: a quarter of the 1 MiB that other platforms give
-// threads, 1/32 of Linux's default 8 MiB. Every stage of ours needs far less (see the report in
-// the commit introducing this test); what a graph level costs is heap, not stack.
+// The stacks the deep scenes run on. No stage of ours uses stack in proportion to the depth (a graph
+// level costs heap: support/task.h); what is left is glibc's and glslang's own use:
+//  - the whole pipeline, glslang's validation of the generated code included, on 256 KiB: a quarter
+//    of the 1 MiB other platforms give threads, 1/32 of Linux's default 8 MiB. glslang's bison
+//    parser keeps its parse stacks on the native stack (a RelWithDebInfo build needs about 80 KiB;
+//    sanitizer builds grow every frame), and glibc carves the thread's static TLS out of the size;
+//  - our stages alone (read, validate, lower, optimize, analyses, emit, print, evaluate), without
+//    glslang, on 64 KiB. They ran at depth 1,000 on 20 KiB in a RelWithDebInfo build (below that,
+//    glibc's lazy symbol binding, which saves the vector registers on the stack, does not fit);
+//    64 KiB leaves room for sanitizer and debug builds' larger frames.
 constexpr std::size_t kSmallStack = 256 * 1024;
+constexpr std::size_t kTinyStack = 64 * 1024;
 
 // Runs f on a thread with a stack of `bytes`, and rethrows on the caller's thread what it threw
 // (Catch2's assertions are not used on that thread: results come back as values).
@@ -249,7 +255,20 @@ void check_evaluator(const Deep& deep, const Module& m, bool cull, const std::ve
   }
 }
 
-Outcome run_deep(const Deep& deep) {
+// The GLSL of a compile: compile_scene (glslang validates it), or with `glslang` false the same
+// stages without the validation.
+std::string compile_text(const Scene& scene, const CompileOptions& options, const std::string& name, bool glslang) {
+  if (glslang) return compile_scene(scene, options, name).glsl;
+  Module lowered = lower_scene(scene);
+  Module m = options.optimize ? optimize(lowered) : lowered;
+  RenderSettings render = scene.render_settings;
+  render.cull = render.cull && options.cull;
+  SceneGlsl parts = emit_scene(m, options.target, render.cull, options.tables);
+  if (options.full_shader) return assemble_full_shader(parts, options.target, name, render, options.mode).text();
+  return assemble_snippet(parts, options.target, name).text();
+}
+
+Outcome run_deep(const Deep& deep, bool glslang) {
   Outcome out;
   DiagnosticSink sink("deep.json");
   Scene scene;
@@ -282,14 +301,14 @@ Outcome run_deep(const Deep& deep) {
       o.target = Target::Glsl410;
       o.optimize = opt;
       o.cull = cull;
-      out.glsl.push_back(compile_scene(scene, o, "deep.json").glsl);  // glslang validates it
+      out.glsl.push_back(compile_text(scene, o, "deep.json", glslang));
     }
   {
     CompileOptions o;
     o.target = Target::Vulkan450;
     o.optimize = false;
     o.full_shader = true;
-    out.glsl.push_back(compile_scene(scene, o, "deep.json").glsl);
+    out.glsl.push_back(compile_text(scene, o, "deep.json", glslang));
   }
 
   const std::vector<V> points = points_for(static_cast<std::uint32_t>(deep.depth + deep.name.size()));
@@ -345,7 +364,15 @@ TEST_CASE("scenes at the graph depth limit compile and evaluate right on a small
   for (const Deep& deep : deepest_scenes()) {
     REQUIRE(deep.depth == kMaxGraphDepth);
     Outcome out;
-    on_small_stack(kSmallStack, [&] { out = run_deep(deep); });
+    on_small_stack(kSmallStack, [&] { out = run_deep(deep, true); });
+    check_outcome(deep, out);
+  }
+}
+
+TEST_CASE("our stages at the graph depth limit run on a 64 KiB stack") {
+  for (const Deep& deep : deepest_scenes()) {
+    Outcome out;
+    on_small_stack(kTinyStack, [&] { out = run_deep(deep, false); });
     check_outcome(deep, out);
   }
 }
@@ -354,15 +381,15 @@ TEST_CASE("the deep chains at depth 3 match their closed forms too") {
   // The closed forms themselves, on scenes small enough to trust any walk.
   for (const Deep& deep : {translate_chain(3), uniform_translate_chain(3), rotate_chain(3), scale_chain(4), mixed_chain(8),
                            nested_unions(4, false), nested_unions(4, true)}) {
-    Outcome out = run_deep(deep);
+    Outcome out = run_deep(deep, true);
     check_outcome(deep, out);
   }
 }
 
 TEST_CASE("inline nodes as deep as the JSON nesting limit validate and compile on a small stack") {
   // {"op": "translate", "offset": [...], "child": {...}} nests one JSON level per node: the deepest
-  // inline chain the 512-level limit admits.
-  // Written out as text: nlohmann's dump() itself recurses once per level.
+  // inline chain the 512-level limit admits. Written out as text: nlohmann's dump() itself recurses
+  // once per level.
   auto inline_chain = [](std::size_t links) {
     std::string head = "{\"version\": 1, \"root\": ", tail = "}";
     for (std::size_t i = links; i-- > 0;) {
@@ -371,26 +398,29 @@ TEST_CASE("inline nodes as deep as the JSON nesting limit validate and compile o
     }
     return head + "{\"op\": \"sphere\", \"radius\": 1}" + tail;
   };
-  std::size_t deepest = 0;
-  std::string glsl;
-  std::vector<std::string> failures;
-  on_small_stack(kSmallStack, [&] {
-    for (std::size_t links = 520; links > 400 && !deepest; --links) {
-      DiagnosticSink sink("inline.json");
-      Scene scene;
-      if (!load_scene_text(inline_chain(links), sink, scene)) continue;
-      deepest = links;
-      CompileOptions o;
-      o.optimize = false;
-      glsl = compile_scene(scene, o, "inline.json").glsl;
-      Deep d = translate_chain(links + 1);
-      Module lowered = lower_scene(scene);
-      Evaluator<double> e(lowered);
-      for (const V& p : points_for(7))
-        if (!(std::fabs(e.distance_at(p) - d.field(p)) <= 1e-9)) failures.push_back("wrong distance");
-    }
-  });
-  CHECK(deepest >= 500);
-  CHECK(glsl.find("float sceneSDF(vec3 p)") != std::string::npos);
-  CHECK(failures.empty());
+  for (bool glslang : {true, false}) {
+    std::size_t deepest = 0;
+    std::string glsl;
+    std::vector<std::string> failures;
+    on_small_stack(glslang ? kSmallStack : kTinyStack, [&] {
+      for (std::size_t links = 520; links > 400 && !deepest; --links) {
+        DiagnosticSink sink("inline.json");
+        Scene scene;
+        if (!load_scene_text(inline_chain(links), sink, scene)) continue;
+        deepest = links;
+        CompileOptions o;
+        o.optimize = false;
+        glsl = compile_text(scene, o, "inline.json", glslang);
+        Deep d = translate_chain(links + 1);
+        Module lowered = lower_scene(scene);
+        Evaluator<double> e(lowered);
+        for (const V& p : points_for(7))
+          if (!(std::fabs(e.distance_at(p) - d.field(p)) <= 1e-9)) failures.push_back("wrong distance");
+      }
+    });
+    INFO("glslang " << glslang);
+    CHECK(deepest >= 500);
+    CHECK(glsl.find("float sceneSDF(vec3 p)") != std::string::npos);
+    CHECK(failures.empty());
+  }
 }

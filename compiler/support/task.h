@@ -17,6 +17,8 @@
 // so that its awaiter, next on the stack, resumes with the result (or the exception it threw).
 // Symmetric transfer would need no driver, but only optimizing builds turn it into a tail call.
 #include <coroutine>
+#include <cstddef>
+#include <new>
 #include <exception>
 #include <optional>
 #include <utility>
@@ -32,7 +34,44 @@ struct Driver {
 // The driver of the run_task call on this thread (run_task calls nest: each has its own).
 inline thread_local Driver* current_driver = nullptr;
 
+// Coroutine frames are allocated and freed once per node and batch (the evaluator's inner loop):
+// freed frames are kept per thread, by size in steps of 64 bytes, for the next of their size.
+class FramePool {
+ public:
+  static constexpr std::size_t kStep = 64, kClasses = 64, kKeep = 1024;  // frames up to 4 KiB, 1024 each
+  ~FramePool() {
+    for (auto& list : free_)
+      for (void* p : list) ::operator delete(p);
+  }
+  void* allocate(std::size_t n) {
+    const std::size_t c = (n + kStep - 1) / kStep;
+    if (c < kClasses && !free_[c].empty()) {
+      void* p = free_[c].back();
+      free_[c].pop_back();
+      return p;
+    }
+    return ::operator new(c < kClasses ? c * kStep : n);
+  }
+  void release(void* p, std::size_t n) noexcept {
+    const std::size_t c = (n + kStep - 1) / kStep;
+    if (c < kClasses && free_[c].size() < kKeep) {
+      try {
+        free_[c].push_back(p);
+        return;
+      } catch (...) {
+      }
+    }
+    ::operator delete(p);
+  }
+
+ private:
+  std::vector<void*> free_[kClasses];
+};
+inline thread_local FramePool frame_pool;
+
 struct PromiseBase {
+  static void* operator new(std::size_t n) { return frame_pool.allocate(n); }
+  static void operator delete(void* p, std::size_t n) noexcept { frame_pool.release(p, n); }
   std::exception_ptr error;
   std::suspend_always initial_suspend() noexcept { return {}; }
   std::suspend_always final_suspend() noexcept { return {}; }
