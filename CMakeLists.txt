@@ -12,12 +12,24 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# Sanitizers for the whole build, tests included (docs/fuzzing.md): -DSDFC_SANITIZE=address,undefined.
+# Undefined behaviour stops the program (no recovery), so a test that hits it fails.
+set(SDFC_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+if(SDFC_SANITIZE)
+  add_compile_options(-fsanitize=${SDFC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SDFC_SANITIZE})
+endif()
+
 find_package(Threads REQUIRED)          # glslang's config uses Threads::Threads without finding it
 find_package(glslang CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 
 add_subdirectory(compiler)
+if(SDFC_SANITIZE MATCHES "undefined")
+  # Debian's glslang is built without RTTI: UBSan's vptr check needs typeinfo of its classes.
+  set_property(SOURCE compiler/glsl/validate_glslang.cpp DIRECTORY compiler APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 add_subdirectory(runtime)
 
 # The CLI fronts both layers: it compiles (compiler/) and runs shaders headless (runtime/).
@@ -32,3 +44,9 @@ if(SDFC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+
+# libFuzzer targets over the compiler (tests/fuzz/, docs/fuzzing.md); clang only.
+option(SDFC_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+if(SDFC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()

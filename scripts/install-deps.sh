@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages sdfc needs to build (and, with --with-tests, to test; with
-# --with-bench, to draw the benchmark plots), and nothing when all are present.
+# Installs the Debian 12 packages sdfc needs to build (and, with --with-tests, to test, the fuzzers
+# and the sanitizer build included; with --with-fuzz, only what the fuzzers add; with --with-bench,
+# to draw the benchmark plots), and nothing when all are present.
 # Idempotent: it asks dpkg what is missing first, and runs apt-get (after apt-get update) only then.
 set -euo pipefail
 
@@ -10,15 +11,19 @@ build_packages=(
   libglfw3-dev libbullet-dev libimgui-dev libepoxy-dev libstb-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 )
-test_packages=(catch2 xvfb xauth gnuplot-nox)
+# clang 14 and its runtime libraries (libFuzzer, ASan, UBSan: libclang_rt.fuzzer-x86_64.a is in
+# libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh; g++'s sanitizers come with build-essential.
+fuzz_packages=(clang-14 libclang-rt-14-dev)
+test_packages=(catch2 xvfb xauth gnuplot-nox "${fuzz_packages[@]}")
 bench_packages=(gnuplot-nox)  # `sdfc bench` draws its plots with gnuplot
 
 want=("${build_packages[@]}")
 case "${1:-}" in
   "") ;;
   --with-tests) want+=("${test_packages[@]}") ;;
+  --with-fuzz) want+=("${fuzz_packages[@]}") ;;
   --with-bench) want+=("${bench_packages[@]}") ;;
-  *) echo "usage: install-deps.sh [--with-tests | --with-bench]" >&2; exit 2 ;;
+  *) echo "usage: install-deps.sh [--with-tests | --with-fuzz | --with-bench]" >&2; exit 2 ;;
 esac
 
 missing=()

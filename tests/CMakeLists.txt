@@ -58,6 +58,15 @@ add_dependencies(test_viewer sdfc_viewer_demo)
 target_compile_definitions(test_viewer PRIVATE SDFC_VIEWER_BINARY="$<TARGET_FILE:sdfc_viewer_demo>")
 catch_discover_tests(test_viewer TEST_PREFIX "viewer." EXTRA_ARGS --warn=NoTests)
 
+# The fuzz targets' entry functions (tests/fuzz/) without libFuzzer: every saved regression input and
+# the seed corpus replayed in every build (docs/fuzzing.md).
+add_executable(test_fuzz_regressions fuzz/regression_test.cpp fuzz/fuzz_entries.cpp)
+target_link_libraries(test_fuzz_regressions PRIVATE sdfc_test_support)
+target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_compile_options(test_fuzz_regressions PRIVATE -ffp-contract=off)
+add_dependencies(test_fuzz_regressions sdfc)
+catch_discover_tests(test_fuzz_regressions TEST_PREFIX "fuzz_regressions." EXTRA_ARGS --warn=NoTests)
+
 # No ctest entry may run nothing: every registered entry's Catch2 spec must match a test case.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ctest_entries.every_entry_matches_a_test_case

@@ -56,17 +56,18 @@ DifferentialReport compare_to_reference(const Module& m, const Module& tested_mo
     bool pass = finite && pr.error <= pr.budget;
     if (finite && !pass) {
       double delta = 4.0 * std::ldexp(1.0, -23) * r.policy.magnitude(points[i]);
-      for (int axis = 0; axis < 3 && !pass; ++axis) {
-        for (double sign : {-1.0, 1.0}) {
-          cpu::V3<double> q = pts[i];
-          q[axis] += sign * delta;
-          double at_neighbour = std::fabs(ref.distance(q) - pr.tested);
-          if (at_neighbour <= pr.budget) {
-            pass = true;
-            pr.error = at_neighbour;  // the error that counts: against the answer float rounding allows
-            ++r.rescued_by_neighbour;
-            break;
-          }
+      // The 26 neighbours p + delta (s_x, s_y, s_z), s_i in {-1, 0, 1}: a point can sit on the cell
+      // borders of two or three axes at once, and rounding can move it across all of them (found by
+      // the eval fuzzer: a repeat's border in z, a random x on its border too, both cells changed).
+      for (int n = 0; n < 27 && !pass; ++n) {
+        if (n == 13) continue;  // (0, 0, 0): the point itself
+        cpu::V3<double> q = pts[i];
+        for (int axis = 0, code = n; axis < 3; ++axis, code /= 3) q[axis] += (code % 3 - 1) * delta;
+        double at_neighbour = std::fabs(ref.distance(q) - pr.tested);
+        if (at_neighbour <= pr.budget) {
+          pass = true;
+          pr.error = at_neighbour;  // the error that counts: against the answer float rounding allows
+          ++r.rescued_by_neighbour;
         }
       }
     }

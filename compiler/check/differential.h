@@ -30,9 +30,9 @@ struct DifferentialReport {
 // computed from `tested_module` (the IR the tested evaluator runs: its budget follows that IR's paths,
 // tolerance.h). A point passes when |tested - reference| <= budget(p), or, where the field is
 // discontinuous (a repetition cell border), when tested is within budget of the reference at one of
-// the six neighbours p +- delta e_i, delta = 4 * 2^-23 * M(p), M(p) the largest magnitude on the
-// walked paths: float rounding inside the shader moves a point by that much, so either side of a
-// jump is a correct float answer.
+// the 26 neighbours p + delta s, s in {-1, 0, 1}^3 (a point can be on the borders of several axes),
+// delta = 4 * 2^-23 * M(p), M(p) the largest magnitude on the walked paths: float rounding inside
+// the shader moves a point by that much, so either side of a jump is a correct float answer.
 DifferentialReport compare_to_reference(const Module& reference_module, const Module& tested_module,
                                         const std::vector<glm::dvec3>& points, const std::vector<double>& tested,
                                         const std::string& tested_name);
