@@ -27,9 +27,10 @@ std::size_t function_lines(const std::string& glsl) {
   return static_cast<std::size_t>(std::count(glsl.begin() + static_cast<std::ptrdiff_t>(at), glsl.end(), '\n'));
 }
 
-std::vector<double> shader_values(const Scene& s, const std::vector<glm::dvec3>& points, bool tables) {
+// The written-out shader's distances (`--no-tables`) at the points.
+std::vector<double> written_out_values(const Scene& s, const std::vector<glm::dvec3>& points) {
   CompileOptions o;
-  o.tables = tables;
+  o.tables = false;
   CompileOutput out = compile_scene(s, o, "tables.json");
   gl::DistanceEvaluator gpu(gl_context(), out.glsl, out.uniforms);
   std::vector<glm::vec3> f;
@@ -109,7 +110,7 @@ TEST_CASE("the code of a union of tables does not grow with its children") {
   CHECK(function_lines(big_written.glsl) > 2000);
 }
 
-TEST_CASE("table shaders give the values of the written-out shader and pass the differential check") {
+TEST_CASE("table and written-out shaders pass the differential check and the evaluator culls exactly") {
   for (const json& scene : {scattered_union("union", 300, 11), tricky_union()}) {
     Scene s = scene_from(scene.dump());
     Module m = optimized(s);
@@ -127,12 +128,12 @@ TEST_CASE("table shaders give the values of the written-out shader and pass the 
     // turns a division by a constant into a product with its reciprocal, and fuses products and
     // sums), so they are not bit-identical (here about 90% of the values are): each is held to the
     // double reference under the policy instead, where a row read wrongly would stand out by far.
-    std::vector<double> without = shader_values(s, pts.points, false);
+    std::vector<double> without = written_out_values(s, pts.points);
     DifferentialReport written = compare_to_reference(m, pts.points, without, "written-out shader");
     INFO(written.summary());
     CHECK(written.outside == 0);
     CHECK(written.non_finite == 0);
-    // And the evaluator: culled (with the tables' order) and unculled values are identical.
+    // And the evaluator (one hierarchy, no tables): culled and unculled values are identical.
     Evaluator<double> culled(m, {}, true), plain(m, {}, false);
     std::size_t eval_differ = 0;
     for (const auto& p : pts.points) eval_differ += !(culled.distance({p.x, p.y, p.z}) == plain.distance({p.x, p.y, p.z}));
