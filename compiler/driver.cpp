@@ -47,7 +47,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   out.module = options.optimize ? optimize(out.lowered, &out.stats) : out.lowered;
   RenderSettings render = scene.render_settings;
   render.cull = render.cull && options.cull;
-  SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables);
+  SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables, options.table_data);
   GlslCode full = assemble_full_shader(parts, options.target, source_name, render, options.mode);
   GlslCode snippet = assemble_snippet(parts, options.target, source_name);
   if (options.full_shader || options.spirv) validate_generated(full, options.target, out.module, options.spirv ? &out.spirv : nullptr);
@@ -111,6 +111,20 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
   };
   for (const auto& u : uniforms) {
     json e = {{"name", u.name}, {"type", u.type}, {"role", u.role}};
+    if (u.role == "tables") {
+      // The union tables' texture (spec/nodes.md, "Union tables"): RGBA32F, nearest filtering,
+      // one level, texels row by row from (0, 0); a sampler, so no default, range or param.
+      const std::size_t texels = u.default_value.size() / 4;
+      e["format"] = "rgba32f";
+      e["width"] = kTableTextureWidth;
+      e["height"] = texels / kTableTextureWidth;
+      if (target == Target::Vulkan450) e["set"] = 0, e["binding"] = kTableTextureBinding;
+      json data = json::array();
+      for (double v : u.default_value) data.push_back(static_cast<float>(v));
+      e["texels"] = std::move(data);
+      list.push_back(e);
+      continue;
+    }
     if (u.array_size) e["array_size"] = u.array_size;
     if (!u.param.empty()) e["param"] = u.param;
     if (u.array_size) {

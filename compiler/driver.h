@@ -20,6 +20,7 @@ struct CompileOptions {
   RenderMode mode = RenderMode::Shaded;  // full shader: shaded, or the steps-per-pixel heat map
   bool cull = true;  // bounds culling and ray clipping (also off when the render block says "cull": false)
   bool tables = true;  // with culling: large groups of same-shaped union children as data
+  TableData table_data = TableData::Texture;  // where tables live (Shadertoy: always constants)
 };
 
 struct CompileOutput {

@@ -3,7 +3,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 
-add_library(sdfc_gl STATIC gl/headless_gl.cpp gl/shader_check.cpp)
+add_library(sdfc_gl STATIC gl/headless_gl.cpp gl/shader_check.cpp gl/table_texture.cpp)
 target_include_directories(sdfc_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdfc_gl PUBLIC sdfc_compiler PkgConfig::EPOXY)
 
@@ -22,7 +22,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # requires stb: stb_ima
 add_library(sdfc_viewer STATIC viewer/viewer.cpp viewer/camera.cpp viewer/scene_state.cpp viewer/screen_program.cpp)
 target_include_directories(sdfc_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libimgui.a before glfw: the backends in the static archive need GLFW's symbols after them.
-target_link_libraries(sdfc_viewer PUBLIC sdfc_compiler sdfc_physics PkgConfig::IMGUI glfw PkgConfig::EPOXY ${CMAKE_DL_LIBS})
+target_link_libraries(sdfc_viewer PUBLIC sdfc_compiler sdfc_gl sdfc_physics PkgConfig::IMGUI glfw PkgConfig::EPOXY ${CMAKE_DL_LIBS})
 
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_INCLUDES ${IMGUI_INCLUDE_DIRS})

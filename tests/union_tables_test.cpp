@@ -141,16 +141,102 @@ TEST_CASE("table and written-out shaders pass the differential check and the eva
   }
 }
 
-TEST_CASE("tables compile for every target as snippets and full shaders") {
+TEST_CASE("tables compile for every target as snippets and full shaders with either table data") {
   Scene s = scene_from(tricky_union().dump());
   for (Target t : {Target::Glsl410, Target::Glsl300es, Target::Vulkan450, Target::Shadertoy}) {
-    for (bool full : {false, true}) {
-      CompileOptions o;
-      o.target = t;
-      o.full_shader = full;
-      INFO(target_name(t) << (full ? " full shader" : " snippet"));
-      CompileOutput out = compile_scene(s, o, "tables.json");  // glslang validates, or this throws
-      CHECK(out.glsl.find("sdfc_table0_boxes") != std::string::npos);
+    for (TableData data : {TableData::Texture, TableData::Constants}) {
+      for (bool full : {false, true}) {
+        CompileOptions o;
+        o.target = t;
+        o.full_shader = full;
+        o.table_data = data;
+        INFO(target_name(t) << (full ? " full shader" : " snippet") << (data == TableData::Texture ? " texture" : " const"));
+        CompileOutput out = compile_scene(s, o, "tables.json");  // glslang validates, or this throws
+        // Shadertoy takes no textures of ours: its tables are always const arrays.
+        const bool texture = data == TableData::Texture && t != Target::Shadertoy;
+        CHECK((out.glsl.find("sdfc_table0_boxes") != std::string::npos) == !texture);
+        CHECK((out.glsl.find("texelFetch(sdfc_tables") != std::string::npos) == texture);
+        std::size_t texture_uniforms = 0;
+        for (const auto& u : out.uniforms) texture_uniforms += u.role == "tables";
+        CHECK(texture_uniforms == (texture ? 1u : 0u));
+        // GLSL ES would read a default (lowp) sampler at low precision.
+        if (texture && t == Target::Glsl300es) CHECK(out.glsl.find("uniform highp sampler2D sdfc_tables;") != std::string::npos);
+        if (texture && t == Target::Vulkan450)
+          CHECK(out.glsl.find("layout(set = 0, binding = 1) uniform sampler2D sdfc_tables;") != std::string::npos);
+      }
     }
   }
+}
+
+TEST_CASE("the tables' texture holds each table's rows and boxes in the documented layout") {
+  Scene s = scene_from(scattered_union("union", 400, 7).dump());
+  CompileOutput out = compile_scene(s, {}, "tables.json");
+  const UniformInfo* tex = nullptr;
+  for (const auto& u : out.uniforms)
+    if (u.role == "tables") tex = &u;
+  REQUIRE(tex != nullptr);
+  CHECK(tex->name == "sdfc_tables");
+  CHECK(tex->type == "sampler2D");
+  // Whole rows of 1024 RGBA texels.
+  REQUIRE(tex->default_value.size() % (4 * kTableTextureWidth) == 0);
+  // Table 0's rows come first, each padded to whole texels (spec/nodes.md, "Union tables").
+  CullPlan plan = plan_culling(out.module);
+  REQUIRE(!plan.unions.empty());
+  const UnionTable& t0 = plan.unions[0].tables.at(0);
+  const std::size_t quads = (t0.stride + 3) / 4;
+  for (std::size_t r = 0; r < t0.end - t0.begin; ++r)
+    for (std::size_t c = 0; c < t0.stride; ++c)
+      CHECK(static_cast<float>(tex->default_value[4 * quads * r + c]) == t0.data[r * t0.stride + c]);
+  // The shader reads table 0's first box right after its rows.
+  const std::size_t boxes_at = quads * (t0.end - t0.begin);
+  CHECK(out.glsl.find("sdfc_table_texel(" + std::to_string(boxes_at) + " + 2 * t0)") != std::string::npos);
+  // The --uniforms JSON carries the texels and the size.
+  nlohmann::json doc = uniforms_json(out.uniforms, Target::Glsl410, 1.0);
+  const nlohmann::json* entry = nullptr;
+  for (const auto& u : doc["uniforms"])
+    if (u["role"] == "tables") entry = &u;
+  REQUIRE(entry != nullptr);
+  CHECK((*entry)["format"] == "rgba32f");
+  CHECK((*entry)["width"] == kTableTextureWidth);
+  CHECK((*entry)["height"].get<std::size_t>() * kTableTextureWidth * 4 == (*entry)["texels"].size());
+  CHECK((*entry)["texels"].size() == tex->default_value.size());
+  nlohmann::json vulkan = uniforms_json(out.uniforms, Target::Vulkan450, 1.0);
+  for (const auto& u : vulkan["uniforms"])
+    if (u["role"] == "tables") CHECK(u["binding"] == kTableTextureBinding);
+}
+
+TEST_CASE("table data in the texture and in const arrays give identical distances and images") {
+  json scene = scattered_union("union", 300, 11);
+  scene["render"] = {{"camera", {{"position", {0, 14, 30}}, {"target", {0, 0, 0}}, {"fov", 50}}}, {"shading", "lit"}};
+  Scene s = scene_from(scene.dump());
+  Module m = optimized(s);
+  REQUIRE(plan_culling(m).tables() >= 5);
+  CompileOptions texture, constants;
+  constants.table_data = TableData::Constants;
+  // Distances: the same operations on the same floats, read from a texture or from an array.
+  PointSet pts = check_points(m, 4000, 3);
+  std::vector<glm::vec3> f;
+  for (const auto& p : pts.points) f.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+  CompileOutput a = compile_scene(s, texture, "t.json"), b = compile_scene(s, constants, "t.json");
+  gl::DistanceEvaluator ga(gl_context(), a.glsl, a.uniforms), gb(gl_context(), b.glsl, b.uniforms);
+  std::vector<float> da = ga.evaluate(f), db = gb.evaluate(f);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < da.size(); ++i) differ += !(da[i] == db[i]);
+  CHECK(differ == 0);
+  // The tables' texture is the program's, not a uniform to set.
+  CHECK_THROWS_AS(ga.set_uniform_values("sdfc_tables", {0.0f}), std::invalid_argument);
+  // Images through the renderer, which binds the texture for every draw.
+  texture.full_shader = constants.full_shader = true;
+  CompileOutput fa = compile_scene(s, texture, "t.json"), fb = compile_scene(s, constants, "t.json");
+  gl::ImageRenderer ra(gl_context(), fa.glsl, fa.uniforms), rb(gl_context(), fb.glsl, fb.uniforms);
+  std::vector<unsigned char> ia = ra.render(64, 48), ib = rb.render(64, 48);
+  CHECK(ia == ib);
+  // And the picture shows the scene: rays hit it on a good part of the image.
+  texture.mode = RenderMode::HitMask;
+  CompileOutput mask = compile_scene(s, texture, "t.json");
+  std::vector<unsigned char> hits = gl::ImageRenderer(gl_context(), mask.glsl, mask.uniforms).render(64, 48);
+  std::size_t hit = 0;
+  for (std::size_t i = 0; i < hits.size(); i += 4) hit += hits[i] == 255;
+  CHECK(hit > hits.size() / 4 / 20);
+  CHECK_THROWS_AS(ra.set_uniform_values("sdfc_tables", {0.0f}), std::invalid_argument);
 }

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <thread>
 
+#include "support/scene_samples.h"
 #include "support/test_util.h"
 #include "viewer/scene_state.h"
 
@@ -151,6 +152,44 @@ TEST_CASE("every example opens and renders 20 frames and saves its last one") {
     // The panel sits at the left, at most 40% of the width: the right half is the raymarched scene.
     CHECK(img.varied(img.width / 2));
   }
+}
+
+TEST_CASE("a scene with union tables looks the same in the viewer as in sdfc render") {
+  // 200 children of five shapes, 40 of each: five tables, read from the tables' texture that the
+  // viewer must upload and bind as sdfc render does.
+  fs::path dir = temp_dir(), scene = dir / "tables.json", shot = dir / "tables-view.png", render = dir / "tables-render.png";
+  nlohmann::json doc = scattered_union("union", 200, 5);
+  doc["render"] = {{"camera", {{"position", {0, 14, 30}}, {"target", {0, 0, 0}}, {"fov", 50}}}, {"shading", "lit"}};
+  write_file(scene, doc.dump());
+  RunResult compiled = run_sdfc("compile " + shell_quote(scene.string()) + " --stats -o /dev/null");
+  INFO(compiled.err);
+  REQUIRE(compiled.err.find("tables (texture") != std::string::npos);
+  Run v = run_shell(viewer_command(shell_quote(scene.string()) + " --frames 3 --width 240 --height 160 --screenshot " +
+                                   shell_quote(shot.string())),
+                    "tables");
+  INFO("viewer stderr:\n" << v.err);
+  REQUIRE(v.exit_code == 0);
+  RunResult r = run_sdfc("render " + shell_quote(scene.string()) + " -o " + shell_quote(render.string()) + " --width 240 --height 160");
+  INFO("render stderr:\n" << r.err);
+  REQUIRE(r.exit_code == 0);
+  Image a = read_png(shot.string()), b = read_png(render.string());
+  REQUIRE(a.width == b.width);
+  REQUIRE(a.height == b.height);
+  // The right half (the panel covers part of the left): the same shader and camera, so colours
+  // agree but for rounding where the viewer's orbit camera recomputes the render block's position;
+  // a texture left unbound would read zeros and draw another picture.
+  std::size_t far_off = 0, pixels = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = a.width / 2; x < a.width; ++x, ++pixels) {
+      int worst = 0;
+      for (int c = 0; c < 3; ++c) {
+        std::size_t i = (static_cast<std::size_t>(y) * a.width + x) * 3 + c;
+        worst = std::max(worst, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
+      }
+      far_off += worst > 8;
+    }
+  CHECK(far_off <= pixels / 50);
+  CHECK(a.varied(a.width / 2));
 }
 
 TEST_CASE("hot reload: an edit is picked up and an invalid edit keeps the last good scene") {

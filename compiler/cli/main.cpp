@@ -95,6 +95,10 @@ compile options:
                      bounds culling or ray clipping; the render block's "cull": false does the same)
   --no-tables        with culling, write out every union child instead of keeping 32 or more
                      children of one shape as data walked by a loop (spec/nodes.md, "Union tables")
+  --table-data W     where that data lives: texture (default: the RGBA32F texture sdfc_tables,
+                     whose texels the --uniforms JSON carries, for the host to upload) or const
+                     (const arrays in the code: self-contained, but drivers limit constant data;
+                     Shadertoy output always uses const arrays)
   --stats            print node counts before and after each pass, the scene's Lipschitz bound,
                      its bounding box, how many unions are culled and how many children are in
                      tables (to standard error)
@@ -200,14 +204,19 @@ int report(const DiagnosticSink& sink) {
 
 int cmd_compile(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir"},
-                      {"--target", "--output", "--uniforms", "--spirv"});
+                      {"--target", "--output", "--uniforms", "--spirv", "--table-data"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
   if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
-    throw UsageError{"unknown target '" + a.get("--target") + "' (glsl410, glsl300es or vulkan450)"};
+    throw UsageError{"unknown target '" + a.get("--target") + "' (glsl410, glsl300es, vulkan450 or shadertoy)"};
   opt.optimize = !a.has("--no-opt");
   opt.cull = !a.has("--no-cull");
   opt.tables = !a.has("--no-tables");
+  if (a.has("--table-data")) {
+    const std::string where = a.get("--table-data");
+    if (where == "const") opt.table_data = TableData::Constants;
+    else if (where != "texture") throw UsageError{"unknown --table-data '" + where + "' (texture or const)"};
+  }
   opt.full_shader = a.has("--full-shader");
   opt.spirv = a.has("--spirv");
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
@@ -233,10 +242,17 @@ int cmd_compile(int argc, char** argv) {
       groups += u.groups.size();
       for (const auto& t : u.tables) rows += t.end - t.begin;
     }
+    std::string table_place;
+    for (const auto& u : out.uniforms)
+      if (u.role == "tables")
+        table_place = " (texture " + std::to_string(kTableTextureWidth) + "x" +
+                      std::to_string(u.default_value.size() / 4 / kTableTextureWidth) + ")";
+    if (plan.tables() && table_place.empty()) table_place = " (const arrays)";
     std::fprintf(stderr, "culling: %s\n",
                  !cull ? "off"
                        : (std::to_string(plan.culled_unions()) + " unions culled through " + std::to_string(groups) +
-                          " box tests, " + std::to_string(rows) + " children in " + std::to_string(plan.tables()) + " tables; " +
+                          " box tests, " + std::to_string(rows) + " children in " + std::to_string(plan.tables()) + " tables" +
+                          table_place + "; " +
                           std::to_string(plan.culled_instances()) + " instances culled in groups")
                              .c_str());
   }

@@ -1,6 +1,7 @@
 #include "glsl/emit.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include "eval/eval.h"
@@ -37,8 +38,37 @@ std::string glsl_vec3_literal(const std::array<float, 3>& v) {
   return glsl_vec3_literal(d);
 }
 
-GlslWriter::GlslWriter(const Module& m, Target t, const CullPlan* cull) : module_(m), target_(t), cull_(cull) {
+GlslWriter::GlslWriter(const Module& m, Target t, const CullPlan* cull, TableData table_data)
+    : module_(m), target_(t), cull_(cull), table_data_(t == Target::Shadertoy ? TableData::Constants : table_data) {
   memo_.emplace_back();
+}
+
+std::function<std::string(const std::string&)> GlslWriter::table_array(const std::string& name, const std::vector<float>& vec4s,
+                                                                        NodeId owner) {
+  if (vec4s.size() % 4 != 0) throw InternalError("table data that is not whole vec4s");
+  const std::size_t count = vec4s.size() / 4;
+  if (table_data_ == TableData::Texture) {
+    const std::size_t base = table_texels_.size() / 4;
+    table_texels_.insert(table_texels_.end(), vec4s.begin(), vec4s.end());
+    if (table_texels_.size() / 4 > std::size_t{kTableTextureWidth} * kTableTextureWidth)
+      throw InternalError("union tables beyond a 1024x1024 texture");  // 16 M floats: not reached before other limits
+    use_helper("sdfc_table_texel");
+    return [base](const std::string& index) { return "sdfc_table_texel(" + std::to_string(base) + " + " + index + ")"; };
+  }
+  const std::string size = std::to_string(count);
+  globals_.add("const vec4 " + name + "[" + size + "] = vec4[" + size + "](", owner);
+  for (std::size_t i = 0; i < count; ++i) {
+    std::string line = "  vec4(";
+    for (std::size_t c = 0; c < 4; ++c) {
+      const float v = vec4s[4 * i + c];
+      // Whole numbers (row and box indices, -1) as such: "20.0" rather than the shortest "2e+01"
+      // (-0.0 keeps its sign through glsl_float).
+      const bool index = v == std::floor(v) && std::fabs(v) < 1e7f && !std::signbit(v);
+      line += (c ? ", " : "") + (index ? std::to_string(static_cast<long long>(v)) + ".0" : glsl_float(v));
+    }
+    globals_.add(line + (i + 1 < count ? ")," : "));"), owner);
+  }
+  return [name](const std::string& index) { return name + "[" + index + "]"; };
 }
 
 std::string GlslWriter::fresh(const std::string& prefix) { return prefix + std::to_string(counters_[prefix]++); }
@@ -221,6 +251,13 @@ SceneGlsl GlslWriter::finish(NodeId root) {
       }
     }
   }
+  if (!table_texels_.empty()) {
+    // Whole rows of the texture, the last one padded with zeros (spec/nodes.md, "Union tables").
+    const std::size_t row = 4 * kTableTextureWidth;
+    std::vector<double> texels(table_texels_.begin(), table_texels_.end());
+    texels.resize((texels.size() + row - 1) / row * row, 0.0);
+    out.uniforms.push_back({kTableTextureUniform, "sampler2D", 0, "", "tables", std::move(texels), {}, {}});
+  }
   out.globals = globals_;
   for (const auto& h : helper_sources()) {
     if (!helpers_.count(h.name)) continue;
@@ -240,10 +277,10 @@ SceneGlsl GlslWriter::finish(NodeId root) {
   return out;
 }
 
-SceneGlsl emit_scene(const Module& m, Target target, bool cull, bool tables) {
+SceneGlsl emit_scene(const Module& m, Target target, bool cull, bool tables, TableData table_data) {
   CullPlan plan;
   if (cull) plan = plan_culling(m, tables);
-  GlslWriter w(m, target, cull ? &plan : nullptr);
+  GlslWriter w(m, target, cull ? &plan : nullptr, table_data);
   SceneGlsl out = w.finish(m.root);
   out.lipschitz = scene_lipschitz(m);
   out.bounds = scene_bounds(m);
@@ -289,14 +326,25 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
     }
     return c;
   }
+  auto is_texture = [](const UniformInfo& u) { return u.type == "sampler2D"; };
   if (target == Target::Vulkan450) {
-    // Vulkan GLSL has no loose uniforms: one std140 block, members read by their plain names.
-    c.add("layout(std140, set = 0, binding = 0) uniform SdfcParams {");
-    for (const auto& u : uniforms) c.add("  " + decl(u) + ";");
-    c.add("};");
+    // Vulkan GLSL has no loose uniforms: one std140 block, members read by their plain names; the
+    // tables' texture is a combined image sampler of its own.
+    if (!std::all_of(uniforms.begin(), uniforms.end(), is_texture)) {
+      c.add("layout(std140, set = 0, binding = 0) uniform SdfcParams {");
+      for (const auto& u : uniforms)
+        if (!is_texture(u)) c.add("  " + decl(u) + ";");
+      c.add("};");
+    }
+    for (const auto& u : uniforms)
+      if (is_texture(u)) c.add("layout(set = 0, binding = " + std::to_string(kTableTextureBinding) + ") uniform " + decl(u) + ";");
     return c;
   }
-  for (const auto& u : uniforms) c.add("uniform " + decl(u) + (target == Target::Glsl410 ? initializer(u) : "") + ";");
+  for (const auto& u : uniforms) {
+    // GLSL ES gives samplers lowp by default, which would round the tables' floats.
+    if (is_texture(u)) c.add(std::string("uniform ") + (target == Target::Glsl300es ? "highp " : "") + decl(u) + ";");
+    else c.add("uniform " + decl(u) + (target == Target::Glsl410 ? initializer(u) : "") + ";");
+  }
   return c;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // IR → GLSL. The output is deterministic SSA-style code: one temporary per shape node and point,
 // constants printed so they round-trip exactly, and only the helper functions the scene uses.
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -36,6 +37,22 @@ struct GlslCode {
   std::string text() const;
 };
 
+// Where union tables (passes/culling.h) keep their rows and hierarchy boxes: in one RGBA32F texture,
+// sdfc_tables, that whoever draws the shader uploads from its uniform entry (the default: reads cost
+// the same at any table size, and no driver limit on constant data applies); or in const arrays in
+// the code (self-contained; the only choice for Shadertoy, which takes no textures of ours). Mesa's
+// llvmpipe keeps const arrays as uniforms only up to its 4,096-vec4 limit and indexes larger ones by
+// a chain of selects per read: the 1,000-object city drew 8x slower per object than the 600-object
+// one that fit (docs/benchmarks.md, section 6).
+enum class TableData { Texture, Constants };
+// The texture's layout (spec/nodes.md, "Union tables"): texel i at (i % 1024, i / 1024), rows of
+// 1024 texels (under every target's least maximum texture size, 2048 for GLSL ES 3.00), the last
+// row padded with zeros.
+inline constexpr std::size_t kTableTextureWidth = 1024;
+inline constexpr const char* kTableTextureUniform = "sdfc_tables";
+// Vulkan: the texture is a combined image sampler beside the params block (set 0, binding 0).
+inline constexpr int kTableTextureBinding = 1;
+
 struct SceneGlsl {
   double lipschitz = 1.0;  // the scene's Lipschitz bound; the full shader's march steps d / lipschitz
   Bounds bounds;           // the scene's box (passes/bounds.cpp); the full shader clips rays to it
@@ -48,7 +65,9 @@ struct SceneGlsl {
 
 // With `cull`, large unions test their children's boxes before evaluating them (passes/culling.h).
 // With `tables` too, large groups of same-shaped union children become data (passes/culling.h).
-SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tables = true);
+// `table_data` says where tables live; Shadertoy always gets Constants.
+SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tables = true,
+                     TableData table_data = TableData::Texture);
 
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
 // std140 block at set 0, binding 0.
@@ -90,7 +109,7 @@ std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& render = {})
 // ---- The interface the per-kind GLSL implementations (glsl/kinds_glsl.cpp) write through.
 class GlslWriter {
  public:
-  GlslWriter(const Module& m, Target t, const CullPlan* cull = nullptr);
+  GlslWriter(const Module& m, Target t, const CullPlan* cull = nullptr, TableData table_data = TableData::Constants);
   const Module& module() const { return module_; }
   // The culling of a union node, or null (no plan, or the node is not culled).
   const UnionCulling* culling(NodeId id) const { return cull_ ? cull_->find(id) : nullptr; }
@@ -115,6 +134,12 @@ class GlslWriter {
   void override_value(NodeId v, const std::string& expr) { overrides_[v] = expr; }
   void clear_overrides() { overrides_.clear(); }
   bool overridden(NodeId v) const { return overrides_.count(v) > 0; }
+  // Union table data: with TableData::Texture, `vec4s` (4 floats each) are appended to the tables'
+  // texture and the returned function maps a vec4 index expression to the GLSL that reads it; with
+  // Constants, they become the const vec4 array `name` (declared for `owner`).
+  TableData table_data() const { return table_data_; }
+  std::function<std::string(const std::string&)> table_array(const std::string& name, const std::vector<float>& vec4s,
+                                                             NodeId owner);
   // The group boxes of culled instances: a const array for a static one, else the param's groups
   // uniform (declared with the positions' default groups).
   std::string instance_groups(NodeId positions, const InstancesCulling& plan);
@@ -136,6 +161,8 @@ class GlslWriter {
   std::map<int, std::pair<std::size_t, std::size_t>> group_params_;  // param -> (group size, count)
   std::map<NodeId, std::string> group_arrays_;
   std::map<NodeId, std::string> overrides_;
+  TableData table_data_;
+  std::vector<float> table_texels_;  // the tables' texture, 4 floats per texel
   GlslCode prelude_, body_, globals_;
   int indent_ = 1;
 };

@@ -119,6 +119,10 @@ float sdfc_smin_exponential(float a, float b, float k) {
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 })"},
+      {"sdfc_table_texel", {}, R"(// Texel i of the union tables' texture (rows of 1024 texels: spec/nodes.md, "Union tables").
+vec4 sdfc_table_texel(int i) {
+  return texelFetch(sdfc_tables, ivec2(i & 1023, i >> 10), 0);
+})"},
       {"sdfc_repeat", {}, R"(// Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {
   return c > 0.0 ? mod(x + 0.5 * c, c) - 0.5 * c : x;

@@ -1,10 +1,9 @@
-// Union tables (passes/culling.h, UnionTable) in GLSL: the rows' constants in one const float
-// array, the table's hierarchy in a const vec4 array, and the model child's code once, inside a
-// loop that walks the hierarchy depth first without a stack (each box carries the index to skip to
-// when it is out of reach). Const arrays rather than uniforms or textures: the rows are constants
-// of the scene, so the snippet stays self-contained on every target (Shadertoy has no uniforms), and
-// drivers keep large constant arrays as data (Mesa's nir_opt_large_constants) rather than code.
+// Union tables (passes/culling.h, UnionTable) in GLSL: the rows' constants and the table's hierarchy
+// as vec4 data (in the tables' texture, or const arrays: GlslWriter::table_array, TableData), and
+// the model child's code once, inside a loop that walks the hierarchy depth first without a stack
+// (each box carries the index to skip to when it is out of reach).
 #include <algorithm>
+#include <functional>
 
 #include "glsl/emit.h"
 #include "support/float_format.h"
@@ -12,12 +11,6 @@
 namespace sdfc {
 
 namespace {
-
-// w is an index (or -1), printed as one: "20.0" rather than the shortest "2e+01".
-std::string vec4_literal(const std::array<float, 3>& v, float w) {
-  return "vec4(" + glsl_float(v[0]) + ", " + glsl_float(v[1]) + ", " + glsl_float(v[2]) + ", " +
-         std::to_string(static_cast<long long>(w)) + ".0)";
-}
 
 // The table's hierarchy in depth-first order, two vec4 per box: (lower corner, skip) and (upper
 // corner, -1) for an inner box, whose subtree ends just before index `skip`; (lower corner, first
@@ -67,30 +60,23 @@ Task<void> emit_union_table(GlslWriter& w, NodeId union_id, std::string p, const
   w.use_helper("sdfc_box_distance");
   const std::string name = w.fresh("sdfc_table");
   const std::size_t rows = t.end - t.begin;
-  // Rows of vec4s (the last one padded with zeros): a quarter of the array reads and elements of
-  // floats, which is what drivers that index a constant array by a chain of selects pay for.
+  // Rows of vec4s (the last one padded with zeros): a quarter of the reads of floats, which is
+  // what a driver that indexes a constant array by a chain of selects pays for, and whole texels.
   const std::size_t quads = (t.stride + 3) / 4;
+  std::function<std::string(const std::string&)> row_at;
   if (t.stride > 0) {
-    const std::string size = std::to_string(rows * quads);
-    w.global("const vec4 " + name + "[" + size + "] = vec4[" + size + "](", union_id);
-    for (std::size_t r = 0; r < rows; ++r) {
-      std::string line = "  ";
-      for (std::size_t q = 0; q < quads; ++q) {
-        line += q ? ", vec4(" : "vec4(";
-        for (std::size_t c = 4 * q; c < 4 * q + 4; ++c)
-          line += (c > 4 * q ? ", " : "") + (c < t.stride ? glsl_float(t.data[r * t.stride + c]) : std::string("0.0"));
-        line += ")";
-      }
-      w.global(line + (r + 1 < rows ? "," : ");"), union_id);
-    }
+    std::vector<float> data(rows * quads * 4, 0.0f);
+    for (std::size_t r = 0; r < rows; ++r)
+      std::copy_n(t.data.begin() + static_cast<std::ptrdiff_t>(r * t.stride), t.stride, data.begin() + static_cast<std::ptrdiff_t>(r * quads * 4));
+    row_at = w.table_array(name, data, union_id);
   }
   const std::vector<FlatBox> boxes = flatten(plan, t);
-  const std::string box_name = name + "_boxes", box_size = std::to_string(2 * boxes.size());
-  w.global("const vec4 " + box_name + "[" + box_size + "] = vec4[" + box_size + "](", union_id);
-  for (std::size_t i = 0; i < boxes.size(); ++i)
-    w.global("  " + vec4_literal(boxes[i].box.lo, boxes[i].lo_w) + ", " + vec4_literal(boxes[i].box.hi, boxes[i].hi_w) +
-                 (i + 1 < boxes.size() ? "," : ");"),
-             union_id);
+  std::vector<float> box_data;
+  for (const FlatBox& b : boxes) {
+    box_data.insert(box_data.end(), {b.box.lo[0], b.box.lo[1], b.box.lo[2], b.lo_w});
+    box_data.insert(box_data.end(), {b.box.hi[0], b.box.hi[1], b.box.hi[2], b.hi_w});
+  }
+  auto box_at = w.table_array(name + "_boxes", box_data, union_id);
 
   // The model's non-constant values are shared by every row: computed once, before the loop (and
   // before the overrides, so that none of them reads a row).
@@ -110,8 +96,8 @@ Task<void> emit_union_table(GlslWriter& w, NodeId union_id, std::string p, const
   const std::string i = w.fresh("t"), lo = w.fresh("lo"), hi = w.fresh("hi"), near = w.fresh("near");
   const std::string r = w.fresh("r");
   w.open_block("for (int " + i + " = 0; " + i + " < " + std::to_string(boxes.size()) + ";)", union_id);
-  w.statement("vec4 " + lo + " = " + box_name + "[2 * " + i + "];", union_id);
-  w.statement("vec4 " + hi + " = " + box_name + "[2 * " + i + " + 1];", union_id);
+  w.statement("vec4 " + lo + " = " + box_at("2 * " + i) + ";", union_id);
+  w.statement("vec4 " + hi + " = " + box_at("2 * " + i + " + 1") + ";", union_id);
   std::string d = "sdfc_box_distance(" + p + ", " + lo + ".xyz, " + hi + ".xyz)";
   if (growth != 1.0f) d = glsl_float(growth) + " * " + d;
   w.statement("bool " + near + " = " + d + " <= max(" + acc + ", 0.0);", union_id);
@@ -122,7 +108,7 @@ Task<void> emit_union_table(GlslWriter& w, NodeId union_id, std::string p, const
   for (std::size_t q = 0; q < quads; ++q) {
     std::string index = r + (quads > 1 ? " * " + std::to_string(quads) : "") + (q ? " + " + std::to_string(q) : "");
     row.push_back(w.fresh("row"));
-    w.statement("vec4 " + row.back() + " = " + name + "[" + index + "];", union_id);
+    w.statement("vec4 " + row.back() + " = " + row_at(index) + ";", union_id);
   }
   for (const TableColumn& c : t.columns) {
     auto at = [&](std::uint32_t k) {

@@ -1,4 +1,5 @@
 #include "gl/headless_gl.h"
+#include "gl/table_texture.h"
 
 // libepoxy resolves both EGL and GL entry points at run time, so the library links against no
 // particular GL vendor and a missing driver shows up as an error from create(), not a load failure.
@@ -217,6 +218,8 @@ void main() {
 )";
 
 int components_of(const UniformInfo& u) {
+  if (u.role == "tables")
+    throw std::invalid_argument("sdfc::gl: " + u.name + " is the union tables' texture: the renderer uploads it with the program");
   if (u.type == "float" || u.type == "int") return 1;
   if (u.type == "vec2") return 2;
   if (u.type == "vec3") return 3;
@@ -421,10 +424,15 @@ DistanceEvaluator::DistanceEvaluator(HeadlessContext& ctx, const std::string& sn
     if (sampler < 0) throw std::runtime_error("sdfc::gl: the points sampler is missing from the linked program");
     glProgramUniform1i(program_, sampler, 0);
     for (const auto& u : uniforms_) {
+      if (u.role == "tables") continue;  // a texture, below
       // Arrays are addressed by their first element; the name alone means the same in GL.
       const GLint location = glGetUniformLocation(program_, u.name.c_str());
       if (location < 0) continue;  // optimised out by the GL compiler: nothing reads it
       upload_uniform(program_, location, u, u.default_value);
+    }
+    if (const UniformInfo* tables = find_table_texture(uniforms_)) {
+      table_texture_ = create_table_texture(*tables);
+      use_table_texture_unit(program_);
     }
     check_gl("setting the uniforms");
   } catch (...) {
@@ -439,11 +447,12 @@ void DistanceEvaluator::release() noexcept {
   // Deleting names in whatever context happens to be current would free someone else's objects.
   if (!ctx_.make_current()) return;
   if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
+  if (table_texture_) glDeleteTextures(1, &table_texture_);
   if (distance_texture_) glDeleteTextures(1, &distance_texture_);
   if (points_texture_) glDeleteTextures(1, &points_texture_);
   if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
   if (program_) glDeleteProgram(program_);
-  framebuffer_ = distance_texture_ = points_texture_ = vertex_array_ = program_ = 0;
+  framebuffer_ = table_texture_ = distance_texture_ = points_texture_ = vertex_array_ = program_ = 0;
 }
 
 bool DistanceEvaluator::set_uniform_values(const std::string& name, const std::vector<float>& values) {
@@ -489,6 +498,7 @@ std::vector<float> DistanceEvaluator::evaluate(const std::vector<glm::vec3>& poi
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   glUseProgram(program_);
   glBindVertexArray(vertex_array_);
+  bind_table_texture(table_texture_);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, points_texture_);
   check_gl("binding the evaluator state");
@@ -517,6 +527,7 @@ std::vector<float> DistanceEvaluator::evaluate(const std::vector<glm::vec3>& poi
   }
 
   glBindTexture(GL_TEXTURE_2D, 0);
+  bind_table_texture(0);
   glBindVertexArray(0);
   glUseProgram(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -533,12 +544,18 @@ ImageRenderer::ImageRenderer(HeadlessContext& ctx, const std::string& fragment_s
   try {
     glGenVertexArrays(1, &vertex_array_);
     for (const auto& u : uniforms_) {
+      if (u.role == "tables") continue;  // a texture, below
       GLint location = glGetUniformLocation(program_, u.name.c_str());
       if (location >= 0 && !u.default_value.empty()) upload_uniform(program_, location, u, u.default_value);
+    }
+    if (const UniformInfo* tables = find_table_texture(uniforms_)) {
+      table_texture_ = create_table_texture(*tables);
+      use_table_texture_unit(program_);
     }
     check_gl("creating the image renderer");
   } catch (...) {
     // The destructor does not run for a constructor that throws.
+    if (table_texture_) glDeleteTextures(1, &table_texture_);
     if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
     glDeleteProgram(program_);
     throw;
@@ -549,6 +566,7 @@ ImageRenderer::~ImageRenderer() {
   if (!ctx_.make_current()) return;
   if (timing_framebuffer_) glDeleteFramebuffers(1, &timing_framebuffer_);
   if (timing_texture_) glDeleteTextures(1, &timing_texture_);
+  if (table_texture_) glDeleteTextures(1, &table_texture_);
   if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
   if (program_) glDeleteProgram(program_);
 }
@@ -557,6 +575,7 @@ bool ImageRenderer::set_uniform_values(const std::string& name, const std::vecto
   auto it = std::find_if(uniforms_.begin(), uniforms_.end(), [&](const UniformInfo& u) { return u.name == name; });
   if (it == uniforms_.end()) throw std::invalid_argument("sdfc::gl: no uniform named " + name);
   if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
+  components_of(*it);  // the tables' texture, or an unsupported type, is an error even when inactive
   const GLint location = glGetUniformLocation(program_, name.c_str());
   if (location < 0) return false;
   upload_uniform(program_, location, *it, std::vector<double>(values.begin(), values.end()));
@@ -578,14 +597,17 @@ void set_draw_state() {
   glDisable(GL_FRAMEBUFFER_SRGB);
 }
 
-// One full-screen triangle into the bound framebuffer, with sdfc_resolution set to its size.
-void draw_full_screen(GLuint program, GLuint vertex_array, int width, int height) {
+// One full-screen triangle into the bound framebuffer, with sdfc_resolution set to its size and the
+// tables' texture (0: none) bound.
+void draw_full_screen(GLuint program, GLuint vertex_array, GLuint table_texture, int width, int height) {
   GLint location = glGetUniformLocation(program, kResolutionUniform);
   if (location >= 0) glProgramUniform2f(program, location, static_cast<float>(width), static_cast<float>(height));
   glViewport(0, 0, width, height);
   glUseProgram(program);
   glBindVertexArray(vertex_array);
+  bind_table_texture(table_texture);
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  bind_table_texture(0);
 }
 
 // GL's rows run bottom-up; images run top-down.
@@ -617,7 +639,7 @@ std::vector<Pixel> ImageRenderer::draw_and_read(int width, int height, unsigned 
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   std::vector<Pixel> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
   if (status == GL_FRAMEBUFFER_COMPLETE) {
-    draw_full_screen(program_, vertex_array_, width, height);
+    draw_full_screen(program_, vertex_array_, table_texture_, width, height);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, type, rows.data());
     glPixelStorei(GL_PACK_ALIGNMENT, 4);  // GL's default, for whoever reads pixels next
@@ -662,7 +684,7 @@ void ImageRenderer::draw_and_finish(int width, int height) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     throw std::runtime_error("sdfc::gl: timing framebuffer incomplete: " + framebuffer_status_name(status));
   }
-  draw_full_screen(program_, vertex_array_, width, height);
+  draw_full_screen(program_, vertex_array_, table_texture_, width, height);
   glFinish();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   check_gl("drawing a timed frame");

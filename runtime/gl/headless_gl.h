@@ -57,7 +57,8 @@ class DistanceEvaluator {
   // Replaces a uniform's value: one value per component ("vec3": 3 per entry; arrays: as many
   // entries as given, from entry 0; "int": the values are rounded). Returns false when the uniform
   // is declared but the GL compiler optimised it out; throws std::invalid_argument for a name not
-  // in the uniform list or a value count that does not fit its type.
+  // in the uniform list, a value count that does not fit its type, or the union tables' texture
+  // (its texels are the scene's constants, uploaded once with the program).
   bool set_uniform_values(const std::string& name, const std::vector<float>& values);
 
   // One distance per point, in order, exactly as the shader wrote them (NaN and Inf included).
@@ -71,6 +72,7 @@ class DistanceEvaluator {
   HeadlessContext& ctx_;
   std::vector<UniformInfo> uniforms_;
   unsigned program_ = 0, vertex_array_ = 0, points_texture_ = 0, distance_texture_ = 0, framebuffer_ = 0;
+  unsigned table_texture_ = 0;  // the union tables' texture (gl/table_texture.h), when the shader has one
   int width_ = 0, height_ = 0;  // the chunk: points texture and render target size
   void release() noexcept;
 };
@@ -103,6 +105,7 @@ class ImageRenderer {
   HeadlessContext& ctx_;
   std::vector<UniformInfo> uniforms_;
   unsigned program_ = 0, vertex_array_ = 0;
+  unsigned table_texture_ = 0;  // the union tables' texture (gl/table_texture.h), when the shader has one
   unsigned timing_texture_ = 0, timing_framebuffer_ = 0;  // draw_and_finish's target, kept between calls
   int timing_width_ = 0, timing_height_ = 0;
   // Draws one frame into a fresh texture of `internal_format` and reads it back (rows bottom-up).

@@ -1,5 +1,6 @@
 #include "viewer/screen_program.h"
 #include "glsl/emit.h"
+#include "gl/table_texture.h"
 
 #include <algorithm>
 #include <chrono>
@@ -76,7 +77,16 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
   for (const auto& u : scene.uniforms) {
     GLint loc = glGetUniformLocation(p->program_, u.name.c_str());
     if (loc < 0) continue;  // optimised out by the driver
-    if (u.array_size > 0) {
+    if (u.role == "tables") {
+      try {
+        p->table_texture_ = gl::create_table_texture(u);
+      } catch (const std::exception& e) {
+        *error = e.what();
+        glUseProgram(0);
+        return nullptr;
+      }
+      gl::use_table_texture_unit(p->program_);
+    } else if (u.array_size > 0) {
       std::vector<float> values(u.default_value.begin(), u.default_value.end());
       GLsizei entries = static_cast<GLsizei>(std::min(values.size() / 3, u.array_size));
       if (entries > 0) glUniform3fv(loc, entries, values.data());
@@ -100,6 +110,7 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
 }
 
 ScreenProgram::~ScreenProgram() {
+  if (table_texture_) glDeleteTextures(1, &table_texture_);
   if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
   if (program_) glDeleteProgram(program_);
 }
@@ -135,7 +146,9 @@ void ScreenProgram::draw(const SceneState& state, const OrbitCamera& camera, int
     }
   }
   glBindVertexArray(vertex_array_);
+  gl::bind_table_texture(table_texture_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  gl::bind_table_texture(0);
   glBindVertexArray(0);
   glUseProgram(0);
 }

@@ -13,7 +13,8 @@ namespace sdfc::viewer {
 class ScreenProgram {
  public:
   // Needs a current OpenGL 4.1 core context. nullptr with the driver's info log in *error when it
-  // rejects the shader. Vec3 arrays and their counts get their defaults here, once.
+  // rejects the shader (or the union tables' texture). Vec3 arrays and their counts get their
+  // defaults here, once, and the tables' texture is uploaded.
   static std::unique_ptr<ScreenProgram> build(const CompiledScene& scene, std::string* error);
   ~ScreenProgram();
   ScreenProgram(const ScreenProgram&) = delete;
@@ -38,6 +39,7 @@ class ScreenProgram {
     int location;
   };
   unsigned program_ = 0, vertex_array_ = 0;
+  unsigned table_texture_ = 0;  // the union tables' texture (gl/table_texture.h), when the shader has one
   std::vector<UniformInfo> uniforms_;  // for the groups uniform of culled instances
   std::vector<Slot> slots_;  // the uniforms set every frame
 };
