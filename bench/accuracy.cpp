@@ -32,7 +32,8 @@ const char* normals_name(NormalMethod n) {
   return n == NormalMethod::Forward ? "forward" : n == NormalMethod::Central ? "central" : "tetrahedral";
 }
 
-std::vector<Config> sweep(const MarchSettings& d, bool quick) {
+// `soft_shadows`: the scene has soft shadows, whose step cap is swept too.
+std::vector<Config> sweep(const MarchSettings& d, bool quick, bool soft_shadows) {
   std::vector<Config> c;
   c.push_back({"default", "default", Backend::Gl, d});
   auto add = [&](const std::string& group, const std::string& name, auto edit) {
@@ -50,6 +51,25 @@ std::vector<Config> sweep(const MarchSettings& d, bool quick) {
     if (n != d.normals) add("normals", std::string("normals=") + normals_name(n), [&](MarchSettings& m) { m.normals = n; });
   std::vector<double> scales = quick ? std::vector<double>{0.7, 1.3} : std::vector<double>{0.5, 0.7, 0.85, 1.15, 1.3, 1.6};
   for (double s : scales) add("step_scale", "scale=" + num(s, 3), [&](MarchSettings& m) { m.step_scale = s; });
+  // Over-relaxed sphere tracing with its fallback (march.method "relaxed"), and with a larger epsilon.
+  std::vector<double> omegas = quick ? std::vector<double>{1.6} : std::vector<double>{1.2, 1.4, 1.6, 1.8, 2.0};
+  for (double w : omegas)
+    add("method", "relaxed " + num(w, 3), [&](MarchSettings& m) {
+      m.method = MarchMethod::Relaxed;
+      m.relaxation = w;
+    });
+  if (soft_shadows) {
+    std::vector<double> caps = quick ? std::vector<double>{2.0} : std::vector<double>{1.0, 2.0, 4.0, 1e5};
+    for (double cap : caps)
+      if (cap != d.shadow_max_step)
+        add("shadow_max_step", "shadow step<=" + num(cap, 3), [&](MarchSettings& m) { m.shadow_max_step = cap; });
+    if (!quick)
+      add("method", "relaxed 1.6 shadow step<=2", [&](MarchSettings& m) {
+        m.method = MarchMethod::Relaxed;
+        m.relaxation = 1.6;
+        m.shadow_max_step = 2.0;
+      });
+  }
   if (!quick)
     for (double e : {3e-3, 1e-4})
       for (int s : {64, 1024})
@@ -72,6 +92,7 @@ MarchSettings reference_march(const MarchSettings& d) {
   m.normals = NormalMethod::Central;
   m.normal_step = 1e-5;
   m.step_scale = 1.0;
+  m.method = MarchMethod::Sphere;
   return m;
 }
 
@@ -101,6 +122,7 @@ struct Result {
   Sample time;
   AccuracyErrors errors;
   double evaluations = 0;  // per pixel, from the CPU twin
+  double shadow_evaluations = 0;  // of which on shadow rays
   bool pareto = false;
 };
 
@@ -115,7 +137,7 @@ std::string plot_script(const std::string& scene) {
     << "set xlabel 'frame time, ms (median)'\n";
   auto panel = [&](const std::string& ylabel, int col) {
     s << "set ylabel '" << ylabel << "'\n"
-      << "plot for [g in 'default epsilon max_steps normals step_scale grid'] 'accuracy.csv' every ::1 using "
+      << "plot for [g in 'default epsilon max_steps normals step_scale method shadow_max_step grid'] 'accuracy.csv' every ::1 using "
       << "(strcol(1) eq '" << scene << "' && strcol(4) eq 'gl' && strcol(3) eq g ? $9 : 1/0):(column(" << col
       << ") > 1e-7 ? column(" << col << ") : 1e-7) with points pointsize 1.3 title g, \\\n"
       << "     'accuracy_front_" << scene << ".csv' every ::1 using 2:(column(" << (col == 13 ? 3 : 4) << ") > 1e-7 ? column("
@@ -143,7 +165,8 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
   CsvWriter csv(o.out_dir + "/accuracy.csv",
                 {"scene", "config", "group", "backend", "epsilon", "max_steps", "normals", "step_scale", "time_ms", "time_min_ms",
                  "time_max_ms", "time_vs_default", "mask_mismatch", "depth_median", "depth_p95", "normal_mean_deg", "normal_p95_deg",
-                 "color_mean", "color_far", "steps_per_pixel", "evaluations_per_pixel", "pareto"});
+                 "color_mean", "color_far", "steps_per_pixel", "evaluations_per_pixel", "pareto", "method", "relaxation",
+                 "shadow_max_step", "shadow_evaluations_per_pixel"});
   std::ostringstream md;
   SectionReport report;
   md << "Each scene at " << size << "x" << size << " against a reference rendered by the double interpreter (epsilon 1e-6 relative, "
@@ -152,7 +175,8 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
      << "angle, degrees; colour: mean channel error (0-1) and share of pixels more than 8 levels off. Evaluations per pixel "
      << "from the CPU twin at " << count_size << "x" << count_size << ". ★: on the Pareto front of GL time against colour error.\n\n";
   std::size_t total = 0;
-  for (const auto& name : scenes) total += sweep(load_example(o, name).render_settings.march, o.quick).size();
+  auto configs = [&](const Scene& s) { return sweep(s.render_settings.march, o.quick, s.render_settings.shadows == Shadows::Soft); };
+  for (const auto& name : scenes) total += configs(load_example(o, name)).size();
   Progress p(progress, "accuracy", static_cast<int>(total + 2 * scenes.size()));
 
   for (const auto& name : scenes) {
@@ -185,11 +209,11 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
       gl::ImageRenderer warm(ctx, compiled.glsl, compiled.uniforms);
       time_repeated([&] { warm.draw_and_finish(size, size); }, 0, 3, 100, 0.5);
     }
-    for (const Config& c : sweep(base.march, o.quick)) {
+    for (const Config& c : configs(scene)) {
       p.step(name + ": " + c.name + " (" + backend_name(c.backend) + ")");
       Scene variant = scene;
       variant.render_settings.march = c.march;
-      Result r{c, {}, {}, 0, false};
+      Result r{c, {}, {}, 0, 0, false};
       std::vector<unsigned char> rgba;
       GeometryImage geometry;
       if (c.backend == Backend::Gl) {
@@ -217,6 +241,7 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
       render::CpuRenderStats stats;
       render::render_cpu(compiled.module, variant.render_settings, RenderMode::Shaded, count_size, count_size, &stats);
       r.evaluations = stats.evaluations / (double(count_size) * count_size);
+      r.shadow_evaluations = stats.shadow_evaluations / (double(count_size) * count_size);
       results.push_back(r);
       p.done(num(r.time.median * 1e3, 3) + " ms, colour error " + num(r.errors.color_mean, 3) + ", mask " +
              num(r.errors.mask_mismatch * 100, 3) + "%");
@@ -246,8 +271,8 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
       if (r.config.backend == Backend::CpuFloat) cpu_default = r.time.median;
     md << "#### " << name << "\n\nReference: " << num(ref_seconds, 3) << " s on the CPU, " << num(summarize(ref.steps).median, 4)
        << " median steps per pixel.\n\n"
-       << "| configuration | backend | ms | time vs default | mask | depth | normal p95 | colour | far pixels | steps/px | evals/px |\n"
-       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       << "| configuration | backend | ms | time vs default | mask | depth | normal p95 | colour | far pixels | steps/px | evals/px | shadow evals/px |\n"
+       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     std::vector<const Result*> front_rows;
     for (const Result& r : results) {
       double vs = r.time.median / (r.config.backend == Backend::Gl ? gl_default : cpu_default);
@@ -256,11 +281,13 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
       csv.row({name, r.config.name, r.config.group, backend_name(r.config.backend), num(m.epsilon), std::to_string(m.max_steps),
                normals_name(m.normals), num(m.step_scale), num(r.time.median * 1e3), num(r.time.min * 1e3), num(r.time.max * 1e3),
                num(vs, 4), num(e.mask_mismatch), num(e.depth_median), num(e.depth_p95), num(e.normal_mean_deg), num(e.normal_p95_deg),
-               num(e.color_mean), num(e.color_far), num(e.steps_mean), num(r.evaluations), r.config.backend == Backend::Gl ? (r.pareto ? "1" : "0") : ""});
+               num(e.color_mean), num(e.color_far), num(e.steps_mean), num(r.evaluations), r.config.backend == Backend::Gl ? (r.pareto ? "1" : "0") : "",
+               m.method == MarchMethod::Relaxed ? "relaxed" : "sphere", num(m.relaxation), num(m.shadow_max_step), num(r.shadow_evaluations)});
       md << "| " << r.config.name << (r.pareto ? " ★" : "") << " | " << backend_name(r.config.backend) << " | "
          << num(r.time.median * 1e3, 3) << " | " << num(vs, 3) << "x | " << num(e.mask_mismatch * 100, 2) << "% | "
          << num(e.depth_median, 2) << " | " << num(e.normal_p95_deg, 3) << "° | " << num(e.color_mean, 2) << " | "
-         << num(e.color_far * 100, 2) << "% | " << num(e.steps_mean, 3) << " | " << num(r.evaluations, 3) << " |\n";
+         << num(e.color_far * 100, 2) << "% | " << num(e.steps_mean, 3) << " | " << num(r.evaluations, 3) << " | "
+         << num(r.shadow_evaluations, 3) << " |\n";
       if (r.pareto) front_rows.push_back(&r);
     }
     md << "\n";

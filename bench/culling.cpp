@@ -154,9 +154,8 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
   // 1,000-object city written out did not finish in minutes (culled: still compiling after 11.5
   // minutes of CPU; unculled: after 6.5; docs/benchmarks.md), so those variants are drawn up to 100
   // objects; beyond, they are compiled by sdfc, counted by the CPU twin and interpreted only. With
-  // tables the code stays small but llvmpipe compiles the constant arrays into code that grows with
-  // them (about 40 s of CPU at 1,000 objects): drawn up to 1,000.
-  const int gl_max[kCityVariants] = {1000, 100, 100};
+  // tables, whose data is a texture, the code and its compile stay nearly flat: drawn at every size.
+  const int gl_max[kCityVariants] = {kCityMaxCount, 100, 100};
   const int count_max_unculled = 1000;  // the CPU twin's unculled render beyond this is minutes
   const int size = o.quick ? 96 : 300;
   const int count_size = o.quick ? 32 : 64;  // the CPU twin's image for steps and evaluations

@@ -30,41 +30,91 @@ std::string full_shader(const std::string& json) {
   return compile_scene(scene_from(json), o, "test.json").glsl;
 }
 
+// The GL image of a scene against its CPU twin, hit mask and colours, under the image tolerance.
+void check_gl_matches_cpu(const Scene& s, int w, int h) {
+  // Hit mask: silhouettes may differ where a grazing ray's last steps straddle epsilon (float
+  // built-ins differ by ulps between llvmpipe and the CPU): at most 1% of pixels.
+  Images mask = render_both(s, RenderMode::HitMask, w, h);
+  std::size_t mask_diff = 0, hits = 0;
+  for (std::size_t i = 0; i < mask.gl.size(); i += 4) {
+    mask_diff += mask.gl[i] != mask.cpu[i];
+    hits += mask.cpu[i] == 255;
+  }
+  CHECK(hits > 100);  // the camera sees the scene
+  CHECK(mask_diff <= static_cast<std::size_t>(w * h / 100));
+  // Colours: 8-bit rounding and ulp differences in normals, shadows and fog give 1-2 levels; a
+  // channel off by more than 8 levels (3%) is allowed on at most 2% of pixels (the silhouettes
+  // and shadow edges above), and the mean difference stays under one level.
+  Images color = render_both(s, RenderMode::Shaded, w, h);
+  std::size_t far_off = 0;
+  double total = 0;
+  for (std::size_t i = 0; i < color.gl.size(); i += 4) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      int d = std::abs(int(color.gl[i + c]) - int(color.cpu[i + c]));
+      worst = std::max(worst, d);
+      total += d;
+    }
+    far_off += worst > 8;
+  }
+  CHECK(far_off <= static_cast<std::size_t>(w * h / 50));
+  CHECK(total / (w * h * 3) < 1.0);
+}
+
 }  // namespace
 
 TEST_CASE("every example renders the same on the GL path and the CPU path") {
-  const int w = 160, h = 120;
+  for (const auto& path : example_paths()) {
+    INFO(path);
+    check_gl_matches_cpu(scene_from(read_text(path)), 160, 120);
+  }
+}
+
+TEST_CASE("every example renders the same on both paths with the relaxed march and a coarse shadow step") {
   for (const auto& path : example_paths()) {
     INFO(path);
     Scene s = scene_from(read_text(path));
-    // Hit mask: silhouettes may differ where a grazing ray's last steps straddle epsilon (float
-    // built-ins differ by ulps between llvmpipe and the CPU): at most 1% of pixels.
-    Images mask = render_both(s, RenderMode::HitMask, w, h);
-    std::size_t mask_diff = 0, hits = 0;
-    for (std::size_t i = 0; i < mask.gl.size(); i += 4) {
-      mask_diff += mask.gl[i] != mask.cpu[i];
-      hits += mask.cpu[i] == 255;
-    }
-    CHECK(hits > 100);  // the camera sees the scene
-    CHECK(mask_diff <= static_cast<std::size_t>(w * h / 100));
-    // Colours: 8-bit rounding and ulp differences in normals, shadows and fog give 1-2 levels; a
-    // channel off by more than 8 levels (3%) is allowed on at most 2% of pixels (the silhouettes
-    // and shadow edges above), and the mean difference stays under one level.
-    Images color = render_both(s, RenderMode::Shaded, w, h);
-    std::size_t far_off = 0;
-    double total = 0;
-    for (std::size_t i = 0; i < color.gl.size(); i += 4) {
-      int worst = 0;
-      for (int c = 0; c < 3; ++c) {
-        int d = std::abs(int(color.gl[i + c]) - int(color.cpu[i + c]));
-        worst = std::max(worst, d);
-        total += d;
-      }
-      far_off += worst > 8;
-    }
-    CHECK(far_off <= static_cast<std::size_t>(w * h / 50));
-    CHECK(total / (w * h * 3) < 1.0);
+    s.render_settings.march.method = MarchMethod::Relaxed;
+    s.render_settings.march.relaxation = 1.8;
+    s.render_settings.march.shadow_max_step = 4.0;
+    check_gl_matches_cpu(s, 160, 120);
   }
+}
+
+TEST_CASE("the relaxed march falls back where an over-relaxed step would pass a thin plate") {
+  // A plate 0.02 thick facing the camera 10 away: the first step lands 0.01 before it. Relaxed by
+  // 1.9 the step would land 9 behind it, where the two spheres (9.99 and 8.97) leave a gap: the
+  // march goes back to the safe step and hits. Step scale 1.9 without the fallback passes through.
+  // No culling: clipping the rays to the plate's box would start them at the plate.
+  const std::string base = R"({"version": 1, "root": {"op": "box", "half_size": [5, 5, 0.01]},
+      "render": {"cull": false, "camera": {"position": [0, 0, 10], "target": [0, 0, 0], "fov": 20}, "march": )";
+  auto centre_hits = [&](const std::string& march) {
+    Images im = render_both(scene_from(base + march + "}}"), RenderMode::HitMask, 32, 24);
+    std::size_t gl = 0, cpu = 0;
+    for (std::size_t i = 0; i < im.gl.size(); i += 4) gl += im.gl[i] == 255, cpu += im.cpu[i] == 255;
+    CHECK(gl == cpu);
+    return gl;
+  };
+  const std::size_t all = 32 * 24;
+  CHECK(centre_hits(R"({"method": "sphere"})") == all);  // the plate fills the view
+  CHECK(centre_hits(R"({"method": "relaxed", "relaxation": 1.9})") == all);
+  CHECK(centre_hits(R"({"step_scale": 1.9})") == 0);
+}
+
+TEST_CASE("the relaxed method and the shadow step cap reach the shader") {
+  std::string relaxed = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march":
+      {"method": "relaxed", "relaxation": 1.5}}})");
+  CHECK(relaxed.find("const float SDFC_RELAXATION = 1.5;") != std::string::npos);
+  CHECK(relaxed.find("if (omega > 1.0 && r + r_prev < taken) {") != std::string::npos);
+  CHECK(full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}})").find("SDFC_RELAXATION") == std::string::npos);
+  std::string capped = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
+      "shadows": "soft", "march": {"shadow_max_step": 3}}})");
+  CHECK(capped.find("t += clamp(h, 0.01, 3.0);") != std::string::npos);
+  auto e = errors_of(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march":
+      {"method": "relaxd", "relaxation": 1, "shadow_max_step": 0}}})");
+  CHECK(has_error(e, "/render/march/method", "did you mean \"relaxed\"?"));
+  CHECK(has_error(e, "/render/march/relaxation", ""));
+  CHECK(has_error(e, "/render/march/shadow_max_step", ""));
 }
 
 TEST_CASE("the heat map shows march steps and agrees between GL and CPU") {

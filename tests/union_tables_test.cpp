@@ -73,7 +73,7 @@ json tricky_union() {
 
 }  // namespace
 
-TEST_CASE("a union keeps 32 or more children of one shape in tables and every child once") {
+TEST_CASE("a union keeps 16 or more children of one shape in tables and every child once") {
   Module m = optimized(scene_from(scattered_union("union", 400, 7).dump()));
   CullPlan plan = plan_culling(m);
   REQUIRE(plan.culled_unions() == 1);
@@ -93,9 +93,9 @@ TEST_CASE("a union keeps 32 or more children of one shape in tables and every ch
   }
   CHECK(rows == 399);
   CHECK(plan_culling(m, false).tables() == 0);
-  // Fewer than kMinTableRows children of a shape stay written out (150: 30 of each kind).
-  static_assert(kMinTableRows == 32);
-  CHECK(plan_culling(optimized(scene_from(scattered_union("union", 150, 7).dump()))).tables() == 0);
+  // Fewer than kMinTableRows children of a shape stay written out (75: 15 of each kind).
+  static_assert(kMinTableRows == 16);
+  CHECK(plan_culling(optimized(scene_from(scattered_union("union", 75, 7).dump()))).tables() == 0);
 }
 
 TEST_CASE("the code of a union of tables does not grow with its children") {

@@ -121,7 +121,10 @@ nlohmann::json render_schema() {
                             {"max_distance", number_in(0, 1e5, "rays stop past it")},
                             {"normals", {{"enum", {"forward", "central", "tetrahedral"}}}},
                             {"normal_step", number_in(0, 1, "normal difference step")},
-                            {"step_scale", number_in(0, 2, "multiplies the safe step d / L")}},
+                            {"step_scale", number_in(0, 2, "multiplies the safe step d / L")},
+                            {"method", {{"enum", {"sphere", "relaxed"}}}},
+                            {"relaxation", {{"type", "number"}, {"exclusiveMinimum", 1}, {"maximum", 2}, {"description", "relaxed method: the over-relaxation factor"}}},
+                            {"shadow_max_step", number_in(0.01, 1e5, "soft shadows: the largest shadow-ray step")}},
                            "march settings")}},
       "how to draw the scene: camera, shading, lights, effects, march settings");
 }

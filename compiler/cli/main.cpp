@@ -93,7 +93,7 @@ compile options:
   --no-opt           skip the optimization passes
   --no-cull          emit every union child unconditionally and march rays to max_distance (no
                      bounds culling or ray clipping; the render block's "cull": false does the same)
-  --no-tables        with culling, write out every union child instead of keeping 32 or more
+  --no-tables        with culling, write out every union child instead of keeping 16 or more
                      children of one shape as data walked by a loop (spec/nodes.md, "Union tables")
   --table-data W     where that data lives: texture (default: the RGBA32F texture sdfc_tables,
                      whose texels the --uniforms JSON carries, for the host to upload) or const

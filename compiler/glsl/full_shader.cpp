@@ -106,22 +106,64 @@ std::string march_function(const RenderSettings& r, double lipschitz, bool clip)
   // The safe step is d / L for a scene whose Lipschitz bound L exceeds 1, times the user's step
   // scale; when the factor is exactly 1 (the common case) the loop pays nothing for it.
   std::string step = march_step_factor(m, lipschitz) != 1.0 ? "d * " + f(march_step_factor(m, lipschitz)) : "d";
-  return "const int SDFC_MAX_STEPS = " + std::to_string(m.max_steps) + ";\n" +
-         "const float SDFC_EPSILON = " + f(m.epsilon) + ";\n" +
-         "const float SDFC_MAX_DISTANCE = " + f(m.max_distance) + ";\n" +
+  const std::string end = clip ? "t_end" : "SDFC_MAX_DISTANCE";
+  std::string head = "const int SDFC_MAX_STEPS = " + std::to_string(m.max_steps) + ";\n" +
+                     "const float SDFC_EPSILON = " + f(m.epsilon) + ";\n" +
+                     "const float SDFC_MAX_DISTANCE = " + f(m.max_distance) + ";\n";
+  const std::string start = "  float t = 0.0;\n"
+                            "  steps = 0;\n" +
+                            std::string(clip ? "  float t_end = SDFC_MAX_DISTANCE;\n"
+                                               "  if (!sdfc_clip(ro, rd, t, t_end)) return -1.0;  // starts where the ray enters the box\n"
+                                             : "");
+  if (m.method == MarchMethod::Relaxed) {
+    // The CPU renderer's march (runtime/render/cpu_renderer.cpp) is this loop's twin.
+    return head + "const float SDFC_RELAXATION = " + f(m.relaxation) + ";\n" +
+           "// Over-relaxed sphere tracing (Keinert et al. 2014): each step is SDFC_RELAXATION times the safe\n"
+           "// radius r while the unbounding spheres of successive points overlap (r + r_prev >= the step\n"
+           "// between them: the segment is covered, no surface can lie on it). Where they do not, the march\n"
+           "// goes back to the previous point's safe step and goes on unrelaxed. Returns the distance along\n"
+           "// the ray (negative: no hit) and the steps taken (evaluations, the failed ones included).\n"
+           "float sdfc_march(vec3 ro, vec3 rd, out int steps) {\n" + start +
+           "  float omega = SDFC_RELAXATION;\n"
+           "  float r_prev = 0.0;\n"
+           "  float taken = 0.0;  // the step that reached t\n"
+           "  for (int i = 0; i < SDFC_MAX_STEPS; ++i) {\n"
+           "    float d = sceneSDF(ro + rd * t);\n"
+           "    steps = i + 1;\n"
+           "    float r = " + step + ";\n"
+           "    if (omega > 1.0 && r + r_prev < taken) {\n"
+           "      t = t - taken + r_prev;\n"
+           "      taken = r_prev;\n"
+           "      omega = 1.0;\n"
+           "      continue;\n"
+           "    }\n"
+           "    if (d < " + eps + ") return t;\n"
+           "    r_prev = r;\n"
+           "    taken = omega * r;\n"
+           "    t += taken;\n"
+           "    if (t > " + end + ") {\n"
+           "      // A relaxed step past the end may have skipped a surface before it: the safe step first.\n"
+           "      if (omega > 1.0 && t - taken + r_prev <= " + end + ") {\n"
+           "        t = t - taken + r_prev;\n"
+           "        taken = r_prev;\n"
+           "        omega = 1.0;\n"
+           "      } else {\n"
+           "        break;\n"
+           "      }\n"
+           "    }\n"
+           "  }\n"
+           "  return -1.0;\n"
+           "}\n";
+  }
+  return head +
          "// Sphere tracing: returns the distance along the ray (negative: no hit) and the steps taken.\n"
-         "float sdfc_march(vec3 ro, vec3 rd, out int steps) {\n"
-         "  float t = 0.0;\n"
-         "  steps = 0;\n" +
-         (clip ? "  float t_end = SDFC_MAX_DISTANCE;\n"
-                 "  if (!sdfc_clip(ro, rd, t, t_end)) return -1.0;  // starts where the ray enters the box\n"
-               : "") +
+         "float sdfc_march(vec3 ro, vec3 rd, out int steps) {\n" + start +
          "  for (int i = 0; i < SDFC_MAX_STEPS; ++i) {\n"
          "    float d = sceneSDF(ro + rd * t);\n"
          "    steps = i + 1;\n"
          "    if (d < " + eps + ") return t;\n"
          "    t += " + step + ";\n"
-         "    if (t > " + (clip ? "t_end" : "SDFC_MAX_DISTANCE") + ") break;\n"
+         "    if (t > " + end + ") break;\n"
          "  }\n"
          "  return -1.0;\n"
          "}\n";
@@ -206,7 +248,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  for (int i = 0; i < 128; ++i) {\n"
             "    float h = sceneSDF(ro + rd * t);\n"
             "    res = min(res, " + f(r.shadow_softness) + " * h / t);\n"
-            "    t += clamp(h, 0.01, 0.5);\n"
+            "    t += clamp(h, 0.01, " + f(r.march.shadow_max_step) + ");\n"
             "    if (res < 0.001 || t > " + shadow_end + ") break;\n"
             "  }\n"
             "  return clamp(res, 0.0, 1.0);\n"

@@ -105,10 +105,12 @@ struct CullPlan {
 constexpr std::size_t kMinCulledChildren = 3;
 // Hard unions put at least this many children of one shape into a table. Fewer are written out:
 // llvmpipe runs a few written-out children faster than a loop over them (it executes a loop body
-// for every lane while any lane is in the loop), and a driver compiles a few quickly anyway. With
-// tables from 8 rows, the 100-object city (about seven children per shape) drew 1.8x slower than
-// written out though it compiled 5x faster (docs/benchmarks.md, section 6).
-constexpr std::size_t kMinTableRows = 32;
+// for every lane while any lane is in the loop, and an `if` body whatever the lanes' conditions),
+// but it compiles written-out code slowly. Measured by hand at 200x200 with table data in the
+// texture (docs/benchmarks.md, section 6): the 100-object city's first frame took 3.0 s from 16 rows
+// and 14.3 s from 32, its frames 1.34x as long; the 1,000-object city's 2.9 s against 12.2 s,
+// frames 1.25x. From 16 a one-frame `sdfc render` and every viewer reload are 3-4x faster.
+constexpr std::size_t kMinTableRows = 16;
 // A child of more nodes than this (counting shared ones again) stays written out.
 constexpr std::size_t kMaxTableChildNodes = 64;
 // Instances of at least this many positions (a param's max_count) are culled in groups.

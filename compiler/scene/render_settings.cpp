@@ -154,7 +154,8 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
   if (r.object(block, ptr, "march")) {
     const auto& m = block["march"];
     std::string mp = ptr + "/march";
-    r.keys(m, mp, {"max_steps", "epsilon", "epsilon_mode", "max_distance", "normals", "normal_step", "step_scale"});
+    r.keys(m, mp, {"max_steps", "epsilon", "epsilon_mode", "max_distance", "normals", "normal_step", "step_scale", "method", "relaxation",
+                   "shadow_max_step"});
     r.integer(m, mp, "max_steps", out.march.max_steps, 1, 100000);
     r.number(m, mp, "epsilon", out.march.epsilon, 0, 1, true);
     r.choice(m, mp, "epsilon_mode", out.march.epsilon_mode, {{"absolute", EpsilonMode::Absolute}, {"relative", EpsilonMode::Relative}});
@@ -163,6 +164,11 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
              {{"forward", NormalMethod::Forward}, {"central", NormalMethod::Central}, {"tetrahedral", NormalMethod::Tetrahedral}});
     r.number(m, mp, "normal_step", out.march.normal_step, 0, 1, true);
     r.number(m, mp, "step_scale", out.march.step_scale, 0, 2, true);
+    r.choice(m, mp, "method", out.march.method, {{"sphere", MarchMethod::Sphere}, {"relaxed", MarchMethod::Relaxed}});
+    r.number(m, mp, "relaxation", out.march.relaxation, 1, 2, true);
+    r.number(m, mp, "shadow_max_step", out.march.shadow_max_step, 0.01, 1e5);
+    if (m.contains("relaxation") && out.march.method != MarchMethod::Relaxed)
+      sink.warning(mp + "/relaxation", "relaxation has no effect with \"method\": \"sphere\"", "\"method\": \"relaxed\"");
   }
   if (out.shading == Shading::Lit && out.lights.empty()) out.lights.push_back(Light{});
   return sink.error_count() == errors_before;

@@ -15,6 +15,9 @@ enum class Shading { Normals, Lit };  // normal colours as in the seed report's 
 enum class Shadows { None, Hard, Soft };
 enum class NormalMethod { Forward, Central, Tetrahedral };
 enum class EpsilonMode { Absolute, Relative };  // relative: epsilon * max(t, 1)
+// Sphere tracing steps the safe distance; relaxed steps `relaxation` times it and falls back to the
+// safe step where that could have skipped a surface (Keinert et al., "Enhanced Sphere Tracing", 2014).
+enum class MarchMethod { Sphere, Relaxed };
 
 using Rgb = std::array<double, 3>;
 using Xyz = std::array<double, 3>;
@@ -35,6 +38,13 @@ struct MarchSettings {
   // Multiplies the safe step d / L (L: the scene's Lipschitz bound). Below 1 is more careful; above 1
   // over-relaxes and may step through thin features. 1 is the exact sphere-tracing step.
   double step_scale = 1.0;
+  MarchMethod method = MarchMethod::Sphere;
+  // Relaxed: each step is relaxation times the safe step while the unbounding spheres of successive
+  // points overlap; from the first that do not, the march steps back and goes on with the safe step.
+  double relaxation = 1.6;
+  // Soft shadows: each shadow step is the distance clamped to [0.01, shadow_max_step]; the cap keeps
+  // the penumbra's sampling fine enough where the shadow ray grazes a surface.
+  double shadow_max_step = 0.5;
 };
 
 struct RenderSettings {

@@ -49,6 +49,9 @@ struct Ray {
   T t_end = 0;  // where the ray leaves the scene's box, or max_distance
   int steps = 0;
   bool hit = false;
+  // Relaxed marching (MarchMethod::Relaxed): the current relaxation, the previous point's safe
+  // radius and the step that reached t, as in the shader's sdfc_march.
+  T omega = 1, r_prev = 0, taken = 0;
 };
 
 template <typename T>
@@ -177,10 +180,13 @@ class RowRenderer {
   // The shader's loop, for all rays at once: each step evaluates every ray still marching.
   void march(std::vector<Ray<T>>& rays, CpuRenderStats& stats) {
     const T max_distance = static_cast<T>(r_.march.max_distance);
+    const bool relaxed = r_.march.method == MarchMethod::Relaxed;
     std::vector<std::size_t> active;
     for (std::size_t i = 0; i < rays.size(); ++i) {
       rays[i].t = T(0);
       rays[i].t_end = max_distance;
+      rays[i].omega = relaxed ? static_cast<T>(r_.march.relaxation) : T(1);
+      rays[i].r_prev = rays[i].taken = T(0);
       // A ray that misses the scene's box takes no step.
       if (clip_.empty() || clip_ray(rays[i].ro, rays[i].rd, rays[i].t, rays[i].t_end)) active.push_back(i);
     }
@@ -194,12 +200,33 @@ class RowRenderer {
       for (std::size_t k = 0; k < active.size(); ++k) {
         Ray<T>& ray = rays[active[k]];
         ray.steps = i + 1;
+        const T r = step_scale_ == T(1) ? d[k] : d[k] * step_scale_;
+        if (relaxed && ray.omega > T(1) && r + ray.r_prev < ray.taken) {
+          // The spheres do not overlap: back to the previous point's safe step, unrelaxed from here.
+          ray.t = ray.t - ray.taken + ray.r_prev;
+          ray.taken = ray.r_prev;
+          ray.omega = T(1);
+          active[kept++] = active[k];
+          continue;
+        }
         if (d[k] < epsilon(ray.t)) {
           ray.hit = true;
           continue;
         }
-        ray.t += step_scale_ == T(1) ? d[k] : d[k] * step_scale_;
-        if (ray.t > ray.t_end) continue;
+        if (relaxed) {
+          ray.r_prev = r;
+          ray.taken = ray.omega * r;
+          ray.t += ray.taken;
+          if (ray.t > ray.t_end) {
+            if (!(ray.omega > T(1) && ray.t - ray.taken + ray.r_prev <= ray.t_end)) continue;
+            ray.t = ray.t - ray.taken + ray.r_prev;
+            ray.taken = ray.r_prev;
+            ray.omega = T(1);
+          }
+        } else {
+          ray.t += r;
+          if (ray.t > ray.t_end) continue;
+        }
         active[kept++] = active[k];
       }
       active.resize(kept);
@@ -244,6 +271,7 @@ class RowRenderer {
     std::vector<T> t(pos.size(), T(0.01)), res(pos.size(), T(1));
     const bool soft = r_.shadows == Shadows::Soft;
     const T k = static_cast<T>(r_.shadow_softness), max_distance = static_cast<T>(r_.march.max_distance);
+    const T max_step = static_cast<T>(static_cast<float>(r_.march.shadow_max_step));  // the shader's float literal
     // Shadow rays end where they leave the scene's box; one that misses it is lit.
     std::vector<T> t_end(pos.size(), max_distance);
     std::vector<std::size_t> active;
@@ -257,6 +285,7 @@ class RowRenderer {
       p.resize(active.size());
       for (std::size_t a = 0; a < active.size(); ++a) p[a] = ro[active[a]] + dir * t[active[a]];
       distances(p, h, stats);
+      stats.shadow_evaluations += static_cast<double>(p.size());
       std::size_t kept = 0;
       for (std::size_t a = 0; a < active.size(); ++a) {
         std::size_t j = active[a];
@@ -270,7 +299,7 @@ class RowRenderer {
           if (t[j] > t_end[j]) continue;
         } else {
           res[j] = std::min(res[j], k * h[a] / t[j]);
-          t[j] += std::min(std::max(h[a], T(0.01)), T(0.5));
+          t[j] += std::min(std::max(h[a], T(0.01)), max_step);
           if (res[j] < T(0.001) || t[j] > t_end[j]) continue;
         }
         active[kept++] = j;
@@ -341,6 +370,7 @@ void render_bands(const Module& m, const RenderSettings& r, RenderMode mode, int
     for (const auto& s : per) {
       stats->mean_steps += s.mean_steps;
       stats->evaluations += s.evaluations;
+      stats->shadow_evaluations += s.shadow_evaluations;
     }
     stats->mean_steps /= static_cast<double>(width) * height;
   }

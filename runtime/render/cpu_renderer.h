@@ -15,6 +15,7 @@ namespace sdfc::render {
 struct CpuRenderStats {
   double mean_steps = 0;     // march steps per pixel
   double evaluations = 0;    // sceneSDF evaluations in all (march, normals, shadows, occlusion)
+  double shadow_evaluations = 0;  // of which on shadow rays
 };
 
 // The scalar the whole render runs in: camera, ray directions, march, normals, shadows, occlusion and

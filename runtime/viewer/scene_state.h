@@ -65,6 +65,7 @@ class SceneState {
 
   // The effects the file's render block enables: only these get a toggle.
   bool has_shadows() const { return file_render().shadows != Shadows::None; }
+  bool has_soft_shadows() const { return file_render().shadows == Shadows::Soft; }
   bool has_ambient_occlusion() const { return file_render().ambient_occlusion; }
   bool has_fog() const { return file_render().fog; }
 

@@ -239,6 +239,25 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
       m.step_scale = std::clamp(static_cast<double>(scale), 0.01, 2.0);
       r.recompile = true;
     }
+    int method = m.method == MarchMethod::Relaxed ? 1 : 0;
+    if (ImGui::Combo("method", &method, "sphere tracing\0relaxed (over-relaxed, with fallback)\0")) {
+      m.method = method == 1 ? MarchMethod::Relaxed : MarchMethod::Sphere;
+      r.recompile = true;
+    }
+    if (m.method == MarchMethod::Relaxed) {
+      float omega = static_cast<float>(m.relaxation);
+      if (ImGui::SliderFloat("relaxation", &omega, 1.05f, 2.0f, "%.2f")) {
+        m.relaxation = std::clamp(static_cast<double>(omega), 1.01, 2.0);
+        r.recompile = true;
+      }
+    }
+    if (state.has_soft_shadows()) {
+      float cap = static_cast<float>(m.shadow_max_step);
+      if (ImGui::SliderFloat("shadow max step", &cap, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
+        m.shadow_max_step = std::clamp(static_cast<double>(cap), 0.01, 1e5);
+        r.recompile = true;
+      }
+    }
     if (ImGui::Checkbox("bounds culling", &state.choices().cull)) r.recompile = true;
   }
 
