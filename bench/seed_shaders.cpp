@@ -134,7 +134,9 @@ BaselineShader seed_fractal_shader(const RenderSettings& r, double step_factor) 
                "  for (int i = 0; i < 128; i++) {\n"
                "    float h = sceneSDF(ro + rd * t);\n"
                "    res = min(res, " + f(r.shadow_softness) + " * h / t);\n"
-               "    t += clamp(h, 0.01, 0.5);\n"
+               // The scene's cap (the seed's code had 0.5, the default before march.shadow_max_step), so
+               // that both shaders do the same work.
+               "    t += clamp(h, 0.01, " + f(r.march.shadow_max_step) + ");\n"
                "    if (res < 0.001 || t > MAX_DIST) break;\n"
                "  }\n"
                "  return clamp(res, 0.0, 1.0);\n"

@@ -38,13 +38,18 @@ struct MarchSettings {
   // Multiplies the safe step d / L (L: the scene's Lipschitz bound). Below 1 is more careful; above 1
   // over-relaxes and may step through thin features. 1 is the exact sphere-tracing step.
   double step_scale = 1.0;
+  // Sphere by default: relaxed saves 5% to 12% of the evaluations on four of the five examples at the
+  // same error, but llvmpipe draws it 4% to 43% slower (its loop body is longer and every lane runs
+  // it); bouncy_balls takes 7% more evaluations (docs/benchmarks.md, section 2).
   MarchMethod method = MarchMethod::Sphere;
   // Relaxed: each step is relaxation times the safe step while the unbounding spheres of successive
   // points overlap; from the first that do not, the march steps back and goes on with the safe step.
   double relaxation = 1.6;
   // Soft shadows: each shadow step is the distance clamped to [0.01, shadow_max_step]; the cap keeps
-  // the penumbra's sampling fine enough where the shadow ray grazes a surface.
-  double shadow_max_step = 0.5;
+  // the penumbra's sampling fine where a shadow ray passes a surface. 2 rather than the 0.5 of
+  // Quilez's formulation: on the fractal it cuts the shadow evaluations from 21.0 to 11.3 per pixel
+  // at the reference's same colour error, on symmetry from 12.3 to 10.6 (docs/benchmarks.md, section 2).
+  double shadow_max_step = 2.0;
 };
 
 struct RenderSettings {
