@@ -182,6 +182,28 @@ TEST_CASE("a chain of named nodes deeper than the graph limit is rejected withou
   CHECK(has_error(e, "/root", "nodes deep"));
 }
 
+TEST_CASE("a graph that shares nodes into more uses than the documented limit is rejected") {
+  // Level i is a union of level i - 1 and a translated level i - 1: 2^levels paths to the sphere.
+  auto doubling = [](int levels) {
+    std::string nodes = R"("n0": {"op": "sphere", "radius": 0.5})";
+    for (int i = 1; i <= levels; ++i)
+      nodes += ",\"n" + std::to_string(i) + "\": {\"op\": \"union\", \"children\": [\"n" + std::to_string(i - 1) +
+               "\", {\"op\": \"translate\", \"offset\": [1, 0, 0], \"child\": \"n" + std::to_string(i - 1) + "\"}]}";
+    return R"({"version": 1, "nodes": {)" + nodes + R"(}, "root": "n)" + std::to_string(levels) + "\"}";
+  };
+  // Level i has 3 * 2^i - 2 uses (2 + twice level i - 1's): 196,606 at 16 levels, within the limit.
+  CHECK(scene_from(doubling(16)).root >= 0);
+  auto e = errors_of(doubling(17));  // 393,214 uses
+  CHECK(has_error(e, "/root", "expands to 393214 node uses"));
+  CHECK(has_error(e, "/root", "at most 200000 node uses"));
+  // An iterate body counts once per copy: 64 copies of a union of 4,000 spheres.
+  std::string spheres;
+  for (int i = 0; i < 4000; ++i) spheres += std::string(i ? "," : "") + R"({"op": "sphere", "radius": 1})";
+  auto it = errors_of(scene_with_root(R"({"op": "iterate", "count": 64, "base": {"op": "sphere", "radius": 1},
+      "body": {"op": "union", "children": [)" + spheres + "]}}"));
+  CHECK(has_error(it, "/root", "node uses"));
+}
+
 TEST_CASE("more nodes than the documented limit are rejected") {
   std::string children;
   for (std::size_t i = 0; i < kMaxSceneNodes + 5; ++i) children += std::string(i ? "," : "") + R"({"op":"sphere","radius":1})";

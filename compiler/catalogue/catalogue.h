@@ -116,6 +116,11 @@ constexpr double kSmallestBlendRadius = 1.17549435e-38;  // FLT_MIN
 constexpr std::size_t kMaxJsonDepth = 512;
 constexpr std::size_t kMaxSceneNodes = 200000;
 constexpr std::size_t kMaxGraphDepth = 1000;
+// Node uses when each node counts once per path from the root (an `iterate` body once per copy):
+// what lowering and the written-out code grow with. As many as the scene node limit, so that
+// sharing cannot make a scene costlier than the largest flat one (20 levels of a node used twice,
+// 40 nodes of JSON, expanded to a million uses and exhausted the memory of the compile).
+constexpr std::size_t kMaxExpandedNodes = 200000;
 constexpr std::size_t kMaxIterateCount = 64;
 constexpr std::size_t kMaxArrayLength = 1024;
 constexpr std::size_t kMaxFileBytes = 64u << 20;

@@ -682,6 +682,7 @@ class Validator {
     std::size_t n = scene_.nodes.size();
     std::vector<std::uint8_t> state(n, 0);  // 0 new, 1 on stack, 2 done
     std::vector<std::size_t> depth(n, 0);
+    std::vector<double> uses(n, 0);  // node uses below and including each node, per path (saturates far above the limit)
     std::vector<std::vector<int>> adj(n);
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& f : scene_.nodes[i].fields) adj[i].insert(adj[i].end(), f.children.begin(), f.children.end());
@@ -713,8 +714,10 @@ class Validator {
           continue;
         }
         std::size_t d = 0;
-        for (int c : k) d = std::max(d, depth[c]);
+        double below = 0;
+        for (int c : k) d = std::max(d, depth[c]), below += uses[static_cast<std::size_t>(c)];
         depth[node] = d + 1;
+        uses[node] = std::min(1 + copies(scene_.nodes[node]) * below, 1e300);
         state[node] = 2;
         stack.pop_back();
       }
@@ -722,6 +725,23 @@ class Validator {
     if (scene_.root >= 0 && depth[scene_.root] > kMaxGraphDepth)
       sink_.error("/root", "the scene graph is " + std::to_string(depth[scene_.root]) + " nodes deep",
                   "at most " + std::to_string(kMaxGraphDepth) + " levels of nesting");
+    if (scene_.root >= 0 && uses[static_cast<std::size_t>(scene_.root)] > static_cast<double>(kMaxExpandedNodes))
+      sink_.error("/root",
+                  "the scene graph expands to " + shortest_double(uses[static_cast<std::size_t>(scene_.root)]) +
+                      " node uses (a node counts once per path from the root that reaches it, an iterate body once per copy)",
+                  "at most " + std::to_string(kMaxExpandedNodes) + " node uses; share fewer nodes in more than one place, or use "
+                  "repeat or instances, whose children are evaluated once");
+  }
+
+  // How many times a node's children are lowered: an iterate's count (static by validation), else 1.
+  double copies(const SceneNode& n) const {
+    if (n.kind->id != KindId::Iterate) return 1;
+    const auto& count = n.fields[static_cast<std::size_t>(n.kind->field("count") - n.kind->fields.data())].scalars;
+    if (count.size() != 1) return 1;
+    const Scalar& c = count[0];
+    if (c.param < 0) return std::max(1.0, c.literal);
+    const auto& p = scene_.params[static_cast<std::size_t>(c.param)];
+    return p.default_value.empty() ? 1.0 : std::max(1.0, p.default_value[0]);
   }
 };
 
