@@ -20,6 +20,7 @@ if(SDFC_SANITIZE)
   add_link_options(-fsanitize=${SDFC_SANITIZE})
 endif()
 
+include(GNUInstallDirs)
 find_package(Threads REQUIRED)          # glslang's config uses Threads::Threads without finding it
 find_package(glslang CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
@@ -30,6 +31,13 @@ if(SDFC_SANITIZE MATCHES "undefined")
   # Debian's glslang is built without RTTI: UBSan's vptr check needs typeinfo of its classes.
   set_property(SOURCE compiler/glsl/validate_glslang.cpp DIRECTORY compiler APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
+
+# The compiler alone (library, headers, package config) for engines that take the generated GLSL:
+# needs glslang, nlohmann-json and GLM only; no runtime, CLI, benchmarks or tests.
+option(SDFC_COMPILER_ONLY "Build and install only the compiler library (no runtime, CLI or tests)" OFF)
+if(SDFC_COMPILER_ONLY)
+  return()
+endif()
 add_subdirectory(runtime)
 
 # The CLI fronts both layers: it compiles (compiler/) and runs shaders headless (runtime/).
@@ -37,6 +45,7 @@ add_executable(sdfc compiler/cli/main.cpp)
 target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_gl sdfc_render sdfc_viewer sdfc_physics sdfc_bench)
 # `sdfc bench` reads the example scenes from the checkout unless --examples says otherwise.
 target_compile_definitions(sdfc PRIVATE SDFC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+install(TARGETS sdfc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 option(SDFC_BUILD_TESTS "Build the Catch2 test suite" ON)
 if(SDFC_BUILD_TESTS)

@@ -67,6 +67,11 @@ target_compile_options(test_fuzz_regressions PRIVATE -ffp-contract=off)
 add_dependencies(test_fuzz_regressions sdfc)
 catch_discover_tests(test_fuzz_regressions TEST_PREFIX "fuzz_regressions." EXTRA_ARGS --warn=NoTests)
 
+# The compiler as an installed library: a compiler-only build installed into a temporary prefix and
+# used by a project outside the tree through find_package(sdfc) (tests/install/run.sh; minutes).
+add_test(NAME install.find_package_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh)
+set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 1800)
+
 # No ctest entry may run nothing: every registered entry's Catch2 spec must match a test case.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ctest_entries.every_entry_matches_a_test_case

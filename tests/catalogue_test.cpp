@@ -96,3 +96,27 @@ TEST_CASE("the schema describes every render and physics key the examples use") 
   }
   CHECK(blocks >= 6);
 }
+
+TEST_CASE("the schema excludes the lower bounds that the render and physics readers exclude") {
+  const nlohmann::json schema = scene_json_schema();
+  const nlohmann::json& render = schema["properties"]["render"]["properties"];
+  const nlohmann::json& march = render["march"]["properties"];
+  // (schema entry, scene text with the excluded bound, its pointer)
+  const std::string sphere = R"({"version": 1, "root": {"op": "sphere", "radius": 1}, )";
+  const std::vector<std::tuple<const nlohmann::json*, std::string, std::string>> cases = {
+      {&march["epsilon"], R"("render": {"march": {"epsilon": 0}}})", "/render/march/epsilon"},
+      {&march["max_distance"], R"("render": {"march": {"max_distance": 0}}})", "/render/march/max_distance"},
+      {&march["normal_step"], R"("render": {"march": {"normal_step": 0}}})", "/render/march/normal_step"},
+      {&march["step_scale"], R"("render": {"march": {"step_scale": 0}}})", "/render/march/step_scale"},
+      {&march["relaxation"], R"("render": {"march": {"method": "relaxed", "relaxation": 1}}})", "/render/march/relaxation"},
+      {&render["fog"]["properties"]["density"], R"("render": {"shading": "lit", "fog": {"density": 0}}})", "/render/fog/density"},
+  };
+  for (const auto& [entry, text, pointer] : cases) {
+    INFO(pointer);
+    REQUIRE(entry->contains("exclusiveMinimum"));
+    CHECK_FALSE(entry->contains("minimum"));
+    std::vector<Diagnostic> e = errors_of(sphere + text);
+    CHECK(std::any_of(e.begin(), e.end(), [&](const Diagnostic& d) { return d.location == pointer; }));
+  }
+  CHECK(schema["properties"]["physics"]["properties"]["time_step"].contains("exclusiveMinimum"));
+}

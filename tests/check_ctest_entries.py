@@ -51,6 +51,13 @@ def main() -> int:
         if any(os.path.realpath(a) == this for a in argv):
             continue  # this check itself
         exe = argv[0]
+        if exe.endswith(".sh") and os.path.realpath(exe).startswith(os.path.dirname(this) + os.sep):
+            # A test script of this suite (tests/install/run.sh): one check, run whole, that answers
+            # --list-test-names-only with its name; its exit status is the result.
+            r = subprocess.run([exe, "--list-test-names-only"], capture_output=True, text=True)
+            if r.returncode != 0 or not r.stdout.strip():
+                problems.append("test script does not name its check: " + m.group(1))
+            continue
         if os.path.basename(exe).startswith("python") or os.path.basename(exe) in ("cmake", "ctest", "sh", "bash"):
             problems.append("entry is not a Catch2 binary (teach check_ctest_entries.py about it): " + m.group(1))
             continue

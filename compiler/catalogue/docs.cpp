@@ -87,6 +87,10 @@ namespace {
 nlohmann::json number_in(double lo, double hi, const char* doc) {
   return {{"type", "number"}, {"minimum", lo}, {"maximum", hi}, {"description", doc}};
 }
+// A number in (lo, hi]: the render and physics readers' lo_open bounds (scene/render_settings.cpp).
+nlohmann::json number_above(double lo, double hi, const char* doc) {
+  return {{"type", "number"}, {"exclusiveMinimum", lo}, {"maximum", hi}, {"description", doc}};
+}
 nlohmann::json triple(const char* doc) {
   return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}, {"description", doc}};
 }
@@ -113,17 +117,17 @@ nlohmann::json render_schema() {
        {"shadow_softness", {{"type", "number"}, {"exclusiveMinimum", 0}, {"description", "soft shadows: larger is sharper"}}},
        {"ambient_occlusion", {{"type", "boolean"}}},
        {"cull", {{"type", "boolean"}, {"description", "bounds culling and ray clipping (default true)"}}},
-       {"fog", object_of({{"density", number_in(0, 10, "fog density")}, {"color", colour}}, "exponential fog")},
+       {"fog", object_of({{"density", number_above(0, 10, "fog density")}, {"color", colour}}, "exponential fog")},
        {"background", {{"anyOf", {colour, object_of({{"top", colour}, {"bottom", colour}}, "a vertical gradient")}}}},
        {"march", object_of({{"max_steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}}},
-                            {"epsilon", number_in(0, 1, "surface epsilon")},
+                            {"epsilon", number_above(0, 1, "surface epsilon")},
                             {"epsilon_mode", {{"enum", {"absolute", "relative"}}}},
-                            {"max_distance", number_in(0, 1e5, "rays stop past it")},
+                            {"max_distance", number_above(0, 1e5, "rays stop past it")},
                             {"normals", {{"enum", {"forward", "central", "tetrahedral"}}}},
-                            {"normal_step", number_in(0, 1, "normal difference step")},
-                            {"step_scale", number_in(0, 2, "multiplies the safe step d / L")},
+                            {"normal_step", number_above(0, 1, "normal difference step")},
+                            {"step_scale", number_above(0, 2, "multiplies the safe step d / L")},
                             {"method", {{"enum", {"sphere", "relaxed"}}}},
-                            {"relaxation", {{"type", "number"}, {"exclusiveMinimum", 1}, {"maximum", 2}, {"description", "relaxed method: the over-relaxation factor"}}},
+                            {"relaxation", number_above(1, 2, "relaxed method: the over-relaxation factor")},
                             {"shadow_max_step", number_in(0.01, 1e5, "soft shadows: the largest shadow-ray step")}},
                            "march settings")}},
       "how to draw the scene: camera, shading, lights, effects, march settings");
@@ -133,7 +137,7 @@ nlohmann::json physics_schema() {
   using nlohmann::json;
   return object_of(
       {{"gravity", triple("m/s^2")},
-       {"time_step", number_in(0, 0.1, "fixed step, seconds")},
+       {"time_step", number_above(0, 0.1, "fixed step, seconds")},
        {"max_steps_per_advance", {{"type", "integer"}, {"minimum", 1}}},
        {"box", object_of({{"min", triple("lower corner")}, {"max", triple("upper corner")}}, "the invisible walls")},
        {"balls", object_of({{"positions", {{"type", "string"}, {"description", "the vec3_array param the centres drive"}}},
