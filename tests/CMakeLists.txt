@@ -70,7 +70,8 @@ catch_discover_tests(test_fuzz_regressions TEST_PREFIX "fuzz_regressions." EXTRA
 # The compiler as an installed library: a compiler-only build installed into a temporary prefix and
 # used by a project outside the tree through find_package(sdfc) (tests/install/run.sh; minutes).
 add_test(NAME install.find_package_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh)
-set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 1800)
+# A high cost makes ctest -j start it first, beside the other suites, rather than last and alone.
+set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 1800 COST 10000)
 
 # No ctest entry may run nothing: every registered entry's Catch2 spec must match a test case.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -110,11 +110,20 @@ TEST_CASE("the relaxed method and the shadow step cap reach the shader") {
   std::string capped = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
       "shadows": "soft", "march": {"shadow_max_step": 3}}})");
   CHECK(capped.find("t += clamp(h, 0.01, 3.0);") != std::string::npos);
+  std::string hard = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
+      "shadows": "hard", "march": {"shadow_steps": 40, "method": "relaxed"}}})");
+  CHECK(hard.find("for (int i = 0; i < 40; ++i) {") != std::string::npos);
+  CHECK(hard.find("// Hard shadows, relaxed as sdfc_march is") != std::string::npos);
+  // A careful step scale reaches the shadow rays too.
+  std::string scaled = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
+      "shadows": "hard", "march": {"step_scale": 0.5}}})");
+  CHECK(scaled.find("t += h * 0.5;") != std::string::npos);
   auto e = errors_of(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march":
-      {"method": "relaxd", "relaxation": 1, "shadow_max_step": 0}}})");
+      {"method": "relaxd", "relaxation": 1, "shadow_max_step": 0, "shadow_steps": 0}}})");
   CHECK(has_error(e, "/render/march/method", "did you mean \"relaxed\"?"));
   CHECK(has_error(e, "/render/march/relaxation", ""));
   CHECK(has_error(e, "/render/march/shadow_max_step", ""));
+  CHECK(has_error(e, "/render/march/shadow_steps", "a whole number from 1 to 100000"));
 }
 
 TEST_CASE("the heat map shows march steps and agrees between GL and CPU") {

@@ -128,7 +128,8 @@ nlohmann::json render_schema() {
                             {"step_scale", number_above(0, 2, "multiplies the safe step d / L")},
                             {"method", {{"enum", {"sphere", "relaxed"}}}},
                             {"relaxation", number_above(1, 2, "relaxed method: the over-relaxation factor")},
-                            {"shadow_max_step", number_in(0.01, 1e5, "soft shadows: the largest shadow-ray step")}},
+                            {"shadow_max_step", number_in(0.01, 1e5, "soft shadows: the largest shadow-ray step")},
+                            {"shadow_steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}}}},
                            "march settings")}},
       "how to draw the scene: camera, shading, lights, effects, march settings");
 }

@@ -229,13 +229,50 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  vec2 s = vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);\n"
             "  return n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * s;\n"
             "}\n";
-  if (lit && r.shadows == Shadows::Hard)
+  // Shadow rays step as the march does: the safe step h / L (times step_scale), relaxed when the
+  // march is; at most march.shadow_steps steps.
+  const double factor = march_step_factor(r.march, s.lipschitz);
+  const std::string safe_h = factor != 1.0 ? "h * " + f(factor) : "h";
+  const std::string shadow_steps = std::to_string(r.march.shadow_steps);
+  if (lit && r.shadows == Shadows::Hard && r.march.method == MarchMethod::Relaxed)
+    text += "// Hard shadows, relaxed as sdfc_march is (the same fallback where the spheres do not overlap).\n"
+            "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
+            "  float t = 0.01;\n"
+            "  float omega = SDFC_RELAXATION;\n"
+            "  float r_prev = 0.0;\n"
+            "  float taken = 0.0;\n"
+            "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
+            "    float h = sceneSDF(ro + rd * t);\n"
+            "    float r = " + safe_h + ";\n"
+            "    if (omega > 1.0 && r + r_prev < taken) {\n"
+            "      t = t - taken + r_prev;\n"
+            "      taken = r_prev;\n"
+            "      omega = 1.0;\n"
+            "      continue;\n"
+            "    }\n"
+            "    if (h < SDFC_EPSILON) return 0.0;\n"
+            "    r_prev = r;\n"
+            "    taken = omega * r;\n"
+            "    t += taken;\n"
+            "    if (t > " + shadow_end + ") {\n"
+            "      if (omega > 1.0 && t - taken + r_prev <= " + shadow_end + ") {\n"
+            "        t = t - taken + r_prev;\n"
+            "        taken = r_prev;\n"
+            "        omega = 1.0;\n"
+            "      } else {\n"
+            "        break;\n"
+            "      }\n"
+            "    }\n"
+            "  }\n"
+            "  return 1.0;\n"
+            "}\n";
+  else if (lit && r.shadows == Shadows::Hard)
     text += "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             "  float t = 0.01;\n"
-            "  for (int i = 0; i < 128; ++i) {\n"
+            "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
             "    float h = sceneSDF(ro + rd * t);\n"
             "    if (h < SDFC_EPSILON) return 0.0;\n"
-            "    t += h;\n"
+            "    t += " + safe_h + ";\n"
             "    if (t > " + shadow_end + ") break;\n"
             "  }\n"
             "  return 1.0;\n"
@@ -245,10 +282,10 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             "  float res = 1.0;\n"
             "  float t = 0.01;\n"
-            "  for (int i = 0; i < 128; ++i) {\n"
+            "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
             "    float h = sceneSDF(ro + rd * t);\n"
             "    res = min(res, " + f(r.shadow_softness) + " * h / t);\n"
-            "    t += clamp(h, 0.01, " + f(r.march.shadow_max_step) + ");\n"
+            "    t += clamp(" + safe_h + ", 0.01, " + f(r.march.shadow_max_step) + ");\n"
             "    if (res < 0.001 || t > " + shadow_end + ") break;\n"
             "  }\n"
             "  return clamp(res, 0.0, 1.0);\n"

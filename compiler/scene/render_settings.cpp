@@ -155,7 +155,7 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
     const auto& m = block["march"];
     std::string mp = ptr + "/march";
     r.keys(m, mp, {"max_steps", "epsilon", "epsilon_mode", "max_distance", "normals", "normal_step", "step_scale", "method", "relaxation",
-                   "shadow_max_step"});
+                   "shadow_max_step", "shadow_steps"});
     r.integer(m, mp, "max_steps", out.march.max_steps, 1, 100000);
     r.number(m, mp, "epsilon", out.march.epsilon, 0, 1, true);
     r.choice(m, mp, "epsilon_mode", out.march.epsilon_mode, {{"absolute", EpsilonMode::Absolute}, {"relative", EpsilonMode::Relative}});
@@ -167,6 +167,7 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
     r.choice(m, mp, "method", out.march.method, {{"sphere", MarchMethod::Sphere}, {"relaxed", MarchMethod::Relaxed}});
     r.number(m, mp, "relaxation", out.march.relaxation, 1, 2, true);
     r.number(m, mp, "shadow_max_step", out.march.shadow_max_step, 0.01, 1e5);
+    r.integer(m, mp, "shadow_steps", out.march.shadow_steps, 1, 100000);
     if (m.contains("relaxation") && out.march.method != MarchMethod::Relaxed)
       sink.warning(mp + "/relaxation", "relaxation has no effect with \"method\": \"sphere\"", "\"method\": \"relaxed\"");
   }

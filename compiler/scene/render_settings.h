@@ -50,6 +50,8 @@ struct MarchSettings {
   // Quilez's formulation: on the fractal it cuts the shadow evaluations from 21.0 to 11.3 per pixel
   // at the reference's same colour error, on symmetry from 12.3 to 10.6 (docs/benchmarks.md, section 2).
   double shadow_max_step = 2.0;
+  // Steps per shadow ray (hard and soft).
+  int shadow_steps = 128;
 };
 
 struct RenderSettings {

@@ -279,9 +279,13 @@ class RowRenderer {
       T t_start = T(0);
       if (clip_.empty() || clip_ray(ro[i], dir, t_start, t_end[i])) active.push_back(i);
     }
+    // The shader's sdfc_shadow: the march's step factor, relaxed hard shadows as sdfc_march relaxes.
+    const bool relaxed = !soft && r_.march.method == MarchMethod::Relaxed;
+    std::vector<T> omega(pos.size(), relaxed ? static_cast<T>(r_.march.relaxation) : T(1)), r_prev(pos.size(), T(0)),
+        taken(pos.size(), T(0));
     std::vector<V> p;
     std::vector<T> h;
-    for (int i = 0; i < 128 && !active.empty(); ++i) {
+    for (int i = 0; i < r_.march.shadow_steps && !active.empty(); ++i) {
       p.resize(active.size());
       for (std::size_t a = 0; a < active.size(); ++a) p[a] = ro[active[a]] + dir * t[active[a]];
       distances(p, h, stats);
@@ -290,16 +294,36 @@ class RowRenderer {
       for (std::size_t a = 0; a < active.size(); ++a) {
         std::size_t j = active[a];
         ++evals[j];  // this hit's shadow ray took one evaluation this step
+        const T safe = step_scale_ == T(1) ? h[a] : h[a] * step_scale_;
         if (!soft) {
+          if (relaxed && omega[j] > T(1) && safe + r_prev[j] < taken[j]) {
+            t[j] = t[j] - taken[j] + r_prev[j];
+            taken[j] = r_prev[j];
+            omega[j] = T(1);
+            active[kept++] = j;
+            continue;
+          }
           if (h[a] < static_cast<T>(r_.march.epsilon)) {
             res[j] = T(0);
             continue;
           }
-          t[j] += h[a];
-          if (t[j] > t_end[j]) continue;
+          if (relaxed) {
+            r_prev[j] = safe;
+            taken[j] = omega[j] * safe;
+            t[j] += taken[j];
+            if (t[j] > t_end[j]) {
+              if (!(omega[j] > T(1) && t[j] - taken[j] + r_prev[j] <= t_end[j])) continue;
+              t[j] = t[j] - taken[j] + r_prev[j];
+              taken[j] = r_prev[j];
+              omega[j] = T(1);
+            }
+          } else {
+            t[j] += safe;
+            if (t[j] > t_end[j]) continue;
+          }
         } else {
           res[j] = std::min(res[j], k * h[a] / t[j]);
-          t[j] += std::min(std::max(h[a], T(0.01)), max_step);
+          t[j] += std::min(std::max(safe, T(0.01)), max_step);
           if (res[j] < T(0.001) || t[j] > t_end[j]) continue;
         }
         active[kept++] = j;

@@ -251,6 +251,10 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
         r.recompile = true;
       }
     }
+    if (state.has_shadows() && ImGui::SliderInt("shadow steps", &m.shadow_steps, 1, 1024, "%d", ImGuiSliderFlags_Logarithmic)) {
+      m.shadow_steps = std::clamp(m.shadow_steps, 1, 100000);
+      r.recompile = true;
+    }
     if (state.has_soft_shadows()) {
       float cap = static_cast<float>(m.shadow_max_step);
       if (ImGui::SliderFloat("shadow max step", &cap, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
