@@ -105,7 +105,7 @@ TEST_CASE("the relaxed method and the shadow step cap reach the shader") {
   std::string relaxed = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march":
       {"method": "relaxed", "relaxation": 1.5}}})");
   CHECK(relaxed.find("const float SDFC_RELAXATION = 1.5;") != std::string::npos);
-  CHECK(relaxed.find("if (omega > 1.0 && r + r_prev < taken) {") != std::string::npos);
+  CHECK(relaxed.find("if (sdfc_relax_back(r, t, omega, r_prev, taken)) continue;") != std::string::npos);
   CHECK(full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}})").find("SDFC_RELAXATION") == std::string::npos);
   std::string capped = full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
       "shadows": "soft", "march": {"shadow_max_step": 3}}})");

@@ -41,6 +41,33 @@ template <typename T> cpu::V3<T> to_v(const std::array<double, 3>& a) {
 }
 template <typename T> cpu::V3<T> mix(cpu::V3<T> a, cpu::V3<T> b, T t) { return a * (T(1) - t) + b * t; }
 
+// The shader's sdfc_relax_back and sdfc_relax_advance (glsl/full_shader.cpp), operation for
+// operation: over-relaxed stepping with the fallback, for primary and hard shadow rays.
+template <typename T>
+struct RelaxedStep {
+  T omega = 1, r_prev = 0, taken = 0;  // the relaxation, the previous point's safe radius, the step that reached t
+  // Goes back to the previous point's safe step where the spheres do not overlap; true if it did.
+  bool back(T r, T& t) {
+    if (!(omega > T(1) && r + r_prev < taken)) return false;
+    t = t - taken + r_prev;
+    taken = r_prev;
+    omega = T(1);
+    return true;
+  }
+  // One relaxed step; false once past t_end (a relaxed step past it falls back to the safe one first).
+  bool advance(T r, T& t, T t_end) {
+    r_prev = r;
+    taken = omega * r;
+    t += taken;
+    if (t <= t_end) return true;
+    if (!(omega > T(1) && t - taken + r_prev <= t_end)) return false;
+    t = t - taken + r_prev;
+    taken = r_prev;
+    omega = T(1);
+    return true;
+  }
+};
+
 template <typename T>
 struct Ray {
   std::size_t pixel;  // within the band of rows being drawn
@@ -49,9 +76,7 @@ struct Ray {
   T t_end = 0;  // where the ray leaves the scene's box, or max_distance
   int steps = 0;
   bool hit = false;
-  // Relaxed marching (MarchMethod::Relaxed): the current relaxation, the previous point's safe
-  // radius and the step that reached t, as in the shader's sdfc_march.
-  T omega = 1, r_prev = 0, taken = 0;
+  RelaxedStep<T> relax;  // MarchMethod::Relaxed
 };
 
 template <typename T>
@@ -185,8 +210,7 @@ class RowRenderer {
     for (std::size_t i = 0; i < rays.size(); ++i) {
       rays[i].t = T(0);
       rays[i].t_end = max_distance;
-      rays[i].omega = relaxed ? static_cast<T>(r_.march.relaxation) : T(1);
-      rays[i].r_prev = rays[i].taken = T(0);
+      rays[i].relax = {relaxed ? static_cast<T>(r_.march.relaxation) : T(1), T(0), T(0)};
       // A ray that misses the scene's box takes no step.
       if (clip_.empty() || clip_ray(rays[i].ro, rays[i].rd, rays[i].t, rays[i].t_end)) active.push_back(i);
     }
@@ -201,11 +225,7 @@ class RowRenderer {
         Ray<T>& ray = rays[active[k]];
         ray.steps = i + 1;
         const T r = step_scale_ == T(1) ? d[k] : d[k] * step_scale_;
-        if (relaxed && ray.omega > T(1) && r + ray.r_prev < ray.taken) {
-          // The spheres do not overlap: back to the previous point's safe step, unrelaxed from here.
-          ray.t = ray.t - ray.taken + ray.r_prev;
-          ray.taken = ray.r_prev;
-          ray.omega = T(1);
+        if (relaxed && ray.relax.back(r, ray.t)) {
           active[kept++] = active[k];
           continue;
         }
@@ -214,15 +234,7 @@ class RowRenderer {
           continue;
         }
         if (relaxed) {
-          ray.r_prev = r;
-          ray.taken = ray.omega * r;
-          ray.t += ray.taken;
-          if (ray.t > ray.t_end) {
-            if (!(ray.omega > T(1) && ray.t - ray.taken + ray.r_prev <= ray.t_end)) continue;
-            ray.t = ray.t - ray.taken + ray.r_prev;
-            ray.taken = ray.r_prev;
-            ray.omega = T(1);
-          }
+          if (!ray.relax.advance(r, ray.t, ray.t_end)) continue;
         } else {
           ray.t += r;
           if (ray.t > ray.t_end) continue;
@@ -281,8 +293,7 @@ class RowRenderer {
     }
     // The shader's sdfc_shadow: the march's step factor, relaxed hard shadows as sdfc_march relaxes.
     const bool relaxed = !soft && r_.march.method == MarchMethod::Relaxed;
-    std::vector<T> omega(pos.size(), relaxed ? static_cast<T>(r_.march.relaxation) : T(1)), r_prev(pos.size(), T(0)),
-        taken(pos.size(), T(0));
+    std::vector<RelaxedStep<T>> relax(pos.size(), {relaxed ? static_cast<T>(r_.march.relaxation) : T(1), T(0), T(0)});
     std::vector<V> p;
     std::vector<T> h;
     for (int i = 0; i < r_.march.shadow_steps && !active.empty(); ++i) {
@@ -296,10 +307,7 @@ class RowRenderer {
         ++evals[j];  // this hit's shadow ray took one evaluation this step
         const T safe = step_scale_ == T(1) ? h[a] : h[a] * step_scale_;
         if (!soft) {
-          if (relaxed && omega[j] > T(1) && safe + r_prev[j] < taken[j]) {
-            t[j] = t[j] - taken[j] + r_prev[j];
-            taken[j] = r_prev[j];
-            omega[j] = T(1);
+          if (relaxed && relax[j].back(safe, t[j])) {
             active[kept++] = j;
             continue;
           }
@@ -308,15 +316,7 @@ class RowRenderer {
             continue;
           }
           if (relaxed) {
-            r_prev[j] = safe;
-            taken[j] = omega[j] * safe;
-            t[j] += taken[j];
-            if (t[j] > t_end[j]) {
-              if (!(omega[j] > T(1) && t[j] - taken[j] + r_prev[j] <= t_end[j])) continue;
-              t[j] = t[j] - taken[j] + r_prev[j];
-              taken[j] = r_prev[j];
-              omega[j] = T(1);
-            }
+            if (!relax[j].advance(safe, t[j], t_end[j])) continue;
           } else {
             t[j] += safe;
             if (t[j] > t_end[j]) continue;
