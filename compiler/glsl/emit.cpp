@@ -50,8 +50,10 @@ std::function<std::string(const std::string&)> GlslWriter::table_array(const std
   if (table_data_ == TableData::Texture) {
     const std::size_t base = table_texels_.size() / 4;
     table_texels_.insert(table_texels_.end(), vec4s.begin(), vec4s.end());
+    // 1024 rows of 1024 texels (4 M floats): a million vec4 of tables, far past what the node
+    // limits let a scene reach in practice, and within every target's least texture size.
     if (table_texels_.size() / 4 > std::size_t{kTableTextureWidth} * kTableTextureWidth)
-      throw InternalError("union tables beyond a 1024x1024 texture");  // 16 M floats: not reached before other limits
+      throw InternalError("the union tables need more than 1024x1024 texels; compile with --table-data const or --no-tables");
     use_helper("sdfc_table_texel");
     return [base](const std::string& index) { return "sdfc_table_texel(" + std::to_string(base) + " + " + index + ")"; };
   }
