@@ -430,10 +430,7 @@ DistanceEvaluator::DistanceEvaluator(HeadlessContext& ctx, const std::string& sn
       if (location < 0) continue;  // optimised out by the GL compiler: nothing reads it
       upload_uniform(program_, location, u, u.default_value);
     }
-    if (const UniformInfo* tables = find_table_texture(uniforms_)) {
-      table_texture_ = create_table_texture(*tables);
-      use_table_texture_unit(program_);
-    }
+    table_texture_ = create_program_table_texture(program_, uniforms_);
     check_gl("setting the uniforms");
   } catch (...) {
     release();
@@ -548,10 +545,7 @@ ImageRenderer::ImageRenderer(HeadlessContext& ctx, const std::string& fragment_s
       GLint location = glGetUniformLocation(program_, u.name.c_str());
       if (location >= 0 && !u.default_value.empty()) upload_uniform(program_, location, u, u.default_value);
     }
-    if (const UniformInfo* tables = find_table_texture(uniforms_)) {
-      table_texture_ = create_table_texture(*tables);
-      use_table_texture_unit(program_);
-    }
+    table_texture_ = create_program_table_texture(program_, uniforms_);
     check_gl("creating the image renderer");
   } catch (...) {
     // The destructor does not run for a constructor that throws.

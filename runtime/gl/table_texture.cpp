@@ -52,6 +52,14 @@ unsigned create_table_texture(const UniformInfo& tables) {
   return texture;
 }
 
+unsigned create_program_table_texture(unsigned program, const std::vector<UniformInfo>& uniforms) {
+  const UniformInfo* tables = find_table_texture(uniforms);
+  if (!tables) return 0;
+  const unsigned texture = create_table_texture(*tables);
+  use_table_texture_unit(program);
+  return texture;
+}
+
 void use_table_texture_unit(unsigned program) {
   const GLint location = glGetUniformLocation(program, kTableTextureUniform);
   if (location >= 0) glProgramUniform1i(program, location, kTableTextureUnit);

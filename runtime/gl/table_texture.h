@@ -20,6 +20,11 @@ const UniformInfo* find_table_texture(const std::vector<UniformInfo>& uniforms);
 // caller deletes it); throws std::runtime_error when GL refuses (a texture beyond GL_MAX_TEXTURE_SIZE).
 unsigned create_table_texture(const UniformInfo& tables);
 
+// What every host of a generated shader does with a uniform list: creates the tables' texture when
+// the list has one (0 when not) and points the program's sampler at kTableTextureUnit. Throws as
+// create_table_texture does.
+unsigned create_program_table_texture(unsigned program, const std::vector<UniformInfo>& uniforms);
+
 // Points the program's sdfc_tables sampler at kTableTextureUnit (nothing when the driver dropped it).
 void use_table_texture_unit(unsigned program);
 

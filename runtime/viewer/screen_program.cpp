@@ -78,14 +78,7 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
     GLint loc = glGetUniformLocation(p->program_, u.name.c_str());
     if (loc < 0) continue;  // optimised out by the driver
     if (u.role == "tables") {
-      try {
-        p->table_texture_ = gl::create_table_texture(u);
-      } catch (const std::exception& e) {
-        *error = e.what();
-        glUseProgram(0);
-        return nullptr;
-      }
-      gl::use_table_texture_unit(p->program_);
+      continue;  // a texture, after the loop
     } else if (u.array_size > 0) {
       std::vector<float> values(u.default_value.begin(), u.default_value.end());
       GLsizei entries = static_cast<GLsizei>(std::min(values.size() / 3, u.array_size));
@@ -103,6 +96,13 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
     } else if (u.name == kCameraFovUniform) {
       p->slots_.push_back({Feed::CameraFov, "", 1, loc});
     }
+  }
+  try {
+    p->table_texture_ = gl::create_program_table_texture(p->program_, scene.uniforms);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    glUseProgram(0);
+    return nullptr;
   }
   glUseProgram(0);
   p->link_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
