@@ -32,8 +32,9 @@ const char* normals_name(NormalMethod n) {
   return n == NormalMethod::Forward ? "forward" : n == NormalMethod::Central ? "central" : "tetrahedral";
 }
 
-// `soft_shadows`: the scene has soft shadows, whose step cap is swept too.
-std::vector<Config> sweep(const MarchSettings& d, bool quick, bool soft_shadows) {
+// The scene's shadows: a soft shadow's step cap, or a hard shadow's epsilon, is swept too.
+std::vector<Config> sweep(const MarchSettings& d, bool quick, Shadows shadows) {
+  const bool soft_shadows = shadows == Shadows::Soft;
   std::vector<Config> c;
   c.push_back({"default", "default", Backend::Gl, d});
   auto add = [&](const std::string& group, const std::string& name, auto edit) {
@@ -59,7 +60,7 @@ std::vector<Config> sweep(const MarchSettings& d, bool quick, bool soft_shadows)
       m.relaxation = w;
     });
   if (soft_shadows) {
-    std::vector<double> caps = quick ? std::vector<double>{2.0} : std::vector<double>{1.0, 2.0, 4.0, 1e5};
+    std::vector<double> caps = quick ? std::vector<double>{2.0} : std::vector<double>{0.5, 1.0, 2.0, 4.0, 1e5};
     for (double cap : caps)
       if (cap != d.shadow_max_step)
         add("shadow_max_step", "shadow step<=" + num(cap, 3), [&](MarchSettings& m) { m.shadow_max_step = cap; });
@@ -70,6 +71,9 @@ std::vector<Config> sweep(const MarchSettings& d, bool quick, bool soft_shadows)
         m.shadow_max_step = 2.0;
       });
   }
+  if (shadows == Shadows::Hard && !quick)
+    for (double e : {1e-5, 1e-4, 2e-3})
+      add("shadow_epsilon", "shadow eps=" + num(e, 2), [&](MarchSettings& m) { m.shadow_epsilon = e; });
   if (!quick)
     for (double e : {3e-3, 1e-4})
       for (int s : {64, 1024})
@@ -93,6 +97,11 @@ MarchSettings reference_march(const MarchSettings& d) {
   m.normal_step = 1e-5;
   m.step_scale = 1.0;
   m.method = MarchMethod::Sphere;
+  // Shadow rays as fine as the format's formulation gets, whatever the defaults are: Quilez's cap of
+  // 0.5 per soft step, steps enough to reach the box, and (hard shadows) the reference's epsilon.
+  m.shadow_max_step = 0.5;
+  m.shadow_steps = 2000;
+  m.shadow_epsilon = 0.0;
   return m;
 }
 
@@ -137,7 +146,7 @@ std::string plot_script(const std::string& scene) {
     << "set xlabel 'frame time, ms (median)'\n";
   auto panel = [&](const std::string& ylabel, int col) {
     s << "set ylabel '" << ylabel << "'\n"
-      << "plot for [g in 'default epsilon max_steps normals step_scale method shadow_max_step grid'] 'accuracy.csv' every ::1 using "
+      << "plot for [g in 'default epsilon max_steps normals step_scale method shadow_max_step shadow_epsilon grid'] 'accuracy.csv' every ::1 using "
       << "(strcol(1) eq '" << scene << "' && strcol(4) eq 'gl' && strcol(3) eq g ? $9 : 1/0):(column(" << col
       << ") > 1e-7 ? column(" << col << ") : 1e-7) with points pointsize 1.3 title g, \\\n"
       << "     'accuracy_front_" << scene << ".csv' every ::1 using 2:(column(" << (col == 13 ? 3 : 4) << ") > 1e-7 ? column("
@@ -175,7 +184,7 @@ SectionReport run_accuracy(const BenchOptions& o, gl::HeadlessContext& ctx, std:
      << "angle, degrees; colour: mean channel error (0-1) and share of pixels more than 8 levels off. Evaluations per pixel "
      << "from the CPU twin at " << count_size << "x" << count_size << ". ★: on the Pareto front of GL time against colour error.\n\n";
   std::size_t total = 0;
-  auto configs = [&](const Scene& s) { return sweep(s.render_settings.march, o.quick, s.render_settings.shadows == Shadows::Soft); };
+  auto configs = [&](const Scene& s) { return sweep(s.render_settings.march, o.quick, s.render_settings.shadows); };
   for (const auto& name : scenes) total += configs(load_example(o, name)).size();
   Progress p(progress, "accuracy", static_cast<int>(total + 2 * scenes.size()));
 

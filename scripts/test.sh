@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Every test on a fresh Debian 12 machine: install what is missing (test packages included),
 # build, and run the whole suite through ctest; then the suites of sdfc's own code built with
-# AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/), and a short run of both fuzz targets (scripts/fuzz.sh,
-# build-fuzz/). Every stage runs; the script fails if any did. For now the last two are asked for:
-# SDFC_SANITIZED=1 runs the sanitized suites, SDFC_FUZZ_SECONDS=N fuzzes each target for N seconds
-# (default 0: not run), until both are proven within CI's time.
+# AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/), and a short run of both fuzz targets
+# (scripts/fuzz.sh, build-fuzz/). Every stage runs; the script fails if any did.
+#   SDFC_SANITIZED=0        skips the sanitized suites (default 1)
+#   SDFC_FUZZ_SECONDS=N     fuzzes each target for N seconds (default 30; 0 skips the fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -18,10 +18,17 @@ else
   failed+=("build")
 fi
 
-if [[ "${SDFC_SANITIZED:-0}" == 1 ]]; then
+# The sanitized suites, their binaries, and the CLI they run: only these are built in build-asan.
+sanitized_suites=(diagnostics ir passes glsl golden examples catalogue support lipschitz bounds random_scene deep_graphs
+  physics cpu_renderer fuzz_regressions)
+sanitized_targets=(sdfc)
+for s in "${sanitized_suites[@]}"; do sanitized_targets+=("test_$s"); done
+sanitized_regex="^($(IFS='|'; echo "${sanitized_suites[*]}"))[.]"
+
+if [[ "${SDFC_SANITIZED:-1}" == 1 ]]; then
   echo "test.sh: the test suite under ASan + UBSan (build-asan)"
   if cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSDFC_BUILD_TESTS=ON -DSDFC_SANITIZE=address,undefined &&
-    cmake --build build-asan -j"$jobs"; then
+    cmake --build build-asan -j"$jobs" --target "${sanitized_targets[@]}"; then
     # The suites that run only sdfc's code (compiler, interpreter, physics, CPU renderer, the fuzz
     # regressions): the GL suites and the CLI and bench tests that draw run Mesa's llvmpipe inside
     # the sanitized process, many times slower, and its code is not ours. Leaks: glslang and
@@ -31,14 +38,14 @@ if [[ "${SDFC_SANITIZED:-0}" == 1 ]]; then
       LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
       ctest --output-on-failure -j"$jobs" --timeout 1800 --no-tests=error \
-        -R '^(diagnostics|ir|passes|glsl|golden|examples|catalogue|support|lipschitz|bounds|random_scene|physics|cpu_renderer|fuzz_regressions)[.]') ||
+        -R "$sanitized_regex") ||
       failed+=("sanitized test suite")
   else
     failed+=("sanitized build")
   fi
 fi
 
-fuzz_seconds="${SDFC_FUZZ_SECONDS:-0}"
+fuzz_seconds="${SDFC_FUZZ_SECONDS:-30}"
 if ((fuzz_seconds > 0)); then
   echo "test.sh: both fuzz targets for ${fuzz_seconds}s each (build-fuzz)"
   bash scripts/fuzz.sh "$fuzz_seconds" || failed+=("fuzzing")

@@ -236,6 +236,7 @@ TEST_CASE("per-pixel evaluations and steps add up to the render's statistics") {
           {"direction": [-0.5, 0.3, 0.2], "intensity": 0.5}], "shadows": ")") + shadows + R"(", "ambient_occlusion": )" +
                            (occlusion ? "true" : "false") + R"(, "march": {"normals": ")" + normals + R"("}}})");
       const int normal_evals = std::string(normals) == "central" ? 6 : 4;
+      const std::vector<glm::dvec3> light_dirs = {glm::normalize(glm::dvec3(0.6, 0.8, 0.4)), glm::normalize(glm::dvec3(-0.5, 0.3, 0.2))};
       for (RenderMode mode : {RenderMode::Shaded, RenderMode::HitMask, RenderMode::Heatmap})
         for (Precision precision : {Precision::Float, Precision::Double}) {
           INFO(normals << " normals, " << shadows << " shadows, mode " << int(mode) << ", " << name(precision));
@@ -254,12 +255,22 @@ TEST_CASE("per-pixel evaluations and steps add up to the render's statistics") {
             hits += g.t >= 0;
             // Per pixel: a miss (and every pixel of the hit mask and heat map, which compute no
             // normals) costs its march steps; a shaded hit adds the normal's samples, 5 occlusion
-            // samples, and with shadows at least one step per light's shadow ray.
+            // samples, and with shadows at least one step per shadow ray: one per light the surface
+            // faces (no ray leaves a surface facing away from its light). A light within 1e-6 of
+            // edge-on may go either way (the float normal), so it is counted for neither bound.
             int expected = g.steps;
             if (mode == RenderMode::Shaded && g.t >= 0) expected += normal_evals + (occlusion ? 5 : 0);
             bool shadowed = mode == RenderMode::Shaded && g.t >= 0 && std::string(shadows) != "none";
+            int facing = 0, edge_on = 0;
+            for (const glm::dvec3& l : light_dirs) {
+              double c = g.normal[0] * l.x + g.normal[1] * l.y + g.normal[2] * l.z;
+              facing += c > 1e-6;
+              edge_on += std::fabs(c) <= 1e-6;
+            }
             // A ray that misses the scene's box takes no step (rays are clipped to it); a hit took one.
-            wrong += (g.t >= 0 && g.steps < 1) || (shadowed ? g.evaluations < expected + 2 : g.evaluations != expected);
+            wrong += (g.t >= 0 && g.steps < 1) ||
+                     (shadowed ? g.evaluations < expected + facing || (facing + edge_on == 0 && g.evaluations != expected)
+                               : g.evaluations != expected);
             if (mode != RenderMode::Shaded) wrong += g.normal[0] != 0 || g.normal[1] != 0 || g.normal[2] != 0;
           }
           CHECK(wrong == 0);

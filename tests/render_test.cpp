@@ -126,6 +126,42 @@ TEST_CASE("the relaxed method and the shadow step cap reach the shader") {
   CHECK(has_error(e, "/render/march/shadow_steps", "a whole number from 1 to 100000"));
 }
 
+TEST_CASE("hard shadows are blocked below their own epsilon and no shadow ray leaves a surface facing away") {
+  // The setting reaches the shader, and both paths draw it alike on an example with hard shadows.
+  CHECK(full_shader(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
+      "shadows": "hard", "march": {"shadow_epsilon": 0.003}}})").find("if (h < 0.003) return 0.0;") != std::string::npos);
+  Scene primitives = scene_from(read_text(source_dir() + "/examples/primitives.json"));
+  REQUIRE(primitives.render_settings.shadows == Shadows::Hard);
+  primitives.render_settings.march.shadow_epsilon = 0.003;
+  check_gl_matches_cpu(primitives, 160, 120);
+
+  // Lit from straight below, every surface the camera above sees faces away from the light (or
+  // is edge-on to it): no shadow ray at all.
+  const std::string below = R"({"version": 1, "root": {"op": "union", "children": [
+      {"op": "translate", "offset": [0, 1.3, 0], "child": {"op": "sphere", "radius": 1}},
+      {"op": "box", "half_size": [4, 0.1, 4]}]},
+      "render": {"shading": "lit", "shadows": "hard", "lights": [{"direction": [0, -1, 0]}],
+                 "camera": {"position": [0, 9, 0.01], "target": [0, 0, 0], "fov": 60}}})";
+  Scene s = scene_from(below);
+  CompileOutput c = compile_scene(s, CompileOptions{}, "test.json");
+  render::CpuRenderStats stats;
+  render::render_cpu(c.module, s.render_settings, RenderMode::Shaded, 32, 32, &stats);
+  CHECK(stats.evaluations > 0);
+  CHECK(stats.shadow_evaluations == 0);
+  // And the shader only traces a shadow ray where the surface faces the light.
+  CHECK(full_shader(below).find("if (facing > 0.0) light += ") != std::string::npos);
+
+  // Settings that do nothing where they are say so (and the scene is still accepted).
+  DiagnosticSink sink("test.json");
+  Scene warned;
+  REQUIRE(load_scene_text(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"shading": "lit",
+      "shadows": "soft", "march": {"shadow_epsilon": 0.01, "relaxation": 1.5}}})", sink, warned));
+  CHECK(has_error(sink.all(), "/render/march/shadow_epsilon", "only with \"shadows\": \"hard\""));
+  CHECK(has_error(sink.all(), "/render/march/relaxation", "no effect with \"method\": \"sphere\""));
+  auto e = errors_of(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march": {"shadow_epsilon": 0}}})");
+  CHECK(has_error(e, "/render/march/shadow_epsilon", ""));
+}
+
 TEST_CASE("the heat map shows march steps and agrees between GL and CPU") {
   Scene s = scene_from(read_text(source_dir() + "/examples/fractal.json"));
   Images heat = render_both(s, RenderMode::Heatmap, 96, 72);

@@ -102,10 +102,10 @@ FieldSpec blend_k() {
   return flt_opt("k", 0.0, kAny, "blend radius in scene units; k <= 0 is exactly the hard operation");
 }
 
-std::vector<NodeKind> build() {
-  std::vector<NodeKind> v;
-  const std::string smooth_note =
-      "a bound (never overestimates) inside the blend region of width k; exact outside it";
+// The table is built in parts, one function each, so that no single frame holds every entry's
+// temporaries: under AddressSanitizer (no stack slot reuse) one function for all of them needed
+// more than a 64 KiB thread stack the first time a small-stack thread looked a kind up.
+[[gnu::noinline]] void add_primitives(std::vector<NodeKind>& v) {
   // ---- primitives: centred at the origin; place them with translate/rotate.
   v.push_back({KindId::Sphere, "sphere", Category::Primitive, "a ball", "length(p) - radius",
                Exactness::Exact, "", {flt("radius", kNonNegative, "radius")}});
@@ -150,6 +150,11 @@ std::vector<NodeKind> build() {
                "a regular octahedron with vertices at distance size on each axis",
                "Quilez's exact octahedron on abs(p)", Exactness::Exact, "",
                {flt("size", kNonNegative, "centre-to-vertex distance")}});
+}
+
+[[gnu::noinline]] void add_booleans_and_blends(std::vector<NodeKind>& v) {
+  const std::string smooth_note =
+      "a bound (never overestimates) inside the blend region of width k; exact outside it";
   // ---- booleans
   v.push_back({KindId::Union, "union", Category::Boolean, "everything inside any child",
                "min(d0, d1, ...)", Exactness::ExactIfChildrenExact,
@@ -170,6 +175,9 @@ std::vector<NodeKind> build() {
   v.push_back({KindId::SmoothSubtraction, "smooth_subtraction", Category::SmoothBlend,
                "the first child minus the others, with a rounded seam", "-smin(-a, b, k)", Exactness::Bound,
                smooth_note, {children(2), blend_k(), kernel()}});
+}
+
+[[gnu::noinline]] void add_transforms_and_folds(std::vector<NodeKind>& v) {
   // ---- transforms
   v.push_back({KindId::Translate, "translate", Category::Transform, "moves the child by offset",
                "child(p - offset)", Exactness::ExactIfChildrenExact, "",
@@ -217,6 +225,9 @@ std::vector<NodeKind> build() {
                {{"positions", FieldType::ArrayParam, true, {}, {}, {}, {}, 0, "name of a vec3_array param"},
                 {"combine", FieldType::Enum, false, {}, {}, {"union", "smooth_union"}, "union", 0, "how the copies combine"},
                 blend_k(), kernel(), child()}});
+}
+
+[[gnu::noinline]] void add_iteration(std::vector<NodeKind>& v) {
   // ---- iteration, expanded at compile time
   v.push_back({KindId::Iterate, "iterate", Category::Iterate,
                "expands to combine(...combine(combine(base, body_0), body_1)..., body_{count-1}), "
@@ -268,6 +279,14 @@ std::vector<NodeKind> build() {
     v[static_cast<std::size_t>(r.id)].bounds = r.rule;
     v[static_cast<std::size_t>(r.id)].bounds_doc = r.doc;
   }
+}
+
+std::vector<NodeKind> build() {
+  std::vector<NodeKind> v;
+  add_primitives(v);
+  add_booleans_and_blends(v);
+  add_transforms_and_folds(v);
+  add_iteration(v);
   return v;
 }
 

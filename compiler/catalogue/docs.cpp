@@ -129,7 +129,8 @@ nlohmann::json render_schema() {
                             {"method", {{"enum", {"sphere", "relaxed"}}}},
                             {"relaxation", number_above(1, 2, "relaxed method: the over-relaxation factor")},
                             {"shadow_max_step", number_in(0.01, 1e5, "soft shadows: the largest shadow-ray step")},
-                            {"shadow_steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}}}},
+                            {"shadow_steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}}},
+                            {"shadow_epsilon", number_above(0, 1, "hard shadows: blocked below this distance (default: epsilon)")}},
                            "march settings")}},
       "how to draw the scene: camera, shading, lights, effects, march settings");
 }

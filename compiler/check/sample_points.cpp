@@ -90,20 +90,39 @@ PointSet check_points(const Module& m, std::size_t count, std::uint64_t seed) {
   out.far = n_far;
 
   // Near the surface: Newton steps along the exact gradient from random points, then a nudge of at
-  // most 1e-3 so the points straddle the surface.
+  // most 1e-3 so the points straddle the surface. The points step together, one batched dual-number
+  // walk per step (a walk per point and step was most of a fuzz input's time); each point stops at
+  // the first step whose gradient or distance is unusable, as it would alone.
   Evaluator<Dual<double>> grad(m);
+  using D = Dual<double>;
   std::size_t remaining = count > pts.size() ? count - pts.size() : 0;
+  std::vector<glm::dvec3> starts(remaining), nudges(remaining);
   for (std::size_t i = 0; i < remaining; ++i) {
-    glm::dvec3 p = random_point(extent);
-    for (int step = 0; step < 4; ++step) {
-      DistanceGradient g = gradient_at(grad, p);
-      double gg = glm::dot(g.gradient, g.gradient);
-      if (!(gg > 1e-12) || !std::isfinite(g.distance) || std::fabs(g.distance) > 1e6) break;
-      p -= g.gradient * (g.distance / gg);
-    }
-    p += random_point(1e-3);
-    pts.push_back(p);
+    starts[i] = random_point(extent);
+    nudges[i] = random_point(1e-3);
   }
+  std::vector<bool> stepping(remaining, true);
+  std::vector<cpu::V3<D>> seeded(remaining);
+  std::vector<D> distance(remaining);
+  for (int step = 0; step < 4; ++step) {
+    for (std::size_t i = 0; i < remaining; ++i) {
+      const glm::dvec3& p = starts[i];
+      seeded[i] = {D(p.x, 1, 0, 0), D(p.y, 0, 1, 0), D(p.z, 0, 0, 1)};
+    }
+    grad.distances(seeded.data(), remaining, distance.data());
+    for (std::size_t i = 0; i < remaining; ++i) {
+      if (!stepping[i]) continue;
+      const D& d = distance[i];
+      glm::dvec3 g(d.d[0], d.d[1], d.d[2]);
+      double gg = glm::dot(g, g);
+      if (!(gg > 1e-12) || !std::isfinite(d.v) || std::fabs(d.v) > 1e6) {
+        stepping[i] = false;
+        continue;
+      }
+      starts[i] -= g * (d.v / gg);
+    }
+  }
+  for (std::size_t i = 0; i < remaining; ++i) pts.push_back(starts[i] + nudges[i]);
   out.near_surface = remaining;
   for (auto& p : pts) p = as_float(p);
   return out;

@@ -241,6 +241,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   const double factor = march_step_factor(r.march, s.lipschitz);
   const std::string safe_h = factor != 1.0 ? "h * " + f(factor) : "h";
   const std::string shadow_steps = std::to_string(r.march.shadow_steps);
+  const std::string shadow_eps = r.march.shadow_epsilon > 0.0 ? f(r.march.shadow_epsilon) : "SDFC_EPSILON";
   if (lit && r.shadows == Shadows::Hard && r.march.method == MarchMethod::Relaxed)
     text += "// Hard shadows, relaxed as sdfc_march is.\n"
             "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
@@ -253,7 +254,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "    float h = sceneSDF(ro + rd * t);\n"
             "    float r = " + safe_h + ";\n"
             "    if (sdfc_relax_back(r, t, omega, r_prev, taken)) continue;\n"
-            "    if (h < SDFC_EPSILON) return 0.0;\n"
+            "    if (h < " + shadow_eps + ") return 0.0;\n"
             "    if (!sdfc_relax_advance(r, t, omega, r_prev, taken, t_end)) break;\n"
             "  }\n"
             "  return 1.0;\n"
@@ -263,7 +264,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  float t = 0.01;\n"
             "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
             "    float h = sceneSDF(ro + rd * t);\n"
-            "    if (h < SDFC_EPSILON) return 0.0;\n"
+            "    if (h < " + shadow_eps + ") return 0.0;\n"
             "    t += " + safe_h + ";\n"
             "    if (t > " + shadow_end + ") break;\n"
             "  }\n"
@@ -339,9 +340,16 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "    vec3 light = albedo * " + ambient + ";\n";
     for (const auto& l : r.lights) {
       std::string dir = v3(normalized(l.direction));
-      std::string shadow = r.shadows == Shadows::None ? "" : " * sdfc_shadow(pos + n * 0.002, " + dir + ")";
-      text += "    light += albedo * " + v3({l.color[0] * l.intensity, l.color[1] * l.intensity, l.color[2] * l.intensity}) +
-              " * max(dot(n, " + dir + "), 0.0)" + shadow + ";\n";
+      std::string color = v3({l.color[0] * l.intensity, l.color[1] * l.intensity, l.color[2] * l.intensity});
+      if (r.shadows == Shadows::None) {
+        text += "    light += albedo * " + color + " * max(dot(n, " + dir + "), 0.0);\n";
+        continue;
+      }
+      // A surface facing away from the light gets none of it, shadowed or not: no shadow ray there.
+      text += "    {\n"
+              "      float facing = dot(n, " + dir + ");\n"
+              "      if (facing > 0.0) light += albedo * " + color + " * facing * sdfc_shadow(pos + n * 0.002, " + dir + ");\n"
+              "    }\n";
     }
     text += "    color = light;\n";
   }

@@ -155,7 +155,7 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
     const auto& m = block["march"];
     std::string mp = ptr + "/march";
     r.keys(m, mp, {"max_steps", "epsilon", "epsilon_mode", "max_distance", "normals", "normal_step", "step_scale", "method", "relaxation",
-                   "shadow_max_step", "shadow_steps"});
+                   "shadow_max_step", "shadow_steps", "shadow_epsilon"});
     r.integer(m, mp, "max_steps", out.march.max_steps, 1, 100000);
     r.number(m, mp, "epsilon", out.march.epsilon, 0, 1, true);
     r.choice(m, mp, "epsilon_mode", out.march.epsilon_mode, {{"absolute", EpsilonMode::Absolute}, {"relative", EpsilonMode::Relative}});
@@ -168,6 +168,9 @@ bool read_render_settings(const nlohmann::json& block, DiagnosticSink& sink, Ren
     r.number(m, mp, "relaxation", out.march.relaxation, 1, 2, true);
     r.number(m, mp, "shadow_max_step", out.march.shadow_max_step, 0.01, 1e5);
     r.integer(m, mp, "shadow_steps", out.march.shadow_steps, 1, 100000);
+    r.number(m, mp, "shadow_epsilon", out.march.shadow_epsilon, 0, 1, true);
+    if (m.contains("shadow_epsilon") && out.shadows != Shadows::Hard)
+      sink.warning(mp + "/shadow_epsilon", "shadow_epsilon has an effect only with \"shadows\": \"hard\"", "\"shadows\": \"hard\"");
     if (m.contains("relaxation") && out.march.method != MarchMethod::Relaxed)
       sink.warning(mp + "/relaxation", "relaxation has no effect with \"method\": \"sphere\"", "\"method\": \"relaxed\"");
   }

@@ -52,6 +52,10 @@ struct MarchSettings {
   double shadow_max_step = 2.0;
   // Steps per shadow ray (hard and soft).
   int shadow_steps = 128;
+  // Hard shadows: a shadow ray is blocked where the distance is below it (absolute). 0, the default,
+  // means the march's epsilon, as before the setting existed.
+  double shadow_epsilon = 0.0;
+  double hard_shadow_epsilon() const { return shadow_epsilon > 0.0 ? shadow_epsilon : epsilon; }
 };
 
 struct RenderSettings {

@@ -284,10 +284,13 @@ class RowRenderer {
     const bool soft = r_.shadows == Shadows::Soft;
     const T k = static_cast<T>(r_.shadow_softness), max_distance = static_cast<T>(r_.march.max_distance);
     const T max_step = static_cast<T>(static_cast<float>(r_.march.shadow_max_step));  // the shader's float literal
+    const T shadow_epsilon = static_cast<T>(r_.march.hard_shadow_epsilon());
     // Shadow rays end where they leave the scene's box; one that misses it is lit.
     std::vector<T> t_end(pos.size(), max_distance);
     std::vector<std::size_t> active;
     for (std::size_t i = 0; i < pos.size(); ++i) {
+      // As the shader: no shadow ray from a surface that faces away from the light (its light is 0).
+      if (!(cpu::dot(n[i], dir) > T(0))) continue;
       T t_start = T(0);
       if (clip_.empty() || clip_ray(ro[i], dir, t_start, t_end[i])) active.push_back(i);
     }
@@ -311,7 +314,7 @@ class RowRenderer {
             active[kept++] = j;
             continue;
           }
-          if (h[a] < static_cast<T>(r_.march.epsilon)) {
+          if (h[a] < shadow_epsilon) {
             res[j] = T(0);
             continue;
           }

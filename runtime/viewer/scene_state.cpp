@@ -12,7 +12,8 @@ bool same_march(const MarchSettings& a, const MarchSettings& b) {
   return a.max_steps == b.max_steps && a.epsilon == b.epsilon && a.epsilon_mode == b.epsilon_mode &&
          a.max_distance == b.max_distance && a.normals == b.normals && a.normal_step == b.normal_step &&
          a.step_scale == b.step_scale && a.method == b.method && a.relaxation == b.relaxation &&
-         a.shadow_max_step == b.shadow_max_step && a.shadow_steps == b.shadow_steps;
+         a.shadow_max_step == b.shadow_max_step && a.shadow_steps == b.shadow_steps &&
+         a.shadow_epsilon == b.shadow_epsilon;
 }
 
 // Whether param `index` feeds a Count field anywhere: such a param is a whole number by validation,

@@ -255,6 +255,13 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
       m.shadow_steps = std::clamp(m.shadow_steps, 1, 100000);
       r.recompile = true;
     }
+    if (state.has_shadows() && !state.has_soft_shadows()) {
+      float eps = static_cast<float>(m.hard_shadow_epsilon());
+      if (ImGui::SliderFloat("shadow epsilon", &eps, 1e-6f, 0.1f, "%.1e", ImGuiSliderFlags_Logarithmic)) {
+        m.shadow_epsilon = std::clamp(static_cast<double>(eps), 1e-7, 1.0);
+        r.recompile = true;
+      }
+    }
     if (state.has_soft_shadows()) {
       float cap = static_cast<float>(m.shadow_max_step);
       if (ImGui::SliderFloat("shadow max step", &cap, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
