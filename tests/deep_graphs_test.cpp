@@ -29,9 +29,24 @@ namespace {
 //  - our stages alone (read, validate, lower, optimize, analyses, emit, print, evaluate), without
 //    glslang, on 64 KiB. They ran at depth 1,000 on 20 KiB in a RelWithDebInfo build (below that,
 //    glibc's lazy symbol binding, which saves the vector registers on the stack, does not fit);
-//    64 KiB leaves room for sanitizer and debug builds' larger frames.
-constexpr std::size_t kSmallStack = 256 * 1024;
-constexpr std::size_t kTinyStack = 64 * 1024;
+//    64 KiB leaves room for debug builds' larger frames.
+//  Under AddressSanitizer every frame is several times larger (each local its own slot and
+//  redzones): the emitter's per-kind coroutine body alone takes most of 64 KiB there, though the
+//  native stack holds only the driver and one coroutine (support/task.h). Sanitized builds get 4
+//  times the sizes; the normal build holds the stages to the sizes above.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kSanitizerStackScale = 4;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kSanitizerStackScale = 4;
+#else
+constexpr std::size_t kSanitizerStackScale = 1;
+#endif
+#else
+constexpr std::size_t kSanitizerStackScale = 1;
+#endif
+constexpr std::size_t kSmallStack = 256 * 1024 * kSanitizerStackScale;
+constexpr std::size_t kTinyStack = 64 * 1024 * kSanitizerStackScale;
 
 // Runs f on a thread with a stack of `bytes`, and rethrows on the caller's thread what it threw
 // (Catch2's assertions are not used on that thread: results come back as values).

@@ -285,18 +285,17 @@ TEST_CASE("a body drives a vec3 param: it falls and the param follows", "[physic
   CHECK(end[0].first == 0);                          // the param's index
   CHECK(std::abs(end[0].second[1] - 0.5) < 0.05);    // resting on the floor at its radius
   CHECK(w->state_json().find("\"drives\": \"ball\"") != std::string::npos);
-  // The CLI: simulate reports the body, and render --time draws with it on both paths.
+  // The CLI: simulate reports the body, and render --time --cpu draws with it (the GL path draws it
+  // in render_test.cpp: this suite runs under the sanitizers, without Mesa).
   std::string path = (std::filesystem::temp_directory_path() / "sdfc-bound-body.json").string();
   std::ofstream(path) << kBoundScene;
   auto sim = test::run_sdfc("simulate " + path + " --steps 600");
   CHECK(sim.exit_code == 0);
   CHECK(sim.out.find("\"drives\": \"ball\"") != std::string::npos);
-  for (const char* how : {"", " --cpu"}) {
-    auto r = test::run_sdfc("render " + path + " -o " + path + ".png --width 32 --height 24 --time 3 --stats" + how);
-    INFO(r.err);
-    CHECK(r.exit_code == 0);
-    CHECK(r.err.find("physics: 1 bodies") != std::string::npos);
-  }
+  auto r = test::run_sdfc("render " + path + " -o " + path + ".png --width 32 --height 24 --time 3 --stats --cpu");
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("physics: 1 bodies") != std::string::npos);
 }
 
 TEST_CASE("bound bodies are validated", "[physics]") {

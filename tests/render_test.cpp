@@ -2,6 +2,9 @@
 // the heat map, and the effects rule: a scene's shader holds code only for the effects it enables.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "render/cpu_renderer.h"
 #include "support/gl_fixture.h"
 #include "support/test_util.h"
@@ -160,6 +163,24 @@ TEST_CASE("hard shadows are blocked below their own epsilon and no shadow ray le
   CHECK(has_error(sink.all(), "/render/march/relaxation", "no effect with \"method\": \"sphere\""));
   auto e = errors_of(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"march": {"shadow_epsilon": 0}}})");
   CHECK(has_error(e, "/render/march/shadow_epsilon", ""));
+}
+
+TEST_CASE("render --time draws a body-driven param on the GL path as on the CPU path") {
+  // A sphere placed by a vec3 param that a physics body drives: after 3 s it rests on the floor.
+  const std::string path = (std::filesystem::temp_directory_path() / "sdfc-bound-body-gl.json").string();
+  std::ofstream(path) << R"({"version": 1,
+    "params": {"ball": {"type": "vec3", "default": [0, 3, 0]}},
+    "physics": {"box": {"min": [-2, 0, -2], "max": [2, 4, 2]}, "bodies": [{"drives": "ball", "radius": 0.5, "restitution": 0}]},
+    "root": {"op": "translate", "offset": {"param": "ball"}, "child": {"op": "sphere", "radius": 0.5}}})";
+  for (const char* how : {"", " --cpu"}) {
+    const std::string png = path + (*how ? ".cpu.png" : ".gl.png");
+    std::filesystem::remove(png);
+    RunResult r = run_sdfc("render " + path + " -o " + png + " --width 32 --height 24 --time 3 --stats" + how);
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.find("physics: 1 bodies, 360 steps to t=3") != std::string::npos);
+    CHECK(std::filesystem::exists(png));
+  }
 }
 
 TEST_CASE("the heat map shows march steps and agrees between GL and CPU") {

@@ -8,7 +8,10 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SDFC_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++-14")
 endif()
 
-set(SDFC_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+# -fno-sanitize=function: clang 14 cannot assemble UBSan's function-type check together with
+# coverage instrumentation in files with coroutines (the emitter's: "Cannot represent a difference
+# across sections"); that check guards calls through mistyped function pointers, which sdfc makes none of.
+set(SDFC_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize=function -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 
 get_target_property(sdfc_compiler_dir sdfc_compiler SOURCE_DIR)
 get_target_property(sdfc_compiler_sources sdfc_compiler SOURCES)
