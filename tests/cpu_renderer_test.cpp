@@ -263,9 +263,9 @@ TEST_CASE("per-pixel evaluations and steps add up to the render's statistics") {
             bool shadowed = mode == RenderMode::Shaded && g.t >= 0 && std::string(shadows) != "none";
             int facing = 0, edge_on = 0;
             for (const glm::dvec3& l : light_dirs) {
-              double c = g.normal[0] * l.x + g.normal[1] * l.y + g.normal[2] * l.z;
-              facing += c > 1e-6;
-              edge_on += std::fabs(c) <= 1e-6;
+              double cosine = g.normal[0] * l.x + g.normal[1] * l.y + g.normal[2] * l.z;
+              facing += cosine > 1e-6;
+              edge_on += std::fabs(cosine) <= 1e-6;
             }
             // A ray that misses the scene's box takes no step (rays are clipped to it); a hit took one.
             wrong += (g.t >= 0 && g.steps < 1) ||

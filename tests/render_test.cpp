@@ -79,7 +79,7 @@ TEST_CASE("every example renders the same on both paths with the relaxed march a
     Scene s = scene_from(read_text(path));
     s.render_settings.march.method = MarchMethod::Relaxed;
     s.render_settings.march.relaxation = 1.8;
-    s.render_settings.march.shadow_max_step = 4.0;
+    s.render_settings.march.shadow_max_step = 8.0;
     check_gl_matches_cpu(s, 160, 120);
   }
 }

@@ -46,10 +46,11 @@ struct MarchSettings {
   // points overlap; from the first that do not, the march steps back and goes on with the safe step.
   double relaxation = 1.6;
   // Soft shadows: each shadow step is the distance clamped to [0.01, shadow_max_step]; the cap keeps
-  // the penumbra's sampling fine where a shadow ray passes a surface. 2 rather than the 0.5 of
-  // Quilez's formulation: on the fractal it cuts the shadow evaluations from 21.0 to 11.3 per pixel
-  // at the reference's same colour error, on symmetry from 12.3 to 10.6 (docs/benchmarks.md, section 2).
-  double shadow_max_step = 2.0;
+  // the penumbra's sampling fine where a shadow ray passes a surface. 4 rather than the 0.5 of
+  // Quilez's formulation: on the fractal it cuts the shadow evaluations from 21.0 to 10.2 per pixel
+  // at the reference's same colour error, on symmetry from 12.2 to 10.6; 2 gave 11.2 and 10.6, and
+  // larger caps under 2% more (docs/benchmarks.md, section 2).
+  double shadow_max_step = 4.0;
   // Steps per shadow ray (hard and soft).
   int shadow_steps = 128;
   // Hard shadows: a shadow ray is blocked where the distance is below it (absolute). 0, the default,

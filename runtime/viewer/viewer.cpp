@@ -256,9 +256,9 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
       r.recompile = true;
     }
     if (state.has_shadows() && !state.has_soft_shadows()) {
-      float eps = static_cast<float>(m.hard_shadow_epsilon());
-      if (ImGui::SliderFloat("shadow epsilon", &eps, 1e-6f, 0.1f, "%.1e", ImGuiSliderFlags_Logarithmic)) {
-        m.shadow_epsilon = std::clamp(static_cast<double>(eps), 1e-7, 1.0);
+      float shadow_eps = static_cast<float>(m.hard_shadow_epsilon());
+      if (ImGui::SliderFloat("shadow epsilon", &shadow_eps, 1e-6f, 0.1f, "%.1e", ImGuiSliderFlags_Logarithmic)) {
+        m.shadow_epsilon = std::clamp(static_cast<double>(shadow_eps), 1e-7, 1.0);
         r.recompile = true;
       }
     }
