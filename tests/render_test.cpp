@@ -165,7 +165,7 @@ TEST_CASE("hard shadows are blocked below their own epsilon and no shadow ray le
   CHECK(has_error(e, "/render/march/shadow_epsilon", ""));
 }
 
-TEST_CASE("render --time draws a body-driven param on the GL path as on the CPU path") {
+TEST_CASE("render --time draws a body-driven param on the GL path and on the CPU path") {
   // A sphere placed by a vec3 param that a physics body drives: after 3 s it rests on the floor.
   const std::string path = (std::filesystem::temp_directory_path() / "sdfc-bound-body-gl.json").string();
   std::ofstream(path) << R"({"version": 1,
