@@ -4,7 +4,7 @@
 # AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/), and a short run of both fuzz targets
 # (scripts/fuzz.sh, build-fuzz/). Every stage runs; the script fails if any did.
 #   SDFC_SANITIZED=0        skips the sanitized suites (default 1)
-#   SDFC_FUZZ_SECONDS=N     fuzzes each target for N seconds (default 30; 0 skips the fuzzing)
+#   SDFC_FUZZ_SECONDS=N     fuzzes each target for N seconds (default 30, at most 20,000 inputs from seed 1; 0 skips it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -48,7 +48,10 @@ fi
 fuzz_seconds="${SDFC_FUZZ_SECONDS:-30}"
 if ((fuzz_seconds > 0)); then
   echo "test.sh: both fuzz targets for ${fuzz_seconds}s each (build-fuzz)"
-  bash scripts/fuzz.sh "$fuzz_seconds" || failed+=("fuzzing")
+  # A fixed seed and at most 20,000 inputs per target: the same inputs on every run (a prefix of
+  # them where the time runs out first), checked clean by hand, so CI fails on a change, not on luck.
+  # Campaigns (docs/fuzzing.md) run random seeds for hours.
+  bash scripts/fuzz.sh "$fuzz_seconds" -- -seed=1 -runs=20000 || failed+=("fuzzing")
 fi
 
 if ((${#failed[@]})); then
