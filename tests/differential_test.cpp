@@ -48,6 +48,7 @@ TEST_CASE("every example passes the differential check") {
     require_within_policy(r.shader);
     require_within_policy(r.float_interpreter);
     require_within_policy(r.unoptimized);
+    CHECK(r.shader.unresolvable == 0);  // every example is within float's resolution of its cells
     CHECK(pts.near_surface > 10000);
   }
 }
@@ -245,4 +246,50 @@ TEST_CASE("a path-following budget still catches a wrong shader near a far-trans
   for (double dx : {-2.0, -1.5, 0.0, 1.25, 2.0}) pts.push_back({1000000.0 + dx, 0.5, 0});
   DifferentialReport r = compare_to_reference(optimized(right), pts, shader_distances(wrong, pts), "wrong shader");
   CHECK(r.outside == pts.size());  // the old budget there (6.7 units) let all of them pass
+}
+
+// Issue 11, found by the eval fuzzer (tests/fuzz/regressions/eval/eval-tiny-period-far-point.bin):
+// a repeat of period 0.001 in y around a repeat_finite whose cell border lies at the outer cell's
+// centre. At |y| = 4550 float's spacing is 0.0005, so no float evaluation can place the point in its
+// cell, and the double field jumps by 0.58 inside one float step: such points are counted apart, not
+// compared (a NaN there still fails), and points float can resolve are held to the budget as before.
+TEST_CASE("points float cannot place in a repetition cell are reported apart") {
+  auto scene_with_period_y = [](double period_y) {
+    json j = json::parse(R"({"version": 1, "root": {"op": "repeat", "period": [1.608, 0.001, 2.196],
+        "child": {"op": "repeat_finite", "period": 1.55, "count": [3, 4, 2],
+          "child": {"op": "capsule", "a": [0.3, -0.2, 0.1], "b": [-0.1, 0.5, 0.2], "radius": 0.2}}}})");
+    j["root"]["period"][1] = period_y;
+    return optimized(scene_from(j.dump()));
+  };
+  Module tiny = scene_with_period_y(0.001);
+  TolerancePolicy t = tolerance_policy(tiny);
+  const glm::dvec3 far(809.848f, -4550.18f, 2166.01f), near(0.3f, 0.2f, 0.1f);
+  CHECK_FALSE(t.resolvable(far));
+  CHECK(t.resolvable(near));
+  // 8 ulp of the point's magnitude reach half of 0.001 at |p| = 2^19 / 1000 = 524: a point at 400
+  // is resolvable, one at 700 is not (the criterion, spec/tolerance.md).
+  CHECK(t.resolvable({0.25, 400.0, 0.5}));
+  CHECK_FALSE(t.resolvable({0.25, 700.0, 0.5}));
+  // The same far point with a period float can resolve there (0.5 against a spacing of 0.0005).
+  CHECK(tolerance_policy(scene_with_period_y(0.5)).resolvable(far));
+  // A repeat_finite's borders end at (count - 1) * period / 2: past them its fold is a shift.
+  Module finite = optimized(scene_from(R"({"version": 1, "root": {"op": "translate", "offset": [0, 0, 0],
+      "child": {"op": "repeat_finite", "period": [0.002, 1, 1], "count": [5, 1, 1], "child": {"op": "sphere", "radius": 0.0005}}}})"));
+  CHECK(tolerance_policy(finite).resolvable({3000.0, 0.0, 0.0}));
+
+  std::vector<glm::dvec3> pts = {near, far, {0.25, 700.0, 0.5}, {1.0, -0.5, 0.25}};
+  std::vector<double> tested = float_distances(tiny, pts);
+  DifferentialReport r = compare_to_reference(tiny, pts, tested, "float interpreter");
+  INFO(r.summary());
+  CHECK(r.ok());
+  CHECK(r.unresolvable == 2);
+  CHECK(r.summary().find("2 not compared") != std::string::npos);
+  // Not compared is not "anything goes": a wrong value at a resolvable point still fails, and NaN
+  // fails everywhere.
+  tested[0] += 0.01;
+  tested[1] = NAN;
+  r = compare_to_reference(tiny, pts, tested, "broken interpreter");
+  CHECK(r.outside == 2);
+  CHECK(r.non_finite == 1);
+  CHECK(r.unresolvable == 1);
 }

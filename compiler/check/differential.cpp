@@ -21,6 +21,9 @@ std::string DifferentialReport::summary() const {
                   std::to_string(outside) + " outside the budget";
   if (non_finite) s += " (" + std::to_string(non_finite) + " NaN or Inf)";
   if (rescued_by_neighbour) s += ", " + std::to_string(rescued_by_neighbour) + " within it only at a neighbour (field jumps)";
+  if (unresolvable)
+    s += ", " + std::to_string(unresolvable) +
+         " not compared (a repetition's period is below twice float's error of the point there: float cannot place it in its cell)";
   s += "\n  worst: error " + fmt(worst.error) + " at (" + fmt(worst.point.x) + ", " + fmt(worst.point.y) + ", " +
        fmt(worst.point.z) + "), reference " + fmt(worst.reference) + ", tested " + fmt(worst.tested) + ", budget " +
        fmt(worst.budget) + " (" + fmt(worst.budget > 0 ? 100.0 * worst.error / worst.budget : 0.0) + "% of budget)";
@@ -48,11 +51,16 @@ DifferentialReport compare_to_reference(const Module& m, const Module& tested_mo
   for (const auto& p : points) pts.push_back({p.x, p.y, p.z});
   std::vector<double> expected(points.size());
   ref.distances_parallel(pts.data(), pts.size(), expected.data());
-  const std::vector<double> budgets = r.policy.budgets(points, expected);
+  std::vector<char> unresolved;
+  const std::vector<double> budgets = r.policy.budgets(points, expected, 0, &unresolved);
   double worst_ratio = -1;
   for (std::size_t i = 0; i < points.size(); ++i) {
     PointResult pr{points[i], expected[i], tested[i], std::fabs(tested[i] - expected[i]), budgets[i]};
     bool finite = std::isfinite(pr.reference) && std::isfinite(pr.tested);
+    if (finite && unresolved[i]) {
+      ++r.unresolvable;  // no float answer is wrong here (TolerancePolicy::resolvable); NaN still is
+      continue;
+    }
     bool pass = finite && pr.error <= pr.budget;
     if (finite && !pass) {
       double delta = 4.0 * std::ldexp(1.0, -23) * r.policy.magnitude(points[i]);

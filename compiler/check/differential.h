@@ -21,6 +21,7 @@ struct DifferentialReport {
   std::size_t outside = 0;          // points outside the budget (non-finite ones included)
   std::size_t non_finite = 0;       // NaN or Inf on either side
   std::size_t rescued_by_neighbour = 0;  // within budget only at a neighbour (the field jumps there)
+  std::size_t unresolvable = 0;     // finite, but beyond float's resolution of a repetition cell (not compared)
   PointResult worst;                // the point with the largest error / budget
   bool ok() const { return outside == 0; }
   std::string summary() const;
@@ -32,7 +33,9 @@ struct DifferentialReport {
 // discontinuous (a repetition cell border), when tested is within budget of the reference at one of
 // the 26 neighbours p + delta s, s in {-1, 0, 1}^3 (a point can be on the borders of several axes),
 // delta = 4 * 2^-23 * M(p), M(p) the largest magnitude on the walked paths: float rounding inside
-// the shader moves a point by that much, so either side of a jump is a correct float answer.
+// the shader moves a point by that much, so either side of a jump is a correct float answer. Points
+// that float cannot place in a repetition's cell (TolerancePolicy::resolvable) are counted apart and
+// not compared, unless a side is NaN or infinite.
 DifferentialReport compare_to_reference(const Module& reference_module, const Module& tested_module,
                                         const std::vector<glm::dvec3>& points, const std::vector<double>& tested,
                                         const std::string& tested_name);

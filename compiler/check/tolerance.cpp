@@ -74,29 +74,31 @@ class Walker {
 
   struct Result {
     double w, magnitude;
+    bool unresolved;  // a repetition on a walked path cannot place the point in its cell in float
   };
 
-  Result run(const glm::dvec3& p) {
+  // `rounding`: how far the float point is from p before the evaluation starts.
+  Result run(const glm::dvec3& p, double rounding) {
     ++epoch_;
     branches_.clear();
     frames_.clear();
-    enter(b_.module.root, V3d(p.x, p.y, p.z));
-    Result last{0, 0};
+    enter(b_.module.root, V3d(p.x, p.y, p.z), rounding);
+    Result last{0, 0, false};
     while (!frames_.empty()) {
       Frame& f = frames_.back();
       if (f.next < f.end) {
         const Branch br = branches_[f.next];
         const Memo& m = memo_[br.child];
-        if (m.epoch == epoch_ && m.q.x == br.q.x && m.q.y == br.q.y && m.q.z == br.q.z) {
-          fold(f, br, {m.w, m.magnitude});
+        if (m.epoch == epoch_ && m.q.x == br.q.x && m.q.y == br.q.y && m.q.z == br.q.z && m.moved == br.moved) {
+          fold(f, br, {m.w, m.magnitude, m.unresolved});
           continue;
         }
-        enter(br.child, br.q);
+        enter(br.child, br.q, br.moved);
         continue;
       }
-      Result r{f.own + f.best, f.magnitude};
+      Result r{f.own + f.best, f.magnitude, f.unresolved};
       Memo& m = memo_[f.id];
-      m = {epoch_, f.q, r.w, r.magnitude};
+      m = {epoch_, f.q, f.moved, r.w, r.magnitude, r.unresolved};
       branches_.resize(f.begin);
       frames_.pop_back();
       if (frames_.empty()) {
@@ -113,18 +115,23 @@ class Walker {
   struct Branch {
     NodeId child;
     V3d q;
+    double moved;  // how far float rounding may have moved q (in q's units)
     double factor, extra;
   };
   struct Frame {
     NodeId id;
     V3d q;
+    double moved;
     double own, best, magnitude;
+    bool unresolved;
     std::size_t begin, end, next;
   };
   struct Memo {
     std::uint64_t epoch = 0;
     V3d q;
+    double moved = 0;
     double w = 0, magnitude = 0;
+    bool unresolved = false;
   };
 
   const PathBudget& b_;
@@ -136,21 +143,34 @@ class Walker {
   static void fold(Frame& f, const Branch& br, Result r) {
     f.best = std::max(f.best, br.extra + br.factor * r.w);
     f.magnitude = std::max(f.magnitude, br.factor * r.magnitude);
+    f.unresolved = f.unresolved || r.unresolved;
     ++f.next;
   }
 
   const std::vector<double>& val(NodeId v) const { return b_.values[v]; }
   V3d v3(NodeId v) const { return {val(v)[0], val(v)[1], val(v)[2]}; }
 
-  void enter(NodeId id, const V3d& q) {
+  // A fold cannot place a point in its cell when the point's float error `moved` reaches half its
+  // period c along an axis that has cell borders there: any phase in the cell, on either side of a
+  // border, is then a float answer, and a child that jumps at its own borders (a repeat of a
+  // repeat) can take any of its values (the eval fuzzer: period 0.001 at |y| = 4550, where float's
+  // spacing is 0.0005). `span`: how far from 0 the borders reach (infinite for `repeat`).
+  static bool unresolvable(double x, double c, double moved, double span) {
+    return c > 0.0 && moved >= 0.5 * c && std::fabs(x) - moved < span;
+  }
+
+  void enter(NodeId id, const V3d& q, double moved) {
     const Node& n = b_.module.node(id);
     const double mq = max_abs(q);
     const double c = b_.largest[id], e = b_.error[id];
     double m = 1.0 + mq + c;  // M(X, q)
     double sens = 2.0;
+    double moved_scale = 1.0;  // the children's point is q / s below a scale
+    bool maps_point = true;    // false for the nodes that hand their point on as it is
+    V3d period(0.0), span(INFINITY);  // a fold's periods and how far its borders reach
     std::size_t begin = branches_.size();
     auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double extra = 0.0) {
-      branches_.push_back({kid, to, factor, extra});
+      branches_.push_back({kid, to, 0.0, factor, extra});
     };
     switch (n.kind()) {
       case KindId::Translate: {
@@ -172,6 +192,7 @@ class Walker {
       case KindId::Scale: {
         double s = val(n.args[0])[0];
         sens = s != 0.0 ? 3.0 * (1.0 + mq) / std::fabs(s) : 0.0;
+        moved_scale = s != 0.0 ? 1.0 / std::fabs(s) : 0.0;
         branch(n.kids[0], q / s, std::fabs(s));
         break;
       }
@@ -185,11 +206,17 @@ class Walker {
       }
       case KindId::Repeat: {
         V3d p = v3(n.args[0]);
+        period = p;
         branch(n.kids[0], V3d(cpu::repeat_axis(q.x, p.x), cpu::repeat_axis(q.y, p.y), cpu::repeat_axis(q.z, p.z)));
         break;
       }
       case KindId::RepeatFinite: {
         V3d s = v3(n.args[0]), k = v3(n.args[1]);
+        // Borders between the k cells lie within (k - 1) s / 2 of 0; past them the fold is a shift.
+        for (int a = 0; a < 3; ++a) {
+          period[a] = k[a] >= 2.0 ? s[a] : 0.0;
+          span[a] = 0.5 * (k[a] - 1.0) * s[a];
+        }
         branch(n.kids[0], V3d(cpu::repeat_finite_axis(q.x, s.x, k.x), cpu::repeat_finite_axis(q.y, s.y, k.y),
                               cpu::repeat_finite_axis(q.z, s.z, k.z)));
         break;
@@ -206,10 +233,17 @@ class Walker {
         break;
       }
       default:
+        maps_point = false;
         for (NodeId kid : n.kids) branch(kid, q);  // booleans, blends, round, onion; leaves have none
     }
     double own = 8.0 * kUlp * m + sens * e + std::ldexp(1.0, -11) * static_cast<double>(b_.rotations[id]) * (1.0 + mq);
-    frames_.push_back({id, q, own, 0.0, m, begin, branches_.size(), begin});
+    // A node that maps the point moves its children's point by at most what it can move its own
+    // result (the mappings have Lipschitz factor 1), divided by |s| below a scale.
+    const double moved_here = maps_point ? moved + own : moved;
+    bool unresolved = false;
+    for (int a = 0; a < 3; ++a) unresolved = unresolved || unresolvable(q[a], period[a], moved_here, span[a]);
+    for (std::size_t i = begin; i < branches_.size(); ++i) branches_[i].moved = moved_here * moved_scale;
+    frames_.push_back({id, q, moved, own, 0.0, m, unresolved, begin, branches_.size(), begin});
   }
 };
 
@@ -219,9 +253,16 @@ double TolerancePolicy::budget(const glm::dvec3& p, double reference) const {
   return budgets({p}, {reference}, 1)[0];
 }
 
+bool TolerancePolicy::resolvable(const glm::dvec3& p) const {
+  std::vector<char> unresolved;
+  budgets({p}, {0.0}, 1, &unresolved);
+  return !unresolved[0];
+}
+
 std::vector<double> TolerancePolicy::budgets(const std::vector<glm::dvec3>& points, const std::vector<double>& reference,
-                                             unsigned threads) const {
+                                             unsigned threads, std::vector<char>* unresolved) const {
   std::vector<double> out(points.size());
+  if (unresolved) unresolved->assign(points.size(), 0);
   auto work = [&](std::size_t begin, std::size_t end) {
     Walker w(*paths);
     for (std::size_t i = begin; i < end; ++i) {
@@ -229,7 +270,9 @@ std::vector<double> TolerancePolicy::budgets(const std::vector<glm::dvec3>& poin
       double ref = i < reference.size() && std::isfinite(reference[i]) ? std::fabs(reference[i]) : 0.0;
       double rounding = std::max({std::fabs(double(float(p.x)) - p.x), std::fabs(double(float(p.y)) - p.y),
                                   std::fabs(double(float(p.z)) - p.z)});
-      out[i] = 32.0 * kUlp * (1.0 + ref) + 2.0 * rounding + w.run(p).w;
+      Walker::Result r = w.run(p, rounding);
+      out[i] = 32.0 * kUlp * (1.0 + ref) + 2.0 * rounding + r.w;
+      if (unresolved) (*unresolved)[i] = r.unresolved;
     }
   };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -250,7 +293,7 @@ std::vector<double> TolerancePolicy::budgets(const std::vector<glm::dvec3>& poin
 
 double TolerancePolicy::magnitude(const glm::dvec3& p) const {
   Walker w(*paths);
-  return w.run(p).magnitude;
+  return w.run(p, 0.0).magnitude;
 }
 
 TolerancePolicy tolerance_policy(const Module& m) {

@@ -30,9 +30,15 @@ struct TolerancePolicy {
   //               (rotation matrices, plane normals), 3 (1 + |q|) / |s| for scale factors, 2 else.
   // |v| is the largest component. See spec/tolerance.md.
   double budget(const glm::dvec3& p, double reference) const;
-  // The same at many points (the reference values beside them), over `threads` threads (0: all).
+  // The same at many points (the reference values beside them), over `threads` threads (0: all);
+  // `unresolved`, when given, gets 1 for each point no float evaluation can place (resolvable).
   std::vector<double> budgets(const std::vector<glm::dvec3>& points, const std::vector<double>& reference,
-                              unsigned threads = 0) const;
+                              unsigned threads = 0, std::vector<char>* unresolved = nullptr) const;
+  // Whether float can place p in the cells of every repetition on its walked paths: false where the
+  // point's float error (what the walk's nodes may move it by, as in own() above) reaches half of a
+  // fold's period along an axis with cell borders there. Such points are beyond what any float
+  // evaluation can promise (the cell, and so the value, is arbitrary) and are reported apart.
+  bool resolvable(const glm::dvec3& p) const;
   // The largest magnitude on the walked paths at p (factor times M): the distance float rounding
   // inside the evaluation can move a point, in ulps of it (the neighbours of differential.h).
   double magnitude(const glm::dvec3& p) const;
