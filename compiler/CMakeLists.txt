@@ -20,6 +20,7 @@ add_library(sdfc_compiler STATIC
   passes/lipschitz.cpp
   passes/bounds.cpp
   passes/culling.cpp
+  passes/without_params.cpp
   passes/pipeline.cpp
   eval/eval.cpp
   check/tolerance.cpp

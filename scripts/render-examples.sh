@@ -6,5 +6,7 @@ for scene in examples/*.json; do
   name=$(basename "$scene" .json)
   build/sdfc render "$scene" -o "docs/images/$name.png" --width 480 --height 360
 done
+# The marbles after 2.5 s of Bullet (a seeded impulse at the start), in and around their bowl.
+build/sdfc render examples/marble_bowl.json -o docs/images/marble_bowl.png --width 480 --height 360 --time 2.5
 build/sdfc render examples/fractal.json -o docs/images/fractal.heatmap.png --width 480 --height 360 --heatmap
 ls -l docs/images

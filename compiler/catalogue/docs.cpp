@@ -142,6 +142,7 @@ nlohmann::json physics_schema() {
        {"time_step", number_above(0, 0.1, "fixed step, seconds")},
        {"max_steps_per_advance", {{"type", "integer"}, {"minimum", 1}}},
        {"box", object_of({{"min", triple("lower corner")}, {"max", triple("upper corner")}}, "the invisible walls")},
+       {"collide_with_scene", {{"type", "boolean"}, {"description", "bodies also collide with the scene's static geometry (default false)"}}},
        {"balls", object_of({{"positions", {{"type", "string"}, {"description", "the vec3_array param the centres drive"}}},
                             {"count", {{"type", "integer"}, {"minimum", 0}}},
                             {"radius", {{"type", "number"}, {"exclusiveMinimum", 0}, {"description", "collision radius"}}},

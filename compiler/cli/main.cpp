@@ -47,13 +47,15 @@ Usage:
                                  per pixel; --cpu renders the same image with the float interpreter;
                                  --time simulates the scene's physics block up to T seconds (seed S,
                                  default 1) and draws the bodies where they are then; --stats also
-                                 prints "physics: none" or "physics: N bodies"; --no-cull draws
-                                 without bounds culling and ray clipping, for comparison
-  sdfc simulate SCENE --steps N [--seed S] [--impulse-every K]
+                                 prints "physics: none" or the bodies, steps, contacts and scene
+                                 queries; --no-cull draws without bounds culling and ray clipping
+  sdfc simulate SCENE --steps N [--seed S] [--impulse-every K] [--stats]
                                  run the scene's physics alone for N fixed steps (a random impulse on
                                  every ball at step 0, and every K steps if K > 0; seed S, default 1)
                                  and print the final body positions and velocities as JSON (17
-                                 significant digits: the same scene, steps and seed print the same bytes)
+                                 significant digits: the same scene, steps and seed print the same
+                                 bytes); --stats prints to stderr the contacts, resets and, with
+                                 physics.collide_with_scene, the scene queries per step
   sdfc view SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]
                                  open the scene in a window (GLFW, OpenGL 4.1): orbit with the left mouse
                                  button, zoom with the wheel, fly with WASD (Q/E down/up, shift faster),
@@ -392,6 +394,19 @@ int cmd_fuzz(int argc, char** argv) {
   return kExitOk;
 }
 
+// What --stats says of a world: its steps, contacts and, with collide_with_scene, the scene queries.
+void print_physics_stats(const physics::World& w) {
+  const double steps = std::max(1.0, static_cast<double>(w.steps_taken()));
+  std::fprintf(stderr, "physics: %lld steps, %lld contact points (%.2f per step), %d resets\n", w.steps_taken(),
+               w.total_contact_points(), static_cast<double>(w.total_contact_points()) / steps, w.reset_count());
+  if (w.collides_with_scene())
+    std::fprintf(stderr, "physics: %lld scene queries (%.2f per step; %d in the last step), %d bodies touching the scene\n",
+                 w.total_scene_queries(), static_cast<double>(w.total_scene_queries()) / steps, w.scene_queries(),
+                 w.scene_contacts());
+  else
+    std::fprintf(stderr, "physics: no collision with the scene (physics.collide_with_scene is off)\n");
+}
+
 int cmd_render(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--heatmap", "--cpu", "--stats", "--no-cull"},
                      {"--output", "--width", "--height", "--time", "--seed"});
@@ -428,9 +443,11 @@ int cmd_render(int argc, char** argv) {
     if (world->settings().balls.param >= 0)
       overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
     for (const auto& [param, p] : world->driven_params()) overrides[static_cast<std::size_t>(param)] = {p[0], p[1], p[2]};
-    if (a.has("--stats"))
+    if (a.has("--stats")) {
       std::fprintf(stderr, "physics: %d bodies, %d steps to t=%s\n", world->ball_count() + world->body_count(), steps,
                    shortest_double(world->simulated_time()).c_str());
+      print_physics_stats(*world);
+    }
   } else if (a.has("--stats")) {
     std::fprintf(stderr, "physics: none\n");
   }
@@ -479,7 +496,7 @@ int cmd_render(int argc, char** argv) {
 }
 
 int cmd_simulate(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {}, {"--steps", "--seed", "--impulse-every"});
+  Args a = parse_args(argc, argv, 2, {"--stats"}, {"--steps", "--seed", "--impulse-every"});
   if (a.positional.size() != 1) throw UsageError{"simulate takes one scene file"};
   if (!a.has("--steps")) throw UsageError{"simulate needs --steps N"};
   auto steps = static_cast<int>(count_arg(a, "--steps", 0, 0, 10000000));
@@ -495,6 +512,7 @@ int cmd_simulate(int argc, char** argv) {
   }
   world->run_steps(steps, every);
   for (const auto& r : world->reports()) std::fprintf(stderr, "physics: %s\n", r.c_str());
+  if (a.has("--stats")) print_physics_stats(*world);
   std::fputs(world->state_json().c_str(), stdout);
   return kExitOk;
 }

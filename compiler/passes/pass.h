@@ -23,6 +23,11 @@ double scene_lipschitz(const Module& m);
 std::vector<Bounds> shape_bounds(const Module& m);
 Bounds scene_bounds(const Module& m);
 
+// The field without every shape whose values use one of `params` (param indices): those shapes are
+// empty (distance kFarDistance), as if absent from the scene. For the physics runtime's collision
+// with the scene: the bodies' own shapes are not obstacles to them.
+Module without_params(const Module& m, const std::vector<int>& params);
+
 struct PassStats {
   std::string pass;
   std::size_t nodes_before, nodes_after;

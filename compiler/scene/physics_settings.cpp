@@ -25,7 +25,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
     sink.error(ptr, "\"physics\" is not an object", "an object with gravity, time_step, box and balls");
     return false;
   }
-  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "balls", "bodies"}, "");
+  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "collide_with_scene", "balls", "bodies"}, "");
   // A block simulates something: balls, or at least one body.
   if (!block.contains("balls") && !(block.contains("bodies") && !(block["bodies"].is_array() && block["bodies"].empty())))
     sink.error(ptr, "the physics block has no balls and no bodies", "\"balls\", or \"bodies\" with at least one body");
@@ -38,6 +38,13 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
                  "a whole number from 1 to 1000");
     else
       out.max_steps_per_advance = static_cast<int>(j.get<long long>());
+  }
+  if (block.contains("collide_with_scene")) {
+    if (!block["collide_with_scene"].is_boolean())
+      sink.error(ptr + "/collide_with_scene", "collide_with_scene " + value_text(block["collide_with_scene"]) + " is not a boolean",
+                 "true (bodies collide with the scene's static geometry) or false (the default: the box's walls only)");
+    else
+      out.collide_with_scene = block["collide_with_scene"].get<bool>();
   }
   bool box_ok = true;
   if (read_object(sink, block, ptr, "box")) {

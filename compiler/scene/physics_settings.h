@@ -48,6 +48,9 @@ struct PhysicsSettings {
   double time_step = 1.0 / 120.0;  // fixed step, seconds
   int max_steps_per_advance = 8;   // the rest of a long frame is dropped (and reported)
   PhysicsBox box;
+  // The bodies also collide with the scene's static geometry: the field without the shapes the
+  // bodies themselves drive (runtime/physics/scene_collider.h). Off: the walls only, at no cost.
+  bool collide_with_scene = false;
   BallSettings balls;
   std::vector<BodySettings> bodies;
 };

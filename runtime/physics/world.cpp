@@ -7,6 +7,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "passes/culling.h"
+#include "physics/scene_collider.h"
 
 namespace sdfc::physics {
 
@@ -35,6 +36,61 @@ std::string num(double d) {
 }
 std::string vec(const Vec3d& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
 
+// Puts a body at rest at `to`.
+void reset_body(btDiscreteDynamicsWorld& world, btRigidBody& body, const Vec3d& to) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(bt(to));
+  body.setWorldTransform(t);
+  body.setInterpolationWorldTransform(t);
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  body.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+  body.clearForces();
+  world.updateSingleAabb(&body);
+}
+
+// The scene as Bullet sees it (physics.collide_with_scene): one static box per body, its top face
+// the tangent plane of the static surface at the point nearest the body's centre, re-placed before
+// every step from the batched distance and gradient (scene_collider.h). Bullet's own sphere-box
+// contact, solver, restitution, friction and swept-sphere CCD then do the rest, for the patch that
+// matters to that body; the filter below pairs each patch with its owner only (another body's patch
+// is the surface where that body is, not where this one is). Why not a custom collision algorithm:
+// Bullet's CCD sweep casts every concave shape it meets to btConcaveShape and walks its triangles, so
+// a custom shape would have to go without CCD, and thin geometry would tunnel.
+constexpr int kScenePatchTag = 0x5DFC;
+
+struct PatchFilter : btOverlapFilterCallback {
+  bool needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy* b) const override {
+    if (!(a->m_collisionFilterGroup & b->m_collisionFilterMask) || !(b->m_collisionFilterGroup & a->m_collisionFilterMask))
+      return false;
+    auto* oa = static_cast<const btCollisionObject*>(a->m_clientObject);
+    auto* ob = static_cast<const btCollisionObject*>(b->m_clientObject);
+    bool pa = oa->getUserIndex() == kScenePatchTag, pb = ob->getUserIndex() == kScenePatchTag;
+    if (pa && pb) return false;
+    if (pa) return oa->getUserPointer() == ob;
+    if (pb) return ob->getUserPointer() == oa;
+    return true;
+  }
+};
+
+struct ScenePatch {
+  std::unique_ptr<btBoxShape> shape{std::make_unique<btBoxShape>(btVector3(1, 1, 1))};  // scaled to the patch
+  std::unique_ptr<btRigidBody> body;
+  bool in_world = false;
+  Vec3d normal{0, 1, 0};  // the last one: the fallback where the gradient vanishes
+
+  explicit ScenePatch(const btCollisionObject* owner) {
+    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
+    info.m_restitution = 1;  // as the walls: Bullet multiplies, so the body's own values apply
+    info.m_friction = 1;
+    body = std::make_unique<btRigidBody>(info);
+    body->setUserIndex(kScenePatchTag);
+    body->setUserPointer(const_cast<btCollisionObject*>(owner));
+  }
+};
+
 }  // namespace
 
 struct World::Impl {
@@ -49,6 +105,16 @@ struct World::Impl {
   std::vector<std::unique_ptr<btRigidBody>> balls;
   std::vector<std::unique_ptr<btSphereShape>> body_shapes;  // bound bodies: one shape each (own radius)
   std::vector<std::unique_ptr<btRigidBody>> bodies;
+  // Collision with the scene; none of it exists unless the scene asks for it.
+  std::unique_ptr<SceneCollider> collider;
+  PatchFilter filter;
+  std::vector<std::unique_ptr<ScenePatch>> ball_patches, body_patches;
+
+  void park(ScenePatch& patch) {
+    if (!patch.in_world) return;
+    world.removeRigidBody(patch.body.get());
+    patch.in_world = false;
+  }
 };
 
 std::unique_ptr<World> World::create(const Scene& scene, std::uint64_t seed) {
@@ -108,10 +174,19 @@ World::World(const Scene& scene, std::uint64_t seed)
     impl_->body_shapes.push_back(std::move(shape));
     impl_->bodies.push_back(std::move(body));
   }
+  if (settings_.collide_with_scene) {
+    std::vector<int> driven;
+    if (b.param >= 0) driven.push_back(b.param);
+    for (const BodySettings& s : settings_.bodies) driven.push_back(s.param);
+    impl_->collider = std::make_unique<SceneCollider>(scene, driven);
+    impl_->world.getPairCache()->setOverlapFilterCallback(&impl_->filter);
+  }
 }
 
 World::~World() {
   if (!impl_) return;
+  for (auto& patch : impl_->ball_patches) impl_->park(*patch);
+  for (auto& patch : impl_->body_patches) impl_->park(*patch);
   for (auto& body : impl_->balls) impl_->world.removeRigidBody(body.get());
   for (auto& body : impl_->bodies) impl_->world.removeRigidBody(body.get());
   for (auto& body : impl_->walls) impl_->world.removeRigidBody(body.get());
@@ -160,6 +235,7 @@ void World::set_ball_count(int n) {
   n = std::clamp(n, 0, settings_.balls.max_count);
   while (ball_count() < n) add_ball(ball_count());
   while (ball_count() > n) {
+    if (impl_->ball_patches.size() >= impl_->balls.size()) impl_->park(*impl_->ball_patches[impl_->balls.size() - 1]);
     impl_->world.removeRigidBody(impl_->balls.back().get());
     impl_->balls.pop_back();
   }
@@ -198,17 +274,7 @@ void World::check_bodies(const char* when) {
         if (double(p[a]) < lo[a] || double(p[a]) > hi[a]) why = "left the box";
     if (!why) continue;
     Vec3d s = spawn_position(static_cast<int>(i));
-    btTransform t;
-    t.setIdentity();
-    t.setOrigin(bt(s));
-    body.setWorldTransform(t);
-    body.setInterpolationWorldTransform(t);
-    body.setLinearVelocity(btVector3(0, 0, 0));
-    body.setAngularVelocity(btVector3(0, 0, 0));
-    body.setInterpolationLinearVelocity(btVector3(0, 0, 0));
-    body.setInterpolationAngularVelocity(btVector3(0, 0, 0));
-    body.clearForces();
-    impl_->world.updateSingleAabb(&body);
+    reset_body(impl_->world, body, s);
     ++resets_;
     if (reports_.size() < 1000)
       reports_.push_back("ball " + std::to_string(i) + ": " + why + " " + when + " step " + std::to_string(steps_) +
@@ -217,6 +283,12 @@ void World::check_bodies(const char* when) {
 }
 
 int World::body_count() const { return static_cast<int>(impl_->bodies.size()); }
+
+void World::set_body_velocity(int i, const Vec3d& v) {
+  auto& body = *impl_->bodies.at(static_cast<std::size_t>(i));
+  body.setLinearVelocity(bt(v));
+  body.setInterpolationLinearVelocity(bt(v));
+}
 
 std::vector<std::pair<int, Vec3d>> World::driven_params() const {
   std::vector<std::pair<int, Vec3d>> out;
@@ -240,15 +312,7 @@ void World::check_bound_bodies(const char* when) {
       bad = double(p[a]) < settings_.box.min[static_cast<std::size_t>(a)] || double(p[a]) > settings_.box.max[static_cast<std::size_t>(a)];
     if (!bad) continue;
     const auto& st = settings_.bodies[i].start;
-    btTransform t;
-    t.setIdentity();
-    t.setOrigin(bt(Vec3d{st[0], st[1], st[2]}));
-    body.setWorldTransform(t);
-    body.setInterpolationWorldTransform(t);
-    body.setLinearVelocity(btVector3(0, 0, 0));
-    body.setAngularVelocity(btVector3(0, 0, 0));
-    body.clearForces();
-    impl_->world.updateSingleAabb(&body);
+    reset_body(impl_->world, body, Vec3d{st[0], st[1], st[2]});
     ++resets_;
     if (reports_.size() < 1000)
       reports_.push_back("body " + std::to_string(i) + " (" + settings_.bodies[i].drives + "): reset " + when + " step " +
@@ -256,18 +320,116 @@ void World::check_bound_bodies(const char* when) {
   }
 }
 
+bool World::collides_with_scene() const { return impl_->collider != nullptr; }
+
+void World::collide_with_scene() {
+  SceneCollider& scene = *impl_->collider;
+  const double h = settings_.time_step;
+  struct Near {
+    btRigidBody* body;
+    ScenePatch* patch;
+    double radius, reach;
+    int ball;  // the ball's index, or -1 - the bound body's index
+  };
+  std::vector<Near> near;
+  std::vector<std::array<double, 3>> centres;
+  auto consider = [&](btRigidBody& body, std::vector<std::unique_ptr<ScenePatch>>& patches, std::size_t i, double r, int tag) {
+    while (patches.size() <= i) patches.push_back(std::make_unique<ScenePatch>(&body));
+    ScenePatch& patch = *patches[i];
+    patch.body->setUserPointer(&body);
+    // How far the surface may be and still matter this step: the step's motion, twice (the sweep
+    // and the solver's look-ahead), and half a radius of slack for resting contact.
+    double reach = 0.5 * r + 2.0 * h * double(body.getLinearVelocity().length());
+    Vec3d p = vd(body.getWorldTransform().getOrigin());
+    if (!std::isfinite(reach) || !scene.may_touch(p, r, reach)) {
+      impl_->park(patch);
+      return;
+    }
+    near.push_back({&body, &patch, r, reach, tag});
+    centres.push_back(p);
+  };
+  for (std::size_t i = 0; i < impl_->balls.size(); ++i)
+    consider(*impl_->balls[i], impl_->ball_patches, i, settings_.balls.radius, static_cast<int>(i));
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
+    consider(*impl_->bodies[i], impl_->body_patches, i, settings_.bodies[i].radius, -1 - static_cast<int>(i));
+  std::vector<SceneCollider::Sample> samples;
+  scene.query(centres, samples);
+  last_queries_ = static_cast<int>(centres.size());
+  total_queries_ += last_queries_;
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    const Near& n = near[k];
+    const SceneCollider::Sample& s = samples[k];
+    if (!s.finite) {
+      impl_->park(*n.patch);
+      Vec3d to = n.ball >= 0 ? spawn_position(n.ball) : Vec3d{settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[0],
+                                                              settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[1],
+                                                              settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[2]};
+      std::string who = n.ball >= 0 ? "ball " + std::to_string(n.ball) : "body " + std::to_string(-1 - n.ball);
+      reset_body(impl_->world, *n.body, to);
+      ++resets_;
+      if (reports_.size() < 1000)
+        reports_.push_back(who + ": non-finite scene distance or gradient at " + vec(centres[k]) + " before step " +
+                           std::to_string(steps_) + "; reset to " + vec(to));
+      continue;
+    }
+    if (s.distance - n.radius > n.reach) {
+      impl_->park(*n.patch);
+      continue;
+    }
+    ScenePatch& patch = *n.patch;
+    if (s.has_normal) patch.normal = s.normal;
+    const Vec3d& nrm = patch.normal;
+    // The patch: a box below the tangent plane at the nearest point c = p - n d. A centre inside
+    // the geometry (d < 0) gets a box deep and wide enough that its top face is the nearest one,
+    // so Bullet pushes the body out along n (split impulse: out, not launched).
+    double depth = std::max(0.0, -s.distance);
+    double half_thickness = n.radius + depth;
+    double half_width = 2.0 * n.radius + depth + 2.0 * h * double(n.body->getLinearVelocity().length());
+    Vec3d c, centre;
+    for (int a = 0; a < 3; ++a) {
+      c[a] = centres[k][a] - nrm[a] * s.distance;
+      centre[a] = c[a] - nrm[a] * half_thickness;
+    }
+    // A basis whose second axis is n (the box's local +y, its top face).
+    btVector3 y = bt(nrm);
+    btVector3 x = std::fabs(nrm[0]) < 0.9 ? btVector3(1, 0, 0).cross(y) : btVector3(0, 0, 1).cross(y);
+    x.normalize();
+    btVector3 z = x.cross(y);
+    btTransform t;
+    t.setBasis(btMatrix3x3(x.x(), y.x(), z.x(), x.y(), y.y(), z.y(), x.z(), y.z(), z.z()));
+    t.setOrigin(bt(centre));
+    patch.shape->setLocalScaling(btVector3(static_cast<btScalar>(half_width), static_cast<btScalar>(half_thickness),
+                                           static_cast<btScalar>(half_width)));
+    patch.body->setWorldTransform(t);
+    patch.body->setInterpolationWorldTransform(t);
+    if (!patch.in_world) {
+      impl_->world.addRigidBody(patch.body.get());
+      patch.in_world = true;
+    } else {
+      impl_->world.updateSingleAabb(patch.body.get());
+    }
+  }
+}
+
 void World::step() {
   check_bodies("before");
   check_bound_bodies("before");
+  if (impl_->collider) collide_with_scene();
   impl_->world.stepSimulation(static_cast<btScalar>(settings_.time_step), 0);
   ++steps_;
   check_bodies("after");
   check_bound_bodies("after");
-  int contacts = 0;
-  for (int m = 0; m < impl_->dispatcher.getNumManifolds(); ++m)
-    contacts += impl_->dispatcher.getManifoldByIndexInternal(m)->getNumContacts();
+  int contacts = 0, scene_contacts = 0;
+  for (int m = 0; m < impl_->dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = impl_->dispatcher.getManifoldByIndexInternal(m);
+    contacts += manifold->getNumContacts();
+    if (manifold->getNumContacts() > 0 && (manifold->getBody0()->getUserIndex() == kScenePatchTag ||
+                                           manifold->getBody1()->getUserIndex() == kScenePatchTag))
+      ++scene_contacts;
+  }
   last_contacts_ = contacts;
   total_contacts_ += contacts;
+  last_scene_contacts_ = scene_contacts;
 }
 
 AdvanceReport World::advance(double seconds) {

@@ -77,9 +77,18 @@ class World {
   int contact_points() const { return last_contacts_; }
   long long total_contact_points() const { return total_contacts_; }
 
+  // Collision with the scene (physics.collide_with_scene): whether it is on, the scene queries
+  // (body centres whose distance and gradient were evaluated) in the last step and in all steps,
+  // and the bodies touching the scene's surface patch after the last step.
+  bool collides_with_scene() const;
+  int scene_queries() const { return last_queries_; }
+  long long total_scene_queries() const { return total_queries_; }
+  int scene_contacts() const { return last_scene_contacts_; }
+
   // The bound bodies' centres, each with the index of the vec3 param it drives; always finite.
   std::vector<std::pair<int, Vec3d>> driven_params() const;
   int body_count() const;
+  void set_body_velocity(int i, const Vec3d& v);  // bound body i, for tests and tools
 
   // The state as JSON text: numbers with 17 significant digits, so equal states print equal bytes.
   std::string state_json() const;
@@ -93,6 +102,7 @@ class World {
   void add_ball(int i);
   void check_bodies(const char* when);
   void check_bound_bodies(const char* when);
+  void collide_with_scene();  // before each step: the surface patch under each body near the scene
 
   PhysicsSettings settings_;
   std::vector<double> defaults_;  // the param's default centres
@@ -105,6 +115,9 @@ class World {
   int resets_ = 0;
   int last_contacts_ = 0;
   long long total_contacts_ = 0;
+  int last_queries_ = 0;
+  long long total_queries_ = 0;
+  int last_scene_contacts_ = 0;
   std::vector<std::string> reports_;
 };
 

@@ -104,9 +104,13 @@ struct StatsWindow {
   void print(double seconds) {
     if (frames == 0) return;
     // The per-frame work: physics only for scenes that declare bodies (a static scene has no world).
-    if (world)
+    if (world) {
       std::printf("stats: physics: %d bodies, %d steps, %d contacts, %d resets\n", world->ball_count() + world->body_count(), physics_steps,
                   world->contact_points(), world->reset_count());
+      if (world->collides_with_scene())
+        std::printf("stats: physics: %d scene queries in the last step, %d bodies touching the scene\n", world->scene_queries(),
+                    world->scene_contacts());
+    }
     else
       std::printf("stats: physics: none\n");
     std::printf("stats: %d frames in %.2f s, frame time %.2f ms avg, %.2f ms max; scene changed: ", frames, seconds,
@@ -346,6 +350,8 @@ void physics_panel(physics::World& world, GLFWwindow* window) {
   ImGui::Text("hold space for random impulses");
   ImGui::Text("%d balls, %d contacts, %lld steps, %d resets", world.ball_count(), world.contact_points(), world.steps_taken(),
               world.reset_count());
+  if (world.collides_with_scene())
+    ImGui::Text("colliding with the scene: %d queries a step, %d touching", world.scene_queries(), world.scene_contacts());
   ImGui::Text("visible size and blend radius: the params above");
   ImGui::End();
 }
