@@ -35,7 +35,7 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   std::vector<std::string> sections = options.sections.empty() ? kSections : options.sections;
   for (const auto& s : sections)
     if (std::find(kSections.begin(), kSections.end(), s) == kSections.end())
-      throw std::invalid_argument("unknown bench section '" + s + "' (frames, accuracy, interp, compile, culling)");
+      throw std::invalid_argument("unknown bench section '" + s + "'");  // the CLI lists kSections
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) throw BenchInputError("cannot create the output folder " + options.out_dir + ": " + ec.message());
@@ -67,6 +67,7 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& prog
   if (wants("interp")) add("Interpreter throughput", run_interp(options, progress));
   if (wants("compile")) add("Compile time against graph size", run_compile(options, progress));
   if (wants("culling")) add("Culling: the city and the balls, culled and unculled", run_culling(options, *ctx, progress));
+  if (wants("physics")) add("Physics on the scene: step time against ball count", run_physics(options, progress));
 
   // The measurements are written before anything can go wrong with plotting: a missing or failing
   // gnuplot costs the plots (with a warning), never the run.

@@ -31,7 +31,7 @@ struct BenchInputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline const std::vector<std::string> kSections = {"frames", "accuracy", "interp", "compile", "culling"};
+inline const std::vector<std::string> kSections = {"frames", "accuracy", "interp", "compile", "culling", "physics"};
 
 // Median and spread of repeated measurements (seconds, or whatever was measured).
 struct Sample {

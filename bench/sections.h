@@ -27,5 +27,8 @@ SectionReport run_compile(const BenchOptions& o, std::ostream& progress);
 // culled vs unculled (and vs the hand-written balls shader): frame, link and whole-render time,
 // steps and evaluations per pixel, interpreter throughput.
 SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::ostream& progress);
+// 6. Physics on the scene: step time against ball count with and without collision with the scene,
+// and the scene queries per step.
+SectionReport run_physics(const BenchOptions& o, std::ostream& progress);
 
 }  // namespace sdfc::bench

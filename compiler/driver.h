@@ -21,6 +21,9 @@ struct CompileOptions {
   bool cull = true;  // bounds culling and ray clipping (also off when the render block says "cull": false)
   bool tables = true;  // with culling: large groups of same-shaped union children as data
   TableData table_data = TableData::Texture;  // where tables live (Shadertoy: always constants)
+  VulkanBlock vulkan;  // vulkan450: the params block's set, binding and name
+  bool version_line = true;  // false: leave the #version line out (hosts such as three.js add their own)
+  bool vertex_shader = false;  // also write the full-screen vertex shader for the target (not Shadertoy)
 };
 
 struct CompileOutput {
@@ -30,7 +33,13 @@ struct CompileOutput {
   std::string glsl;
   std::vector<std::uint32_t> spirv;
   std::vector<UniformInfo> uniforms;
+  std::string vertex_glsl;  // with CompileOptions::vertex_shader
 };
+
+// The vertex shader the full shader is drawn with on `target`: one triangle that covers the
+// viewport, from gl_VertexID (gl_VertexIndex on Vulkan) alone, so the host draws 3 vertices with no
+// vertex buffer (an empty vertex array object bound on OpenGL). glslang-validated by compile_scene.
+std::string fullscreen_vertex_shader(Target target, bool version_line = true);
 
 // Reads and validates a scene. Returns false with diagnostics in the sink on bad input.
 bool load_scene_file(const std::string& path, DiagnosticSink& sink, Scene& scene);
@@ -47,8 +56,10 @@ void validate_generated(const GlslCode& code, Target target, const Module& m, st
 // The uniform list for engine integration (--uniforms FILE).
 // `lipschitz` is the scene's bound: an engine's own raymarcher should step distance / lipschitz.
 // `bounds` is the scene's box (null sides where unbounded), for proxy geometry and engines' own culling.
+// For vulkan450, each member also gets its std140 "offset", "size" and (arrays) "array_stride" in
+// bytes, and "block" its name, set, binding and "size" (`vulkan`: what compile was given).
 nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz,
-                             const Bounds& bounds = Bounds::unbounded());
+                             const Bounds& bounds = Bounds::unbounded(), const VulkanBlock& vulkan = {});
 // The box as JSON: {"min": [x, y, z], "max": [...], "growth": g} with null for an unbounded side,
 // or {"empty": true}.
 nlohmann::json bounds_json(const Bounds& b);

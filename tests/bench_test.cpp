@@ -224,11 +224,27 @@ TEST_CASE("sdfc bench --quick writes every CSV and plot with sane values") {
   CHECK(r.err.find("[frames 1/") != std::string::npos);  // progress is shown
   for (const char* f : {"summary.md", "frames.csv", "accuracy.csv", "interp.csv", "compile.csv", "culling_city.csv",
                         "culling_balls.csv", "frames_balls.png", "frames_fractal.png", "accuracy_fractal.png",
-                        "accuracy_bouncy_balls.png", "accuracy_fractal.gp", "culling_city.png", "culling_balls.png"}) {
+                        "accuracy_bouncy_balls.png", "accuracy_fractal.gp", "culling_city.png", "culling_balls.png",
+                        "physics.csv"}) {
     INFO(f);
     CHECK(fs::exists(dir / f));
     if (fs::exists(dir / f)) CHECK(fs::file_size(dir / f) > 100);
   }
+
+  // Physics on the scene: three ball counts (quick); the balls in the bowl are queried every step,
+  // each at most once, and the baseline makes no query by construction.
+  auto physics = read_csv((dir / "physics.csv").string());
+  REQUIRE(physics.size() == 1 + 3);
+  for (std::size_t i = 1; i < physics.size(); ++i) {
+    const auto& ph = physics[0];
+    double balls = std::stod(physics[i][column(ph, "balls")]);
+    double queries = std::stod(physics[i][column(ph, "scene_queries_per_step")]);
+    CHECK(std::stod(physics[i][column(ph, "with_scene_us_median")]) > 0);
+    CHECK(std::stod(physics[i][column(ph, "walls_only_us_median")]) > 0);
+    CHECK(queries > 0);
+    CHECK(queries <= balls);
+  }
+  CHECK(read_text((dir / "summary.md").string()).find("## Physics on the scene") != std::string::npos);
 
   auto frames = read_csv((dir / "frames.csv").string());
   REQUIRE(frames.size() == 1 + 5 + 5);  // header, five ball counts, five depths (quick, one size)

@@ -69,6 +69,7 @@ TEST_CASE("help documents every command and option and exit code") {
   CHECK(r.exit_code == 0);
   for (const char* s : {"compile", "eval", "catalogue", "schema", "--target", "glsl410", "glsl300es", "vulkan450",
                         "--output", "--full-shader", "--uniforms", "--spirv", "--no-opt", "--stats", "--dump-ir",
+                        "--set N", "--binding N", "--block NAME", "--vertex-shader", "--no-version", "--impulse-every",
                         "--double", "0  success", "1  bad input", "2  bad usage", "3  internal error",
                         "bench", "--quick", "--only", "--no-plots", "--examples", "4  no OpenGL", "shadertoy"})
     CHECK(r.out.find(s) != std::string::npos);
@@ -94,6 +95,65 @@ TEST_CASE("output and uniforms and SPIR-V files are written") {
   CHECK(found_balls);
   CHECK(fs::file_size(spv) > 100);
   CHECK(fs::file_size(spv) % 4 == 0);
+}
+
+// Issue 14: placing the Vulkan block, leaving #version out, and the vertex shader for engines.
+TEST_CASE("compile places the vulkan450 block and writes the vertex shader and can leave #version out") {
+  std::string glsl = temp_file("placed.glsl"), uniforms = temp_file("placed.json");
+  auto r = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 --full-shader --set 1 --binding 4 --block SceneUbo -o " +
+                    glsl + " --uniforms " + uniforms);
+  REQUIRE(r.exit_code == 0);
+  CHECK(read_text(glsl).find("layout(std140, set = 1, binding = 4) uniform SceneUbo {") != std::string::npos);
+  auto u = nlohmann::json::parse(read_text(uniforms));
+  CHECK(u["block"]["name"] == "SceneUbo");
+  CHECK(u["block"]["set"] == 1);
+  CHECK(u["block"]["binding"] == 4);
+  CHECK(u["block"]["size"].get<int>() > 0);
+  for (const auto& e : u["uniforms"]) CHECK(e.contains("offset"));
+  // Only vulkan450 has a block; names that could collide or are not identifiers are refused.
+  CHECK(run_sdfc("compile " + example("primitives.json") + " --set 1").exit_code == 2);
+  for (const char* bad : {"sdfc_params", "lower", "Has_Underscore", "9Lives", "EmitVertex", ""}) {
+    INFO(bad);
+    auto b = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 --block '" + std::string(bad) + "'");
+    CHECK(b.exit_code == 2);
+  }
+  CHECK(run_sdfc("compile " + example("primitives.json") + " --target vulkan450 --binding 65535").exit_code == 2);
+
+  for (const char* target : {"glsl410", "glsl300es", "vulkan450"}) {
+    INFO(target);
+    std::string vs = temp_file(std::string("vs-") + target + ".glsl");
+    auto v = run_sdfc("compile " + example("primitives.json") + " --full-shader --target " + target + " --vertex-shader " + vs);
+    REQUIRE(v.exit_code == 0);
+    std::string text = read_text(vs);
+    CHECK(text.rfind("#version", 0) == 0);
+    CHECK(text.find(std::string(target) == "vulkan450" ? "gl_VertexIndex" : "gl_VertexID") != std::string::npos);
+    auto nv = run_sdfc("compile " + example("primitives.json") + " --full-shader --no-version --target " + target);
+    REQUIRE(nv.exit_code == 0);
+    CHECK(nv.out.find("#version") == std::string::npos);
+    CHECK(nv.out.find("void main()") != std::string::npos);
+  }
+  CHECK(run_sdfc("compile " + example("primitives.json") + " --target shadertoy --vertex-shader x.glsl").exit_code == 2);
+}
+
+TEST_CASE("'-' as an output is standard output and a failed write is an error") {
+  auto glsl = run_sdfc("compile " + example("primitives.json") + " -o -");
+  REQUIRE(glsl.exit_code == 0);
+  CHECK(glsl.out.find("float sceneSDF(vec3 p)") != std::string::npos);
+  CHECK_FALSE(fs::exists("-"));
+  auto u = run_sdfc("compile " + example("primitives.json") + " -o " + temp_file("x.glsl") + " --uniforms -");
+  REQUIRE(u.exit_code == 0);
+  CHECK(nlohmann::json::parse(u.out)["target"] == "glsl410");
+  auto png = run_sdfc("render " + example("primitives.json") + " --cpu --width 8 --height 8 -o -");
+  REQUIRE(png.exit_code == 0);
+  CHECK(png.out.substr(1, 3) == "PNG");
+  const std::string ex = example("primitives.json");
+  for (const std::string& c : {"compile " + ex + " -o /dev/full", "compile " + ex + " -o " + temp_file("y.glsl") + " --uniforms /dev/full",
+                               "render " + ex + " --cpu --width 8 --height 8 -o /dev/full"}) {
+    INFO(c);
+    auto r = run_sdfc(c);
+    CHECK(r.exit_code != 0);
+    CHECK(r.err.find("cannot write /dev/full") != std::string::npos);
+  }
 }
 
 TEST_CASE("a full shader's uniform list has the camera uniforms with defaults") {

@@ -292,4 +292,19 @@ TEST_CASE("points float cannot place in a repetition cell are reported apart") {
   CHECK(r.outside == 2);
   CHECK(r.non_finite == 1);
   CHECK(r.unresolvable == 1);
+
+  // The second case (the eval fuzzer again, tests/fuzz/regressions/eval/border-after-mirror-border.bin):
+  // a point on a repeat's cell border that a mirror folds onto an inner repeat's border. The float
+  // point may take either side of the inner border, but every point near p lands on one side of
+  // it (the outer fold and the mirror fold both sides together), so no neighbour can show the
+  // other: not compared. Off the borders, and at a border with no fold above, it is compared.
+  Module nested = optimized(scene_from(R"({"version": 1, "root": {"op": "repeat", "period": [0, 0.001, 0],
+      "child": {"op": "mirror", "axes": "y", "child": {"op": "repeat", "period": [0, 0.001, 0],
+        "child": {"op": "capped_cone", "half_height": 1.5, "bottom_radius": 0.6, "top_radius": 0}}}}})"));
+  TolerancePolicy tn = tolerance_policy(nested);
+  CHECK_FALSE(tn.resolvable({0.25, 0.0015f, 0.5}));
+  CHECK(tn.resolvable({0.25, 0.0012f, 0.5}));
+  Module single = optimized(scene_from(R"({"version": 1, "root": {"op": "repeat", "period": [0, 0.001, 0],
+      "child": {"op": "capped_cone", "half_height": 1.5, "bottom_radius": 0.6, "top_radius": 0}}})"));
+  CHECK(tolerance_policy(single).resolvable({0.25, 0.0015f, 0.5}));  // the neighbours cover a lone border
 }

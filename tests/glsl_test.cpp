@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 
 #include "glsl/validate_glslang.h"
@@ -285,4 +286,146 @@ TEST_CASE("the source name in the header comment is printable ASCII on one line 
     CHECK(s.find("\n#define") == std::string::npos);
     CHECK(s.find("from x?#define length(v) 0.0?// ? for glsl410. Do not edit.\n") != std::string::npos);
   }
+}
+
+namespace {
+
+// What the SPIR-V says of the one uniform block: its name, each member's Offset (by member name),
+// each array member's ArrayStride, and its variable's DescriptorSet and Binding. A small reader of
+// the instructions that carry these (SPIR-V 1.0 opcodes and decorations), enough to hold the
+// uniforms JSON to what glslang laid out.
+struct SpirvBlock {
+  std::string name;
+  std::map<std::string, long long> offsets, strides;
+  long long set = -1, binding = -1;
+};
+
+SpirvBlock spirv_uniform_block(const std::vector<std::uint32_t>& w) {
+  enum : std::uint32_t { kName = 5, kMemberName = 6, kTypeArray = 28, kTypeStruct = 30, kTypePointer = 32, kVariable = 59,
+                         kDecorate = 71, kMemberDecorate = 72 };
+  enum : std::uint32_t { kBlock = 2, kArrayStride = 6, kBinding = 33, kDescriptorSet = 34, kOffset = 35, kUniform = 2 };
+  auto text = [&](std::size_t at, std::size_t end) {
+    std::string s;
+    for (std::size_t i = at; i < end; ++i)
+      for (int b = 0; b < 4; ++b) {
+        char c = static_cast<char>((w[i] >> (8 * b)) & 0xFF);
+        if (c == 0) return s;
+        s += c;
+      }
+    return s;
+  };
+  std::map<std::uint32_t, std::string> names;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::string> member_names;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, long long> member_offsets;
+  std::map<std::uint32_t, long long> array_strides, sets, bindings;
+  std::map<std::uint32_t, std::vector<std::uint32_t>> struct_members;
+  std::map<std::uint32_t, std::uint32_t> pointer_to;  // uniform-class pointer type -> pointee
+  std::map<std::uint32_t, std::uint32_t> variable_type;
+  std::set<std::uint32_t> blocks;
+  for (std::size_t i = 5; i < w.size();) {
+    std::uint32_t op = w[i] & 0xFFFF, count = w[i] >> 16;
+    REQUIRE(count >= 1);
+    REQUIRE(i + count <= w.size());
+    const std::size_t end = i + count;
+    switch (op) {
+      case kName: names[w[i + 1]] = text(i + 2, end); break;
+      case kMemberName: member_names[{w[i + 1], w[i + 2]}] = text(i + 3, end); break;
+      case kTypeStruct: struct_members[w[i + 1]].assign(w.begin() + static_cast<long>(i) + 2, w.begin() + static_cast<long>(end)); break;
+      case kTypePointer:
+        if (w[i + 2] == kUniform) pointer_to[w[i + 1]] = w[i + 3];
+        break;
+      case kVariable: variable_type[w[i + 2]] = w[i + 1]; break;
+      case kDecorate:
+        if (w[i + 2] == kBlock) blocks.insert(w[i + 1]);
+        if (w[i + 2] == kArrayStride) array_strides[w[i + 1]] = w[i + 3];
+        if (w[i + 2] == kDescriptorSet) sets[w[i + 1]] = w[i + 3];
+        if (w[i + 2] == kBinding) bindings[w[i + 1]] = w[i + 3];
+        break;
+      case kMemberDecorate:
+        if (w[i + 3] == kOffset) member_offsets[{w[i + 1], w[i + 2]}] = w[i + 4];
+        break;
+      default: break;
+    }
+    i = end;
+  }
+  REQUIRE(blocks.size() == 1);
+  std::uint32_t s = *blocks.begin();
+  SpirvBlock out;
+  out.name = names[s];
+  const auto& members = struct_members[s];
+  for (std::uint32_t m = 0; m < members.size(); ++m) {
+    std::string name = member_names[{s, m}];
+    REQUIRE(member_offsets.count({s, m}));
+    out.offsets[name] = member_offsets[{s, m}];
+    if (array_strides.count(members[m])) out.strides[name] = array_strides[members[m]];
+  }
+  for (const auto& [var, type] : variable_type)
+    if (pointer_to.count(type) && pointer_to[type] == s) {
+      out.set = sets.count(var) ? sets[var] : -1;
+      out.binding = bindings.count(var) ? bindings[var] : -1;
+    }
+  return out;
+}
+
+}  // namespace
+
+// Issue 14: an engine binds the vulkan450 block from the uniforms JSON alone. Every kind of member
+// the compiler declares (float, int, vec2, vec3, arrays of vec3) in one full shader, with a chosen
+// set, binding and block name; the JSON's offsets and strides must be glslang's, exactly.
+TEST_CASE("the uniforms JSON gives the std140 layout that the SPIR-V decorates") {
+  Scene s = scene_from(R"({"version": 1,
+    "params": {"r": {"type": "float", "default": 0.5, "min": 0.1, "max": 2},
+               "o": {"type": "vec3", "default": [0, 1, 0], "min": [-2, -2, -2], "max": [2, 2, 2]},
+               "balls": {"type": "vec3_array", "default": [[0, 0, 0], [1, 0, 0], [2, 0, 0]], "max_count": 40}},
+    "root": {"op": "union", "children": [
+      {"op": "translate", "offset": {"param": "o"}, "child": {"op": "sphere", "radius": {"param": "r"}}},
+      {"op": "instances", "positions": "balls", "child": {"op": "sphere", "radius": 0.3}}]}})");
+  CompileOptions o;
+  o.target = Target::Vulkan450;
+  o.full_shader = true;
+  o.spirv = true;
+  o.vulkan = {2, 5, "SceneParams"};
+  CompileOutput out = compile_scene(s, o, "layout.json");
+  SpirvBlock spv = spirv_uniform_block(out.spirv);
+  nlohmann::json doc = uniforms_json(out.uniforms, Target::Vulkan450, 1.0, Bounds::unbounded(), o.vulkan);
+  CHECK(spv.name == "SceneParams");
+  CHECK(spv.set == 2);
+  CHECK(spv.binding == 5);
+  CHECK(doc["block"]["name"] == "SceneParams");
+  CHECK(doc["block"]["set"] == 2);
+  CHECK(doc["block"]["binding"] == 5);
+  std::size_t members = 0;
+  long long end = 0;
+  std::set<std::string> types;
+  for (const auto& u : doc["uniforms"]) {
+    if (u["type"] == "sampler2D") continue;
+    INFO(u.dump());
+    ++members;
+    types.insert(u["type"].get<std::string>() + (u.contains("array_size") ? "[]" : ""));
+    const std::string name = u["name"];
+    REQUIRE(spv.offsets.count(name));
+    CHECK(u["offset"] == spv.offsets[name]);
+    if (u.contains("array_size")) {
+      REQUIRE(spv.strides.count(name));
+      CHECK(u["array_stride"] == spv.strides[name]);
+    } else {
+      CHECK_FALSE(u.contains("array_stride"));
+    }
+    end = std::max(end, u["offset"].get<long long>() + u["size"].get<long long>());
+  }
+  CHECK(members == spv.offsets.size());  // the JSON lists every member of the block, no more
+  CHECK(types == std::set<std::string>{"float", "int", "vec2", "vec3", "vec3[]"});
+  // The block's size: the end of its last member, rounded up to 16 bytes (std140's block alignment).
+  CHECK(doc["block"]["size"].get<long long>() >= end);
+  CHECK(doc["block"]["size"].get<long long>() % 16 == 0);
+  CHECK(doc["block"]["size"].get<long long>() < end + 16);
+  // The defaults (set 0, binding 0, SdfcParams) are what the JSON says when nothing is chosen.
+  CompileOptions d;
+  d.target = Target::Vulkan450;
+  d.full_shader = true;
+  d.spirv = true;
+  SpirvBlock plain = spirv_uniform_block(compile_scene(s, d, "layout.json").spirv);
+  CHECK(plain.name == "SdfcParams");
+  CHECK(plain.set == 0);
+  CHECK(plain.binding == 0);
 }

@@ -82,23 +82,24 @@ class Walker {
     ++epoch_;
     branches_.clear();
     frames_.clear();
-    enter(b_.module.root, V3d(p.x, p.y, p.z), rounding);
+    enter(b_.module.root, V3d(p.x, p.y, p.z), rounding, false);
     Result last{0, 0, false};
     while (!frames_.empty()) {
       Frame& f = frames_.back();
       if (f.next < f.end) {
         const Branch br = branches_[f.next];
         const Memo& m = memo_[br.child];
-        if (m.epoch == epoch_ && m.q.x == br.q.x && m.q.y == br.q.y && m.q.z == br.q.z && m.moved == br.moved) {
+        if (m.epoch == epoch_ && m.q.x == br.q.x && m.q.y == br.q.y && m.q.z == br.q.z && m.moved == br.moved &&
+            m.after_fold == br.after_fold) {
           fold(f, br, {m.w, m.magnitude, m.unresolved});
           continue;
         }
-        enter(br.child, br.q, br.moved);
+        enter(br.child, br.q, br.moved, br.after_fold);
         continue;
       }
       Result r{f.own + f.best, f.magnitude, f.unresolved};
       Memo& m = memo_[f.id];
-      m = {epoch_, f.q, f.moved, r.w, r.magnitude, r.unresolved};
+      m = {epoch_, f.q, f.moved, f.after_fold, r.w, r.magnitude, r.unresolved};
       branches_.resize(f.begin);
       frames_.pop_back();
       if (frames_.empty()) {
@@ -116,12 +117,14 @@ class Walker {
     NodeId child;
     V3d q;
     double moved;  // how far float rounding may have moved q (in q's units)
+    bool after_fold;  // a fold above had q within `moved` of its plane or a cell border
     double factor, extra;
   };
   struct Frame {
     NodeId id;
     V3d q;
     double moved;
+    bool after_fold;
     double own, best, magnitude;
     bool unresolved;
     std::size_t begin, end, next;
@@ -130,6 +133,7 @@ class Walker {
     std::uint64_t epoch = 0;
     V3d q;
     double moved = 0;
+    bool after_fold = false;
     double w = 0, magnitude = 0;
     bool unresolved = false;
   };
@@ -159,7 +163,7 @@ class Walker {
     return c > 0.0 && moved >= 0.5 * c && std::fabs(x) - moved < span;
   }
 
-  void enter(NodeId id, const V3d& q, double moved) {
+  void enter(NodeId id, const V3d& q, double moved, bool after_fold) {
     const Node& n = b_.module.node(id);
     const double mq = max_abs(q);
     const double c = b_.largest[id], e = b_.error[id];
@@ -168,9 +172,10 @@ class Walker {
     double moved_scale = 1.0;  // the children's point is q / s below a scale
     bool maps_point = true;    // false for the nodes that hand their point on as it is
     V3d period(0.0), span(INFINITY);  // a fold's periods and how far its borders reach
+    V3d to_locus(INFINITY);  // per axis, how far q is from the fold's plane or nearest cell border
     std::size_t begin = branches_.size();
     auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double extra = 0.0) {
-      branches_.push_back({kid, to, 0.0, factor, extra});
+      branches_.push_back({kid, to, 0.0, false, factor, extra});
     };
     switch (n.kind()) {
       case KindId::Translate: {
@@ -200,13 +205,18 @@ class Walker {
         V3d o = v3(n.args[0]), to = q;
         int axes = n.attrs[attr::kAxes];
         for (int a = 0; a < 3; ++a)
-          if (axes & (1 << a)) to[a] = std::fabs(to[a] - o[a]) + o[a];
+          if (axes & (1 << a)) {
+            to_locus[a] = std::fabs(to[a] - o[a]);
+            to[a] = std::fabs(to[a] - o[a]) + o[a];
+          }
         branch(n.kids[0], to);
         break;
       }
       case KindId::Repeat: {
         V3d p = v3(n.args[0]);
         period = p;
+        for (int a = 0; a < 3; ++a)
+          if (p[a] > 0.0) to_locus[a] = 0.5 * p[a] - std::fabs(cpu::repeat_axis(q[a], p[a]));
         branch(n.kids[0], V3d(cpu::repeat_axis(q.x, p.x), cpu::repeat_axis(q.y, p.y), cpu::repeat_axis(q.z, p.z)));
         break;
       }
@@ -216,6 +226,11 @@ class Walker {
         for (int a = 0; a < 3; ++a) {
           period[a] = k[a] >= 2.0 ? s[a] : 0.0;
           span[a] = 0.5 * (k[a] - 1.0) * s[a];
+          if (period[a] > 0.0) {  // the borders: x = (j - 1/2) s, j = 1 .. k - 1, x = q + s (k - 1) / 2
+            double x = q[a] + span[a];
+            double j = std::clamp(std::round(x / s[a] + 0.5), 1.0, k[a] - 1.0);
+            to_locus[a] = std::fabs(x - (j - 0.5) * s[a]);
+          }
         }
         branch(n.kids[0], V3d(cpu::repeat_finite_axis(q.x, s.x, k.x), cpu::repeat_finite_axis(q.y, s.y, k.y),
                               cpu::repeat_finite_axis(q.z, s.z, k.z)));
@@ -240,10 +255,22 @@ class Walker {
     // A node that maps the point moves its children's point by at most what it can move its own
     // result (the mappings have Lipschitz factor 1), divided by |s| below a scale.
     const double moved_here = maps_point ? moved + own : moved;
-    bool unresolved = false;
-    for (int a = 0; a < 3; ++a) unresolved = unresolved || unresolvable(q[a], period[a], moved_here, span[a]);
-    for (std::size_t i = begin; i < branches_.size(); ++i) branches_[i].moved = moved_here * moved_scale;
-    frames_.push_back({id, q, moved, own, 0.0, m, unresolved, begin, branches_.size(), begin});
+    bool unresolved = false, near_locus = false, near_border = false;
+    for (int a = 0; a < 3; ++a) {
+      unresolved = unresolved || unresolvable(q[a], period[a], moved_here, span[a]);
+      near_locus = near_locus || to_locus[a] <= moved_here;
+      near_border = near_border || (period[a] > 0.0 && to_locus[a] <= moved_here);
+    }
+    // A cell border within rounding of a point that an earlier fold had on its plane or border: the
+    // float point may be on either side of it, but every point near p maps to one side (the earlier
+    // fold folds both sides of its locus together), so no neighbour of p shows the other side's
+    // value (the eval fuzzer: a repeat of period 0.001 on its border, a mirror, another repeat).
+    if (after_fold && near_border) unresolved = true;
+    for (std::size_t i = begin; i < branches_.size(); ++i) {
+      branches_[i].moved = moved_here * moved_scale;
+      branches_[i].after_fold = after_fold || near_locus;
+    }
+    frames_.push_back({id, q, moved, after_fold, own, 0.0, m, unresolved, begin, branches_.size(), begin});
   }
 };
 

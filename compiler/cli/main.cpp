@@ -72,7 +72,9 @@ Usage:
                                  throughput vs native C++ (interp), compile time against graph size
                                  (compile), and what bounds culling buys on a generated city (culled with
                                  union tables, culled and written out, unculled) and on 1 to 1024
-                                 balls, culled vs unculled vs hand-written (culling).
+                                 balls, culled vs unculled vs hand-written (culling), and physics step
+                                 time against ball count with and without collision with the scene,
+                                 with its scene queries per step (physics).
                                  Writes CSV files, gnuplot PNG plots and summary.md into DIR
                                  (default bench-out); progress goes to standard error. --only takes a
                                  comma-separated list of the sections; --quick takes about 90 seconds
@@ -84,14 +86,28 @@ Usage:
 
 compile options:
   --target T         glsl410 (default; OpenGL 4.1 core), glsl300es (WebGL2),
-                     vulkan450 (Vulkan GLSL; params in a std140 block at set 0, binding 0),
+                     vulkan450 (Vulkan GLSL; params in a std140 block, by default at set 0,
+                     binding 0),
                      shadertoy (no uniforms: params become constants; with --full-shader a
                      mainImage to paste into Shadertoy's Image tab)
-  -o, --output FILE  write the GLSL to FILE instead of standard output
+  -o, --output FILE  write the GLSL to FILE instead of standard output (every FILE of compile
+                     and render may be '-', standard output; SCENE may be '-', standard input;
+                     a failed write, e.g. a full disk, is an error)
   --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)
                      instead of the snippet that defines float sceneSDF(vec3 p)
   --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON
   --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)
+  --set N, --binding N, --block NAME
+                     vulkan450: put the params' std140 block at descriptor set N (0 to 255, default
+                     0), binding N (0 to 65534, default 0; the union tables' texture takes the next
+                     binding) and call it NAME (an upper-case letter, then letters and digits;
+                     default SdfcParams); --uniforms then gives each member's std140 offset, size
+                     and array stride and the block's size
+  --vertex-shader FILE
+                     also write the full-screen vertex shader for the target (one triangle from
+                     gl_VertexID: draw 3 vertices with no vertex buffer); not for shadertoy
+  --no-version       leave the #version line out of the output (for hosts that write their own,
+                     such as three.js's RawShaderMaterial); the code is validated with it
   --no-opt           skip the optimization passes
   --no-cull          emit every union child unconditionally and march rays to max_distance (no
                      bounds culling or ray clipping; the render block's "cull": false does the same)
@@ -139,10 +155,17 @@ int usage_error(const std::string& msg) {
   return kExitBadUsage;
 }
 
+// "-" is standard output. A write that fails, at once or when the buffer is flushed (a full disk,
+// /dev/full), returns false: the caller reports it and exits non-zero.
 bool write_file(const std::string& path, const void* data, std::size_t size) {
+  if (path == "-") {
+    std::fwrite(data, 1, size, stdout);
+    return std::fflush(stdout) == 0 && !std::ferror(stdout);
+  }
   std::ofstream out(path, std::ios::binary);
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  return static_cast<bool>(out);
+  out.close();
+  return !out.fail();
 }
 
 struct Args {
@@ -204,9 +227,20 @@ int report(const DiagnosticSink& sink) {
   return kExitBadInput;
 }
 
+std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallback, std::size_t lo, std::size_t hi) {
+  if (!a.has(name)) return fallback;
+  const std::string v = a.get(name);
+  char* end = nullptr;
+  unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || v[0] == '-' || n < lo || n > hi)
+    throw UsageError{name + " takes a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'"};
+  return static_cast<std::size_t>(n);
+}
+
 int cmd_compile(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir"},
-                      {"--target", "--output", "--uniforms", "--spirv", "--table-data"});
+  Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir", "--no-version"},
+                      {"--target", "--output", "--uniforms", "--spirv", "--table-data", "--set", "--binding", "--block",
+                       "--vertex-shader"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
   if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
@@ -222,6 +256,25 @@ int cmd_compile(int argc, char** argv) {
   opt.full_shader = a.has("--full-shader");
   opt.spirv = a.has("--spirv");
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
+  if ((a.has("--set") || a.has("--binding") || a.has("--block")) && opt.target != Target::Vulkan450)
+    throw UsageError{"--set, --binding and --block place the vulkan450 uniform block: they need --target vulkan450"};
+  opt.vulkan.set = static_cast<int>(count_arg(a, "--set", 0, 0, 255));
+  opt.vulkan.binding = static_cast<int>(count_arg(a, "--binding", 0, 0, 65534));  // the tables' texture takes the next
+  if (a.has("--block")) {
+    // Upper-case first, letters and digits only: no GLSL keyword or built-in starts that way, and
+    // every name sdfc generates has an underscore or starts in lower case, so none can collide.
+    const std::string name = a.get("--block");
+    bool ok = !name.empty() && name.size() <= 64 && name[0] >= 'A' && name[0] <= 'Z' &&
+              std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }) &&
+              name != "EmitVertex" && name != "EndPrimitive" && name != "EmitStreamVertex" && name != "EndStreamPrimitive";
+    if (!ok)
+      throw UsageError{"--block '" + name + "' is not allowed (an upper-case letter, then letters and digits, at most 64 in all)"};
+    opt.vulkan.name = name;
+  }
+  opt.version_line = !a.has("--no-version");
+  opt.vertex_shader = a.has("--vertex-shader");
+  if (opt.vertex_shader && opt.target == Target::Shadertoy)
+    throw UsageError{"--vertex-shader: Shadertoy draws its own full-screen quad, so there is none to write"};
 
   const std::string path = a.positional[0];
   DiagnosticSink sink(path);
@@ -259,10 +312,13 @@ int cmd_compile(int argc, char** argv) {
                              .c_str());
   }
   if (a.has("--uniforms")) {
-    std::string text = uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module), scene_bounds(out.module)).dump(2) + "\n";
+    std::string text =
+        uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module), scene_bounds(out.module), opt.vulkan).dump(2) + "\n";
     if (!write_file(a.get("--uniforms"), text.data(), text.size()))
       throw UsageError{"cannot write " + a.get("--uniforms")};
   }
+  if (opt.vertex_shader && !write_file(a.get("--vertex-shader"), out.vertex_glsl.data(), out.vertex_glsl.size()))
+    throw UsageError{"cannot write " + a.get("--vertex-shader")};
   if (opt.spirv && !write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t)))
     throw UsageError{"cannot write " + a.get("--spirv")};
   if (a.has("--output")) {
@@ -327,15 +383,6 @@ int cmd_eval(int argc, char** argv) {
   return kExitOk;
 }
 
-std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallback, std::size_t lo, std::size_t hi) {
-  if (!a.has(name)) return fallback;
-  const std::string v = a.get(name);
-  char* end = nullptr;
-  unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || v[0] == '-' || n < lo || n > hi)
-    throw UsageError{name + " takes a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'"};
-  return static_cast<std::size_t>(n);
-}
 
 std::unique_ptr<gl::HeadlessContext> open_gl() {
   std::string why;
@@ -548,7 +595,9 @@ int cmd_bench(int argc, char** argv) {
       std::string name = list.substr(start, comma - start);
       if (std::find(bench::kSections.begin(), bench::kSections.end(), name) == bench::kSections.end()) {
         std::string hint = did_you_mean(name, bench::kSections);
-        throw UsageError{"--only: unknown section '" + name + "' (frames, accuracy, interp, compile, culling)" +
+        std::string all;
+        for (const auto& known : bench::kSections) all += (all.empty() ? "" : ", ") + known;
+        throw UsageError{"--only: unknown section '" + name + "' (" + all + ")" +
                          (hint.empty() ? "" : "; did you mean '" + hint + "'?")};
       }
       o.sections.push_back(name);

@@ -50,8 +50,31 @@ enum class TableData { Texture, Constants };
 // row padded with zeros.
 inline constexpr std::size_t kTableTextureWidth = 1024;
 inline constexpr const char* kTableTextureUniform = "sdfc_tables";
-// Vulkan: the texture is a combined image sampler beside the params block (set 0, binding 0).
+// Vulkan: the texture is a combined image sampler beside the params block, at the next binding
+// (1 with the defaults).
 inline constexpr int kTableTextureBinding = 1;
+
+// Where vulkan450's uniforms live (--set, --binding, --block): one std140 block; the tables'
+// texture takes the binding after it, in the same set.
+struct VulkanBlock {
+  int set = 0;
+  int binding = 0;
+  std::string name = "SdfcParams";
+  int texture_binding() const { return binding + 1; }
+};
+
+// The std140 layout of the vulkan450 block, member by member in declaration order (every uniform
+// but the sampler): base alignment and size per GLSL 4.50's std140 rules; arrays of any element
+// have a stride rounded up to 16.
+struct Std140Member {
+  std::string name;
+  std::size_t offset = 0, size = 0;
+  std::size_t array_stride = 0;  // 0 for a non-array member
+};
+std::vector<Std140Member> std140_layout(const std::vector<UniformInfo>& uniforms);
+// The block's size: the end of its last member rounded up to 16 (its base alignment), which is what
+// a host allocates.
+std::size_t std140_block_size(const std::vector<Std140Member>& members);
 
 struct SceneGlsl {
   double lipschitz = 1.0;  // the scene's Lipschitz bound; the full shader's march steps d / lipschitz
@@ -61,6 +84,7 @@ struct SceneGlsl {
   GlslCode globals;   // const arrays
   GlslCode helpers;   // only the helpers used
   GlslCode function;  // float sceneSDF(vec3 p)
+  VulkanBlock vulkan;  // where vulkan450's uniforms are bound (the compile options' choice)
 };
 
 // With `cull`, large unions test their children's boxes before evaluating them (passes/culling.h).
@@ -70,8 +94,8 @@ SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tabl
                      TableData table_data = TableData::Texture);
 
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
-// std140 block at set 0, binding 0.
-GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target target);
+// std140 block where `vulkan` says (set 0, binding 0 by default).
+GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target target, const VulkanBlock& vulkan = {});
 
 // The snippet: a header comment, uniforms, helpers and sceneSDF, with no #version line.
 GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name);

@@ -212,7 +212,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             : "// A complete fragment shader: draw one full-screen triangle or quad; set the uniforms below.");
   std::vector<UniformInfo> uniforms = s.uniforms;
   for (const auto& u : full_shader_uniforms(r)) uniforms.push_back(u);
-  c.append(declare_uniforms(uniforms, target));
+  c.append(declare_uniforms(uniforms, target, s.vulkan));
   if (target != Target::Shadertoy) c.add(target_frag_output(target, "sdfc_frag_color"));
   c.append(s.globals);
   c.append(s.helpers);

@@ -37,19 +37,21 @@ void parse_log(const std::string& log, std::vector<GlslangError>& out) {
 
 }  // namespace
 
-GlslangResult glslang_check(const std::string& source, Target target, std::vector<std::uint32_t>* spirv) {
+GlslangResult glslang_check(const std::string& source, Target target, std::vector<std::uint32_t>* spirv, ShaderStage stage_kind) {
   static std::once_flag init;
   std::call_once(init, [] { glslang::InitializeProcess(); });
 
   GlslangResult result;
-  glslang::TShader shader(EShLangFragment);
+  const EShLanguage stage = stage_kind == ShaderStage::Vertex ? EShLangVertex : EShLangFragment;
+  glslang::TShader shader(stage);
   // Shadertoy code is checked the way Shadertoy compiles it: inside its prelude and main.
-  const std::string wrapped = target == Target::Shadertoy ? shadertoy_prelude() + source + shadertoy_main() : source;
+  const bool wrap = target == Target::Shadertoy && stage == EShLangFragment;
+  const std::string wrapped = wrap ? shadertoy_prelude() + source + shadertoy_main() : source;
   const char* text = wrapped.c_str();
   shader.setStrings(&text, 1);
   auto messages = static_cast<EShMessages>(EShMsgDefault);
   if (target == Target::Vulkan450) {
-    shader.setEnvInput(glslang::EShSourceGlsl, EShLangFragment, glslang::EShClientVulkan, 100);
+    shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
     shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_0);
     shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_0);
     messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
@@ -76,7 +78,7 @@ GlslangResult glslang_check(const std::string& source, Target target, std::vecto
     }
     glslang::SpvOptions options;
     options.validate = true;
-    glslang::GlslangToSpv(*program.getIntermediate(EShLangFragment), *spirv, &options);
+    glslang::GlslangToSpv(*program.getIntermediate(stage), *spirv, &options);
   }
   result.ok = true;
   return result;

@@ -18,8 +18,11 @@ struct GlslangResult {
   std::string log;
 };
 
-// Compiles and links a complete fragment shader in process with glslang. With `spirv`, also
-// generates SPIR-V (Vulkan target only).
-GlslangResult glslang_check(const std::string& source, Target target, std::vector<std::uint32_t>* spirv = nullptr);
+enum class ShaderStage { Fragment, Vertex };
+
+// Compiles and links a complete shader of the stage (a fragment shader by default) in process with
+// glslang. With `spirv`, also generates SPIR-V (Vulkan target only).
+GlslangResult glslang_check(const std::string& source, Target target, std::vector<std::uint32_t>* spirv = nullptr,
+                            ShaderStage stage = ShaderStage::Fragment);
 
 }  // namespace sdfc

@@ -1,5 +1,6 @@
 #include "gl/headless_gl.h"
 #include "gl/table_texture.h"
+#include "driver.h"
 
 // libepoxy resolves both EGL and GL entry points at run time, so the library links against no
 // particular GL vendor and a missing driver shows up as an error from create(), not a load failure.
@@ -156,29 +157,14 @@ GLuint compile_shader(GLenum stage, const std::string& source) {
 
 // Fragment shader names avoid the compiler's namespaces ("u_" + param name, "sdfc_" helpers and uniforms, and
 // short temporaries), so no scene can declare something that collides with them.
-const char* const kVertexShader = R"(#version 410 core
-// One triangle that covers the viewport, (-1,-1) (3,-1) (-1,3), made from gl_VertexID: no vertex
-// buffer, and no diagonal seam where two triangles could both (or neither) cover a pixel.
-void main() {
-  vec2 corner = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1));
-  gl_Position = vec4(corner - 1.0, 0.0, 1.0);
-}
-)";
-
-// The full-screen-triangle vertex shader linked with `fragment_source`; throws with the info log
-// and the numbered fragment source when compiling or linking fails.
-// The same for GLSL ES 3.00 fragment shaders (glsl300es and Shadertoy output): a program cannot mix
-// ES and desktop shaders, and an OpenGL 4.3+ context compiles ES 3.00 (ARB_ES3_compatibility).
-const char* const kVertexShaderEs = R"(#version 300 es
-void main() {
-  vec2 corner = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1));
-  gl_Position = vec4(corner - 1.0, 0.0, 1.0);
-}
-)";
-
+// The full-screen-triangle vertex shader linked with `fragment_source`: the one `sdfc compile
+// --vertex-shader` writes for engines (driver.h), so every GL test draws with the shipped one. A
+// GLSL ES 3.00 fragment shader (glsl300es and Shadertoy output) gets the ES one: a program cannot
+// mix ES and desktop shaders, and an OpenGL 4.3+ context compiles ES 3.00 (ARB_ES3_compatibility).
+// Throws with the info log and the numbered fragment source when compiling or linking fails.
 GLuint link_full_screen_program(const std::string& fragment_source) {
   const bool es = fragment_source.rfind("#version 300 es", 0) == 0;
-  GLuint vs = compile_shader(GL_VERTEX_SHADER, es ? kVertexShaderEs : kVertexShader);
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, fullscreen_vertex_shader(es ? Target::Glsl300es : Target::Glsl410));
   GLuint fs = 0;
   try {
     fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source);

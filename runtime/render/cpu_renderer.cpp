@@ -2,6 +2,8 @@
 
 #include <stb/stb_image_write.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -431,7 +433,14 @@ std::vector<unsigned char> render_cpu(const Module& m, const RenderSettings& r, 
 }
 
 bool write_png(const std::string& path, const std::vector<unsigned char>& rgba, int width, int height) {
-  return stbi_write_png(path.c_str(), width, height, 4, rgba.data(), width * 4) != 0;
+  // "-" is standard output; either way a write that fails (a full disk, /dev/full) is reported.
+  std::FILE* f = path == "-" ? stdout : std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  auto put = [](void* file, void* data, int size) { std::fwrite(data, 1, static_cast<std::size_t>(size), static_cast<std::FILE*>(file)); };
+  bool ok = stbi_write_png_to_func(put, f, width, height, 4, rgba.data(), width * 4) != 0;
+  ok = std::fflush(f) == 0 && !std::ferror(f) && ok;
+  if (f != stdout) ok = std::fclose(f) == 0 && ok;
+  return ok;
 }
 
 }  // namespace sdfc::render

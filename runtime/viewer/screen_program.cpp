@@ -1,6 +1,7 @@
 #include "viewer/screen_program.h"
 #include "glsl/emit.h"
 #include "gl/table_texture.h"
+#include "driver.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,13 +12,6 @@ namespace sdfc::viewer {
 
 namespace {
 
-// No vertex buffer: the three vertices of a triangle that covers the screen come from gl_VertexID.
-const char* const kVertexShader = R"(#version 410 core
-void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
 
 std::string info_log(GLuint object, bool program) {
   GLint length = 0;
@@ -48,7 +42,7 @@ GLuint compile_shader(GLenum kind, const std::string& source, std::string* error
 
 std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, std::string* error) {
   auto start = std::chrono::steady_clock::now();
-  GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader, error);
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, fullscreen_vertex_shader(Target::Glsl410), error);
   if (!vs) return nullptr;
   GLuint fs = compile_shader(GL_FRAGMENT_SHADER, scene.glsl, error);
   if (!fs) {
