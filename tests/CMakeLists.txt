@@ -77,3 +77,10 @@ set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 1800 COST 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ctest_entries.every_entry_matches_a_test_case
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_entries.py --build-dir=${CMAKE_BINARY_DIR})
+
+# The JSON Schema against the compiler, through an independent validator (python3-jsonschema):
+# tests/schema/check_schema.py says what each folder of cases must do.
+add_test(NAME schema.validator_and_compiler_agree
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py --sdfc $<TARGET_FILE:sdfc>
+          --source-dir ${CMAKE_SOURCE_DIR})
+set_tests_properties(schema.validator_and_compiler_agree PROPERTIES TIMEOUT 300)

@@ -66,11 +66,17 @@ TEST_CASE("spec/scene.schema.json is the generated schema") {
 
 TEST_CASE("the schema names every kind and its fields") {
   auto schema = scene_json_schema();
-  const auto& kinds = schema["$defs"]["node"]["oneOf"];
-  REQUIRE(kinds.size() == kKindCount);
+  // One if/then branch per kind (linear-time validation: tests/schema/check_schema.py).
+  const auto& branches = schema["$defs"]["node"]["allOf"];
+  REQUIRE(branches.size() == kKindCount);
+  CHECK_FALSE(schema["$defs"]["node"].contains("oneOf"));
   for (std::size_t i = 0; i < kKindCount; ++i) {
-    CHECK(kinds[i]["properties"]["op"]["const"] == catalogue()[i].op);
-    for (const auto& f : catalogue()[i].fields) CHECK(kinds[i]["properties"].contains(f.name));
+    CHECK(branches[i]["if"]["properties"]["op"]["const"] == catalogue()[i].op);
+    CHECK(schema["$defs"]["node"]["properties"]["op"]["enum"][i] == catalogue()[i].op);
+    const auto& kind = branches[i]["then"];
+    CHECK(kind["properties"]["op"]["const"] == catalogue()[i].op);
+    for (const auto& f : catalogue()[i].fields) CHECK(kind["properties"].contains(f.name));
+    CHECK(kind.contains("oneOf") == !catalogue()[i].forms.empty());  // the kind's forms, when it has any
   }
 }
 

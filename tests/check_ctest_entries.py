@@ -58,6 +58,14 @@ def main() -> int:
             if r.returncode != 0 or not r.stdout.strip():
                 problems.append("test script does not name its check: " + m.group(1))
             continue
+        if (os.path.basename(exe).startswith("python") and len(argv) > 1 and argv[1].endswith(".py")
+                and os.path.realpath(argv[1]).startswith(os.path.dirname(this) + os.sep)):
+            # A Python check of this suite (tests/schema/check_schema.py): the same convention as
+            # the scripts above.
+            r = subprocess.run([exe, argv[1], "--list-test-names-only"], capture_output=True, text=True)
+            if r.returncode != 0 or not r.stdout.strip():
+                problems.append("test script does not name its check: " + m.group(1))
+            continue
         if os.path.basename(exe).startswith("python") or os.path.basename(exe) in ("cmake", "ctest", "sh", "bash"):
             problems.append("entry is not a Catch2 binary (teach check_ctest_entries.py about it): " + m.group(1))
             continue

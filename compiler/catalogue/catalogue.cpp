@@ -190,6 +190,7 @@ FieldSpec blend_k() {
                 {"angle", FieldType::Float, false, {}, kAny, {}, {}, 0, "degrees, counter-clockwise about axis"},
                 {"euler", FieldType::Vec3, false, {}, kAny, {}, {}, 0, "degrees about x, y and z"},
                 child()}});
+  v.back().forms = {{"axis", "angle"}, {"euler"}};
   v.push_back({KindId::Scale, "scale", Category::Transform, "uniform scale, distance corrected",
                "child(p / factor) * factor", Exactness::ExactIfChildrenExact, "",
                {flt("factor", kScaleFactor, "scale factor"), child()}});

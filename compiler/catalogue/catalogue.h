@@ -96,6 +96,9 @@ struct NodeKind {
   // passes/bounds.cpp applies it, tests/bounds_test.cpp samples it.
   BoundsRule bounds = nullptr;
   std::string bounds_doc;  // the rule in words, for spec/nodes.md
+  // When not empty: exactly one of these sets of fields is given, all of it (rotate: "axis" and
+  // "angle", or "euler"). The validator enforces it and the JSON Schema states it.
+  std::vector<std::vector<std::string>> forms;
   const FieldSpec* field(const std::string& name) const;
 };
 

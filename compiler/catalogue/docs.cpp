@@ -94,6 +94,10 @@ nlohmann::json number_above(double lo, double hi, const char* doc) {
 nlohmann::json triple(const char* doc) {
   return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}, {"description", doc}};
 }
+nlohmann::json triple_in(double lo, double hi, const char* doc) {
+  return {{"type", "array"}, {"items", {{"type", "number"}, {"minimum", lo}, {"maximum", hi}}}, {"minItems", 3}, {"maxItems", 3},
+          {"description", doc}};
+}
 nlohmann::json object_of(nlohmann::json props, const char* doc) {
   return {{"type", "object"}, {"additionalProperties", false}, {"properties", std::move(props)}, {"description", doc}};
 }
@@ -102,7 +106,7 @@ nlohmann::json object_of(nlohmann::json props, const char* doc) {
 // authority on ranges, this is for editor completion.
 nlohmann::json render_schema() {
   using nlohmann::json;
-  json colour = triple("red, green, blue in [0, 1]");
+  json colour = triple_in(0, 1, "red, green, blue in [0, 1]");
   return object_of(
       {{"camera", object_of({{"position", triple("camera position")}, {"target", triple("point looked at")},
                              {"fov", number_in(1, 179, "vertical field of view, degrees")}},
@@ -137,27 +141,75 @@ nlohmann::json render_schema() {
 
 nlohmann::json physics_schema() {
   using nlohmann::json;
-  return object_of(
-      {{"gravity", triple("m/s^2")},
+  // scene/physics_settings.cpp is the authority; these are its ranges. A ball count above the
+  // param's max_count, a radius above half the box and a param of the wrong type are cross-field
+  // rules a schema cannot state (tests/schema/beyond-schema/).
+  json body_fields = {{"radius", number_above(0, 100, "collision radius")},
+                      {"restitution", number_in(0, 1, "bounciness")},
+                      {"friction", number_in(0, 10, "friction")},
+                      {"mass", number_above(0, 1e6, "kg")}};
+  json balls = body_fields;
+  balls["positions"] = {{"$ref", "#/$defs/name"}, {"description", "the vec3_array param the centres drive"}};
+  balls["count"] = {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxArrayLength}};
+  json body = body_fields;
+  body["drives"] = {{"$ref", "#/$defs/name"}, {"description", "the vec3 param the centre drives"}};
+  json block = object_of(
+      {{"gravity", triple_in(-1000, 1000, "m/s^2")},
        {"time_step", number_above(0, 0.1, "fixed step, seconds")},
-       {"max_steps_per_advance", {{"type", "integer"}, {"minimum", 1}}},
-       {"box", object_of({{"min", triple("lower corner")}, {"max", triple("upper corner")}}, "the invisible walls")},
+       {"max_steps_per_advance", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}}},
+       {"box", object_of({{"min", triple_in(-1e4, 1e4, "lower corner")}, {"max", triple_in(-1e4, 1e4, "upper corner")}},
+                         "the invisible walls")},
        {"collide_with_scene", {{"type", "boolean"}, {"description", "bodies also collide with the scene's static geometry (default false)"}}},
-       {"balls", object_of({{"positions", {{"type", "string"}, {"description", "the vec3_array param the centres drive"}}},
-                            {"count", {{"type", "integer"}, {"minimum", 0}}},
-                            {"radius", {{"type", "number"}, {"exclusiveMinimum", 0}, {"description", "collision radius"}}},
-                            {"restitution", number_in(0, 1, "bounciness")},
-                            {"friction", number_in(0, 10, "friction")},
-                            {"mass", {{"type", "number"}, {"exclusiveMinimum", 0}}}},
-                           "balls simulated by Bullet")},
-       {"bodies", {{"type", "array"}, {"maxItems", 64},
-                   {"items", object_of({{"drives", {{"type", "string"}, {"description", "the vec3 param the centre drives"}}},
-                                        {"radius", {{"type", "number"}, {"exclusiveMinimum", 0}}},
-                                        {"restitution", number_in(0, 1, "bounciness")},
-                                        {"friction", number_in(0, 10, "friction")},
-                                        {"mass", {{"type", "number"}, {"exclusiveMinimum", 0}}}},
-                                       "a sphere body driving a vec3 param")}}}},
+       {"balls", object_of(balls, "balls simulated by Bullet")},
+       {"bodies", {{"type", "array"}, {"maxItems", 64}, {"items", object_of(body, "a sphere body driving a vec3 param")}}}},
       "rigid bodies simulated by Bullet and the params they drive");
+  block["properties"]["balls"]["required"] = {"positions"};
+  block["properties"]["bodies"]["items"]["required"] = {"drives"};
+  // A block simulates something: balls, or at least one body.
+  block["anyOf"] = {{{"required", {"balls"}}}, {{"required", {"bodies"}}, {"properties", {{"bodies", {{"minItems", 1}}}}}}};
+  return block;
+}
+
+}  // namespace
+
+namespace {
+
+// A float as the compiler reads it (scene/json_checks.h): finite and within float's range (below
+// 0x1.ffffffp127, which rounds to infinity), and not so small that it rounds to a subnormal or zero
+// (below 2^-126 - 2^-150; 0 itself is fine).
+nlohmann::json float_number() {
+  const double overflow = 0x1.ffffffp127, underflow = 0x1p-126 - 0x1p-150;
+  return {{"type", "number"},
+          {"exclusiveMinimum", -overflow},
+          {"exclusiveMaximum", overflow},
+          {"not", {{"allOf", {{{"exclusiveMinimum", -underflow}}, {{"exclusiveMaximum", underflow}}, {{"not", {{"const", 0}}}}}}}}};
+}
+
+// One component's range (catalogue.h Range), exclusive where the compiler's is; "0 or at least z"
+// excludes (-z, z) but 0. Nothing when the range is everything.
+nlohmann::json range_schema(const Range& r) {
+  nlohmann::json s = nlohmann::json::object();
+  if (std::isfinite(r.min)) s[r.min_open ? "exclusiveMinimum" : "minimum"] = r.min;
+  if (std::isfinite(r.max)) s["maximum"] = r.max;
+  if (r.zero_or_at_least > 0)
+    s["not"] = {{"allOf", {{{"exclusiveMinimum", -r.zero_or_at_least}}, {{"exclusiveMaximum", r.zero_or_at_least}},
+                          {{"not", {{"const", 0}}}}}}};
+  return s;
+}
+
+// A literal number of the field, or a param reference (whose values the validator checks against
+// the range: a param's own min and max, which the schema cannot see).
+nlohmann::json number_or_param(const Range& r, bool integer) {
+  nlohmann::json n = integer ? nlohmann::json{{"type", "integer"}} : nlohmann::json{{"$ref", "#/$defs/float_number"}};
+  nlohmann::json range = range_schema(r);
+  if (!range.empty()) n = {{"allOf", {n, range}}};
+  return {{"anyOf", {n, {{"$ref", "#/$defs/param_ref"}}}}};
+}
+
+// A vec3 field: [x, y, z] of numbers or param references, one number for all three, or a vec3 param.
+nlohmann::json vec3_of(const Range& r, bool integer) {
+  nlohmann::json component = number_or_param(r, integer);
+  return {{"anyOf", {{{"type", "array"}, {"items", component}, {"minItems", 3}, {"maxItems", 3}}, component}}};
 }
 
 }  // namespace
@@ -169,62 +221,83 @@ nlohmann::json scene_json_schema() {
                        {"description", "a reference to a param: its value (a uniform) or its default (static)"},
                        {"required", {"param"}},
                        {"additionalProperties", false},
-                       {"properties", {{"param", {{"type", "string"}}}}}};
-  defs["float"] = {{"anyOf", {{{"type", "number"}}, {{"$ref", "#/$defs/param_ref"}}}}};
-  defs["vec3"] = {{"anyOf",
-                   {{{"type", "array"}, {"items", {{"$ref", "#/$defs/float"}}}, {"minItems", 3}, {"maxItems", 3}},
-                    {{"$ref", "#/$defs/float"}}}}};
-  defs["child"] = {{"anyOf", {{{"type", "string"}, {"description", "the name of a node under \"nodes\""}},
+                       {"properties", {{"param", {{"$ref", "#/$defs/name"}}}}}};
+  // Param and node names (scene/validate.cpp is_identifier): a letter, then letters, digits and
+  // single underscores, at most 64 in all.
+  defs["name"] = {{"type", "string"}, {"pattern", "^(?!.*__)[A-Za-z][A-Za-z0-9_]{0,63}$"}};
+  defs["float_number"] = float_number();
+  defs["child"] = {{"anyOf", {{{"$ref", "#/$defs/name"}, {"description", "the name of a node under \"nodes\""}},
                               {{"$ref", "#/$defs/node"}}}}};
-  json node_kinds = json::array();
+  // Nodes dispatch on "op" with if/then, one branch per kind: a validator checks each node against
+  // its own kind only, so validation is linear in the scene (oneOf tried every kind at every level,
+  // exponential in nesting).
+  json ops = json::array(), branches = json::array();
   for (const auto& k : catalogue()) {
+    ops.push_back(k.op);
     json props = {{"op", {{"const", k.op}}}, {"description", {{"type", "string"}}}};
     json required = json::array({"op"});
     for (const auto& f : k.fields) {
       json s;
       switch (f.type) {
-        case FieldType::Float: s = {{"$ref", "#/$defs/float"}}; break;
-        case FieldType::Vec3: s = {{"$ref", "#/$defs/vec3"}}; break;
-        case FieldType::Count: s = {{"anyOf", {{{"type", "integer"}}, {{"$ref", "#/$defs/param_ref"}}}}}; break;
-        case FieldType::CountVec3:
-          s = {{"anyOf", {{{"type", "array"}, {"items", {{"type", "integer"}}}, {"minItems", 3}, {"maxItems", 3}},
-                          {{"type", "integer"}}}}};
-          break;
+        case FieldType::Float: s = number_or_param(f.range, false); break;
+        case FieldType::Vec3: s = vec3_of(f.range, false); break;
+        case FieldType::Count: s = number_or_param(f.range, true); break;
+        case FieldType::CountVec3: s = vec3_of(f.range, true); break;
         case FieldType::Axes: s = {{"type", "string"}, {"pattern", "^(?!.*(.).*\\1)[xyz]{1,3}$"}}; break;
         case FieldType::Enum: s = {{"enum", f.choices}}; break;
         case FieldType::Node: s = {{"$ref", "#/$defs/child"}}; break;
         case FieldType::NodeList:
           s = {{"type", "array"}, {"items", {{"$ref", "#/$defs/child"}}}, {"minItems", f.min_children}};
           break;
-        case FieldType::ArrayParam: s = {{"type", "string"}}; break;
+        case FieldType::ArrayParam: s = {{"$ref", "#/$defs/name"}}; break;
       }
-      if (std::isfinite(f.range.min) && (f.type == FieldType::Float || f.type == FieldType::Count))
-        s[f.range.min_open ? "exclusiveMinimum" : "minimum"] = f.range.min;
-      if (std::isfinite(f.range.max) && (f.type == FieldType::Float || f.type == FieldType::Count)) s["maximum"] = f.range.max;
       s["description"] = f.doc;
       props[f.name] = s;
       if (f.required) required.push_back(f.name);
     }
-    node_kinds.push_back({{"type", "object"},
-                          {"title", k.op},
-                          {"description", k.summary},
-                          {"properties", props},
-                          {"required", required},
-                          {"additionalProperties", false}});
+    json kind = {{"title", k.op},
+                 {"description", k.summary},
+                 {"properties", props},
+                 {"required", required},
+                 {"additionalProperties", false}};
+    if (!k.forms.empty()) {
+      // Exactly one form, whole: each branch requires its fields and forbids the others' fields.
+      json forms = json::array();
+      for (const auto& form : k.forms) {
+        json others = json::array();
+        for (const auto& other : k.forms)
+          if (&other != &form)
+            for (const auto& f : other) others.push_back({{"required", {f}}});
+        json branch = {{"required", form}};
+        if (!others.empty()) branch["not"] = {{"anyOf", others}};
+        forms.push_back(branch);
+      }
+      kind["oneOf"] = forms;
+    }
+    branches.push_back({{"if", {{"properties", {{"op", {{"const", k.op}}}}}}}, {"then", kind}});
   }
-  defs["node"] = {{"type", "object"}, {"required", {"op"}}, {"oneOf", node_kinds}};
-  json bound = {{"anyOf", {{{"type", "number"}}, {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}}}};
+  defs["node"] = {{"type", "object"}, {"required", {"op"}}, {"properties", {{"op", {{"enum", ops}}}}}, {"allOf", branches}};
+  json number = {{"$ref", "#/$defs/float_number"}};
+  json triple_of_numbers = {{"type", "array"}, {"items", number}, {"minItems", 3}, {"maxItems", 3}};
+  json bound = {{"anyOf", {number, triple_of_numbers}}};
+  // The default's shape follows the type; a vec3_array's max_count must also be at least its
+  // default's length, which a schema cannot compare (tests/schema/beyond-schema/).
+  auto param_of = [&](const char* type, json def, bool array) {
+    json props = {{"type", {{"const", type}}},
+                  {"default", def},
+                  {"static", {{"type", "boolean"}, {"description", "fold into the code as a constant"}}},
+                  {"description", {{"type", "string"}}}};
+    if (array) props["max_count"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxArrayLength}};
+    else props["min"] = bound, props["max"] = bound;
+    return json{{"if", {{"properties", {{"type", {{"const", type}}}}}}},
+                {"then", {{"properties", props}, {"additionalProperties", false}}}};
+  };
   defs["param"] = {{"type", "object"},
                    {"required", {"type", "default"}},
-                   {"additionalProperties", false},
-                   {"properties",
-                    {{"type", {{"enum", {"float", "vec3", "vec3_array"}}}},
-                     {"default", {{"description", "a number, [x, y, z], or an array of [x, y, z] for vec3_array"}}},
-                     {"min", bound},
-                     {"max", bound},
-                     {"static", {{"type", "boolean"}, {"description", "fold into the code as a constant"}}},
-                     {"max_count", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxArrayLength}}},
-                     {"description", {{"type", "string"}}}}}};
+                   {"properties", {{"type", {{"enum", {"float", "vec3", "vec3_array"}}}}}},
+                   {"allOf",
+                    {param_of("float", number, false), param_of("vec3", triple_of_numbers, false),
+                     param_of("vec3_array", {{"type", "array"}, {"items", triple_of_numbers}, {"maxItems", kMaxArrayLength}}, true)}}};
   return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
           {"title", "sdfc scene, version 1"},
           {"type", "object"},
@@ -235,8 +308,8 @@ nlohmann::json scene_json_schema() {
             {"description", {{"type", "string"}}},
             {"version", {{"const", 1}}},
             {"root", {{"$ref", "#/$defs/child"}}},
-            {"nodes", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/node"}}}}},
-            {"params", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/param"}}}}},
+            {"nodes", {{"type", "object"}, {"propertyNames", {{"$ref", "#/$defs/name"}}}, {"additionalProperties", {{"$ref", "#/$defs/node"}}}}},
+            {"params", {{"type", "object"}, {"propertyNames", {{"$ref", "#/$defs/name"}}}, {"additionalProperties", {{"$ref", "#/$defs/param"}}}}},
             {"render", render_schema()},
             {"physics", physics_schema()}}},
           {"$defs", defs}};

@@ -627,17 +627,43 @@ class Validator {
     auto idx = [&](const std::string& name) {
       return static_cast<std::size_t>(n.kind->field(name) - n.kind->fields.data());
     };
+    // The kind's forms (catalogue.h): exactly one set of fields, whole.
+    if (!n.kind->forms.empty()) {
+      auto quoted_and = [](const std::vector<std::string>& form) {
+        std::string out;
+        for (std::size_t i = 0; i < form.size(); ++i) out += (i ? " and " : "") + in_quotes(form[i]);
+        return out;
+      };
+      std::size_t touched = 0;
+      const std::vector<std::string>* partial = nullptr;
+      for (const auto& form : n.kind->forms) {
+        std::size_t given = 0;
+        for (const auto& f : form) given += n.fields[idx(f)].present ? 1 : 0;
+        if (given) ++touched;
+        if (given && given < form.size()) partial = &form;
+      }
+      if (touched != 1) {
+        std::string all;
+        for (std::size_t i = 0; i < n.kind->forms.size(); ++i) all += (i ? ", or " : "") + quoted_and(n.kind->forms[i]);
+        sink_.error(n.pointer, n.kind->op + " needs either " + all,
+                    n.kind->forms.size() == 2 ? "one of the two forms, not both"
+                                              : "exactly one of the " + std::to_string(n.kind->forms.size()) + " forms");
+        return;
+      }
+      if (partial) {
+        std::string has, lacks;  // the first given and the first missing field of the form
+        for (const auto& f : *partial) {
+          std::string& slot = n.fields[idx(f)].present ? has : lacks;
+          if (slot.empty()) slot = f;
+        }
+        sink_.error(n.pointer, n.kind->op + " has " + in_quotes(has) + " without " + in_quotes(lacks), "give " + quoted_and(*partial));
+        return;
+      }
+    }
     switch (n.kind->id) {
       case KindId::Rotate: {
-        bool axis = n.fields[idx("axis")].present, angle = n.fields[idx("angle")].present,
-             euler = n.fields[idx("euler")].present;
-        if (euler == (axis || angle))
-          sink_.error(n.pointer, "rotate needs either \"axis\" and \"angle\", or \"euler\"", "one of the two forms, not both");
-        else if (axis != angle)
-          sink_.error(n.pointer, std::string("rotate has \"") + (axis ? "axis" : "angle") + "\" without \"" +
-                                     (axis ? "angle" : "axis") + "\"",
-                      "give both axis and angle");
-        else if (axis && literal_zero_vec(n.fields[idx("axis")]))
+        bool axis = n.fields[idx("axis")].present;
+        if (axis && literal_zero_vec(n.fields[idx("axis")]))
           sink_.error(pointer_join(n.pointer, "axis"), "rotation axis is zero", "a non-zero vector");
         break;
       }
