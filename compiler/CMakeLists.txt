@@ -22,6 +22,7 @@ add_library(sdfc_compiler STATIC
   passes/culling.cpp
   passes/without_params.cpp
   passes/pipeline.cpp
+  web/web_export.cpp
   eval/eval.cpp
   check/tolerance.cpp
   check/sample_points.cpp

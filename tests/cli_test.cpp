@@ -135,6 +135,30 @@ TEST_CASE("compile places the vulkan450 block and writes the vertex shader and c
   CHECK(run_sdfc("compile " + example("primitives.json") + " --target shadertoy --vertex-shader x.glsl").exit_code == 2);
 }
 
+// The browser side is tests/web/check_web.py (headless Chromium); here, what the files hold.
+TEST_CASE("compile writes the web page and the ES module with the WebGL2 shaders") {
+  fs::path dir = fs::temp_directory_path() / ("sdfc-web-cli-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::path scene = dir / "a<b>&c.json";  // a name the page must escape
+  fs::copy_file(example("bouncy_balls.json"), scene, fs::copy_options::overwrite_existing);
+  std::string page = (dir / "p.html").string(), module = (dir / "m.mjs").string();
+  auto r = run_sdfc("compile '" + scene.string() + "' --target vulkan450 -o /dev/null --html " + page + " --module " + module);
+  REQUIRE(r.exit_code == 0);
+  std::string html = read_text(page), js = read_text(module);
+  CHECK(html.find("a&lt;b&gt;&amp;c.json") != std::string::npos);
+  CHECK(html.find("<b>") == std::string::npos);
+  std::size_t scripts = 0;
+  for (std::size_t at = html.find("</script>"); at != std::string::npos; at = html.find("</script>", at + 1)) ++scripts;
+  CHECK(scripts == 1);  // nothing in the embedded sources ends the script early
+  CHECK(html.find("#version 300 es") != std::string::npos);  // the glsl300es shader whatever --target says
+  CHECK(html.find("u_balls") != std::string::npos);
+  CHECK(js.find("export const fragmentShader = \"precision highp float;") != std::string::npos);  // no #version line
+  CHECK(js.find("export const vertexShader = \"precision highp float;") != std::string::npos);
+  CHECK(js.find("export const uniforms = ") != std::string::npos);
+  CHECK(js.find("export const glslVersion = \"300 es\";") != std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("'-' as an output is standard output and a failed write is an error") {
   auto glsl = run_sdfc("compile " + example("primitives.json") + " -o -");
   REQUIRE(glsl.exit_code == 0);

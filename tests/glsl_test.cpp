@@ -150,6 +150,15 @@ TEST_CASE("shadertoy: no version or precision or uniforms and params are constan
   auto from_scene = [](const std::string& t) { return t.substr(t.find("float sceneSDF(vec3 p)")); };
   std::string es_body = from_scene(es), st_body = from_scene(full);
   es_body.replace(es_body.find("void main() {\n  vec2 frag = gl_FragCoord.xy;\n"), 45, "void mainImage(out vec4 sdfc_frag_color, in vec2 frag) {\n");
+  // ... but for the orbit by iMouse: its block after mainImage's opening line, and the eye it
+  // places read where the ES shader reads the camera uniform.
+  std::size_t orbit = st_body.find("  vec3 sdfc_eye = sdfc_camera_position;\n");
+  REQUIRE(orbit != std::string::npos);
+  std::size_t orbit_end = st_body.find("\n  }\n", orbit) + 5;
+  CHECK(st_body.substr(orbit, orbit_end - orbit).find("iMouse") != std::string::npos);
+  st_body.erase(orbit, orbit_end - orbit);
+  for (std::size_t at = st_body.find("sdfc_eye"); at != std::string::npos; at = st_body.find("sdfc_eye", at))
+    st_body.replace(at, 8, "sdfc_camera_position");
   CHECK(st_body == es_body);
 }
 

@@ -294,6 +294,26 @@ TEST_CASE("the Shadertoy and WebGL2 full shaders draw what the glsl410 one draws
     std::size_t differs = 0;
     for (std::size_t i = 0; i < toy_image.size(); i += 4) differs += toy_image[i] != toy_image[0] || toy_image[i + 1] != toy_image[1];
     CHECK(differs > toy_image.size() / 4 / 10);
+
+    // Issue 14: iMouse orbits the camera. At the view's centre the orbit is the render block's own
+    // camera (rounding aside: the same 2% rule); a quarter of the way right turns it by a quarter
+    // turn, another picture (most of the scene's pixels change).
+    auto with_mouse = [&](double x, double y) {
+      std::vector<UniformInfo> u = toy_uniforms;
+      u.push_back({"iMouse", "vec4", 0, "", "viewport", {x, y, 0.0, 0.0}, {}, {}});
+      return gl::ImageRenderer(gl_context(), shadertoy_prelude() + toy.glsl + shadertoy_main(), u).render(w, h);
+    };
+    auto far_from = [&](const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
+      std::size_t far = 0;
+      for (std::size_t i = 0; i < a.size(); i += 4) {
+        bool off = false;
+        for (std::size_t c = 0; c < 3; ++c) off |= std::abs(int(a[i + c]) - int(b[i + c])) > 8;
+        far += off;
+      }
+      return far;
+    };
+    CHECK(far_from(with_mouse(w / 2.0, h / 2.0), toy_image) <= toy_image.size() / 4 / 50);
+    CHECK(far_from(with_mouse(w * 0.75, h / 2.0), toy_image) > toy_image.size() / 4 / 10);
   }
 }
 

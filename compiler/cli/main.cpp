@@ -1,5 +1,6 @@
 // sdfc: the command-line front end. Parses arguments, runs the driver, maps outcomes to exit codes.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include "render/cpu_renderer.h"
 #include "viewer/viewer.h"
 #include "driver.h"
+#include "web/web_export.h"
 #include "eval/eval.h"
 #include "support/float_format.h"
 
@@ -34,12 +36,12 @@ Usage:
                                  run the generated GLSL on headless OpenGL (EGL) and hold it, the
                                  float interpreter and the unoptimized IR against the double-precision
                                  interpreter on N points (default 200000); exit 0 within the tolerance
-                                 policy (spec/tolerance.md), 1 outside it
+                                 policy (spec/tolerance.md), 1 outside it; progress on standard error
   sdfc fuzz [--graphs N] [--seed S] [--points P] [--no-shrink]
                                  generate N random scenes (default 100; seeds S, S+1, ...) covering every
                                  node kind, and check each as `check` does on P points (default 2000);
                                  on a failure, shrink the scene to a minimal one that still fails, print
-                                 it as JSON, and exit 1
+                                 it as JSON, and exit 1; progress on standard error
   sdfc render SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]
                     [--time T] [--seed S] [--no-cull]
                                  render the scene's full shader headless (EGL; default 640x480) with its
@@ -106,6 +108,11 @@ compile options:
   --vertex-shader FILE
                      also write the full-screen vertex shader for the target (one triangle from
                      gl_VertexID: draw 3 vertices with no vertex buffer); not for shadertoy
+  --html FILE        also write a self-contained web page that draws the scene with WebGL2 (the
+                     glsl300es full shader; drag to orbit, wheel to zoom, a slider per param with a
+                     range; add ?bare to its address to hide the panel)
+  --module FILE      also write an ES module with the WebGL2 shaders (no #version line), the
+                     uniform list and a uniforms object for three.js's RawShaderMaterial
   --no-version       leave the #version line out of the output (for hosts that write their own,
                      such as three.js's RawShaderMaterial); the code is validated with it
   --no-opt           skip the optimization passes
@@ -240,7 +247,7 @@ std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallba
 int cmd_compile(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir", "--no-version"},
                       {"--target", "--output", "--uniforms", "--spirv", "--table-data", "--set", "--binding", "--block",
-                       "--vertex-shader"});
+                       "--vertex-shader", "--html", "--module"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
   if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
@@ -321,6 +328,26 @@ int cmd_compile(int argc, char** argv) {
     throw UsageError{"cannot write " + a.get("--vertex-shader")};
   if (opt.spirv && !write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t)))
     throw UsageError{"cannot write " + a.get("--spirv")};
+  if (a.has("--html") || a.has("--module")) {
+    // The web outputs are the WebGL2 full shader, whatever --target says, with the same culling
+    // and table choices.
+    CompileOptions web = opt;
+    web.target = Target::Glsl300es;
+    web.full_shader = true;
+    web.spirv = false;
+    web.vertex_shader = true;
+    web.version_line = true;
+    web.vulkan = {};
+    CompileOutput es = compile_scene(scene, web, base_name(path));
+    WebShaders shaders{es.glsl, es.vertex_glsl,
+                       uniforms_json(es.uniforms, Target::Glsl300es, scene_lipschitz(es.module), scene_bounds(es.module)),
+                       base_name(path)};
+    for (const char* option : {"--html", "--module"}) {
+      if (!a.has(option)) continue;
+      std::string text = std::string(option) == "--html" ? html_page(shaders) : es_module(shaders);
+      if (!write_file(a.get(option), text.data(), text.size())) throw UsageError{"cannot write " + a.get(option)};
+    }
+  }
   if (a.has("--output")) {
     if (!write_file(a.get("--output"), out.glsl.data(), out.glsl.size())) throw UsageError{"cannot write " + a.get("--output")};
   }
@@ -401,13 +428,21 @@ int cmd_check(int argc, char** argv) {
   if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
   auto ctx = open_gl();
   if (!ctx) return 4;
+  // Progress on standard error, so that the report on standard output stays the same.
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  std::fprintf(stderr, "check: placing %zu points (near-surface ones by Newton steps on the exact gradient) ...\n", n);
   Module m = optimize(lower_scene(scene));
   PointSet pts = check_points(m, n, seed);
+  std::fprintf(stderr, "check: points placed in %.1f s; evaluating the shader on %s, the float interpreter and the "
+                       "unoptimized IR, and the double reference ...\n",
+               elapsed(), ctx->renderer().c_str());
   std::printf("check %s: %zu points (seed %llu): %zu at the origin and axes, %zu random, %zu on fold planes, "
               "%zu on repeat cell borders, %zu near the surface, %zu far\n",
               a.positional[0].c_str(), pts.points.size(), static_cast<unsigned long long>(seed), pts.origin_and_axes,
               pts.random, pts.planes, pts.cell_borders, pts.near_surface, pts.far);
   gl::ShaderCheck r = gl::check_scene(*ctx, scene, pts.points);
+  std::fprintf(stderr, "check: done in %.1f s\n", elapsed());
   for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
     std::printf("%s\n  %s\n", d->summary().c_str(), d->ok() ? "PASS" : "FAIL");
   std::printf("%s\n", r.ok() ? "check passed" : "check FAILED: differences outside the tolerance policy");
@@ -424,6 +459,8 @@ int cmd_fuzz(int argc, char** argv) {
   if (!ctx) return 4;
   std::printf("fuzz: %zu random graphs from seed %llu, %zu points each, renderer %s\n", graphs,
               static_cast<unsigned long long>(seed), points, ctx->renderer().c_str());
+  std::fflush(stdout);
+  const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < graphs; ++i) {
     gl::FuzzOutcome r = gl::fuzz_graph(*ctx, seed + i, points, !a.has("--no-shrink"));
     if (!r.ok) {
@@ -433,8 +470,10 @@ int cmd_fuzz(int argc, char** argv) {
       return kExitBadInput;
     }
     if ((i + 1) % 25 == 0 || i + 1 == graphs) {
-      std::printf("  %zu/%zu graphs passed\n", i + 1, graphs);
-      std::fflush(stdout);
+      // Progress on standard error (the verdict and any failing scene go to standard output).
+      double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "fuzz: %zu/%zu graphs passed (%.1f s, %.1f graphs/s)\n", i + 1, graphs, seconds,
+                   static_cast<double>(i + 1) / std::max(seconds, 1e-9));
     }
   }
   std::printf("%zu passed, 0 failed\n", graphs);

@@ -202,6 +202,17 @@ std::string normal_function(const MarchSettings& m) {
          "}\n";
 }
 
+namespace {
+// Shadertoy's main body reads the orbiting eye (above) where the others read the camera uniform.
+std::string with_eye(std::string text, std::size_t main_at, Target target) {
+  if (target != Target::Shadertoy) return text;
+  const std::string from = "sdfc_camera_position", to = "sdfc_eye";
+  std::size_t at = text.find("}\n", text.find("sdfc_eye = sdfc_camera_target", main_at));  // past the orbit block
+  for (at = text.find(from, at); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+}  // namespace
+
 GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::string& source_name, const RenderSettings& r,
                               RenderMode mode) {
   GlslCode c;
@@ -294,8 +305,19 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  }\n"
             "  return clamp(1.0 - 3.0 * occ, 0.0, 1.0);\n"
             "}\n";
+  const std::size_t main_at = text.size();
   if (target == Target::Shadertoy)
-    text += "void mainImage(out vec4 sdfc_frag_color, in vec2 frag) {\n";
+    // Shadertoy's iMouse orbits the camera about its target: x turns it (a full turn across the
+    // view), y tilts it; before any click iMouse is zero and the render block's camera stands.
+    text += "void mainImage(out vec4 sdfc_frag_color, in vec2 frag) {\n"
+            "  vec3 sdfc_eye = sdfc_camera_position;\n"
+            "  if (iMouse.x > 0.0 || iMouse.y > 0.0) {\n"
+            "    vec3 o = sdfc_camera_position - sdfc_camera_target;\n"
+            "    float r = length(o);\n"
+            "    float yaw = atan(o.x, o.z) - 6.2831853 * (iMouse.x / iResolution.x - 0.5);\n"
+            "    float pitch = clamp(asin(clamp(o.y / max(r, 1e-6), -1.0, 1.0)) + 3.0 * (iMouse.y / iResolution.y - 0.5), -1.5, 1.5);\n"
+            "    sdfc_eye = sdfc_camera_target + r * vec3(cos(pitch) * sin(yaw), sin(pitch), cos(pitch) * cos(yaw));\n"
+            "  }\n";
   else
     text += "void main() {\n  vec2 frag = gl_FragCoord.xy;\n";
   if (target == Target::Vulkan450) text += "  frag.y = sdfc_resolution.y - frag.y;  // Vulkan's window origin is the top left\n";
@@ -311,12 +333,12 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   if (mode == RenderMode::Geometry) {
     text += "  vec2 n = t >= 0.0 ? sdfc_octahedral(sdfc_normal(sdfc_camera_position + rd * t)) : vec2(0.0);\n"
             "  sdfc_frag_color = vec4(n, t, float(steps));\n}\n";
-    add_lines(c, text);
+    add_lines(c, with_eye(text, main_at, target));
     return c;
   }
   if (mode == RenderMode::HitMask) {
     text += "  sdfc_frag_color = vec4(vec3(t >= 0.0 ? 1.0 : 0.0), 1.0);\n}\n";
-    add_lines(c, text);
+    add_lines(c, with_eye(text, main_at, target));
     return c;
   }
   if (!shaded) {
@@ -324,7 +346,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
     text += "  float s = float(steps) / float(SDFC_MAX_STEPS);\n"
             "  sdfc_frag_color = vec4(min(1.0, 2.0 * s), max(0.0, 2.0 * s - 1.0), 0.0, 1.0);\n"
             "}\n";
-    add_lines(c, text);
+    add_lines(c, with_eye(text, main_at, target));
     return c;
   }
   text += "  vec3 color = mix(" + v3(r.background_bottom) + ", " + v3(r.background_top) + ", 0.5 + 0.5 * rd.y);\n"
@@ -357,7 +379,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   text += "  }\n"
           "  sdfc_frag_color = vec4(pow(clamp(color, 0.0, 1.0), vec3(0.4545)), 1.0);\n"
           "}\n";
-  add_lines(c, text);
+  add_lines(c, with_eye(text, main_at, target));
   return c;
 }
 

@@ -209,6 +209,7 @@ int components_of(const UniformInfo& u) {
   if (u.type == "float" || u.type == "int") return 1;
   if (u.type == "vec2") return 2;
   if (u.type == "vec3") return 3;
+  if (u.type == "vec4") return 4;  // Shadertoy's iMouse, in the tests
   throw std::invalid_argument("sdfc::gl: uniform " + u.name + " has unsupported type '" + u.type + "'");
 }
 
@@ -236,6 +237,7 @@ void upload_uniform(GLuint program, GLint location, const UniformInfo& u, const 
     if (comps == 1) glProgramUniform1fv(program, location, count, floats.data());
     if (comps == 2) glProgramUniform2fv(program, location, count, floats.data());
     if (comps == 3) glProgramUniform3fv(program, location, count, floats.data());
+    if (comps == 4) glProgramUniform4fv(program, location, count, floats.data());
   }
   // A declared type that disagrees with the shader's shows up here as GL_INVALID_OPERATION.
   check_gl(("setting uniform " + u.name + " (" + u.type + ")").c_str());

@@ -1,0 +1,194 @@
+#!/usr/bin/env python3
+"""The web outputs in headless Chromium (Debian's chromium; WebGL2 through SwiftShader on the CPU).
+
+For each scene: `sdfc compile --html --module`, then
+  - the page (with ?bare, the panel hidden) is screenshotted at W x H and must match `sdfc render`
+    at the same size;
+  - a harness page imports the ES module (from a data: URL), compiles its two sources after a
+    "#version 300 es" line, sets every uniform from the module's `uniforms` object as three.js
+    would, draws, and must match too.
+Both pages set document.title to "sdfc: drawn" once drawn ("sdfc: error" and a message otherwise).
+Match: at most 2% of pixels have a channel more than 16 levels apart. SwiftShader and llvmpipe
+round differently only where a ray grazes an edge (measured 2026-12-17: 0.00% of primitives.json's
+pixels, 0.01% of the city's, 0.26% of the balls'), so 2% passes them and fails a wrong uniform,
+camera or texture, which changes much of the image (the page's slider panel left showing over the
+balls: 17%).
+Exit 77 (ctest: skipped) when Chromium is not installed or cannot start, saying why; 1 on a failure."""
+import base64
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import zlib
+
+if "--list-test-names-only" in sys.argv:  # tests/check_ctest_entries.py asks what this checks
+    print("web.pages_draw_what_render_draws")
+    sys.exit(0)
+
+sdfc, source_dir = sys.argv[1], sys.argv[2]
+W, H = 320, 240
+SCENES = ["primitives", "bouncy_balls", "city"]  # plain, vec3 arrays with instance groups, a tables texture
+
+
+def read_png(path):
+    """RGB rows of an 8-bit RGB or RGBA PNG (what Chromium and sdfc render write)."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat, width, height, colour = 8, b"", 0, 0, 0
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, chunk = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", chunk[:10])
+            assert depth == 8 and colour in (2, 6), f"{path}: unsupported PNG (depth {depth}, colour type {colour})"
+        elif kind == b"IDAT":
+            idat += chunk
+    raw, bpp = zlib.decompress(idat), 3 if colour == 2 else 4
+    stride, rows, prev, i = width * bpp, [], bytearray(width * bpp), 0
+    for _ in range(height):
+        kind, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
+        i += 1 + stride
+        for x in range(stride):
+            a = line[x - bpp] if x >= bpp else 0
+            b, c = prev[x], prev[x - bpp] if x >= bpp else 0
+            if kind == 1:
+                line[x] = (line[x] + a) & 255
+            elif kind == 2:
+                line[x] = (line[x] + b) & 255
+            elif kind == 3:
+                line[x] = (line[x] + (a + b) // 2) & 255
+            elif kind == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(v for x in range(width) for v in line[x * bpp:x * bpp + 3]))
+        prev = line
+    return width, height, rows
+
+
+def far_off_fraction(a, b):
+    (wa, ha, ra), (wb, hb, rb) = a, b
+    if (wa, ha) != (wb, hb):
+        return 1.0
+    far = 0
+    for y in range(ha):
+        row_a, row_b = ra[y], rb[y]
+        for x in range(wa):
+            if max(abs(row_a[3 * x + c] - row_b[3 * x + c]) for c in range(3)) > 16:
+                far += 1
+    return far / (wa * ha)
+
+
+chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+if not chromium:
+    print("skipped: chromium is not installed (bash scripts/install-deps.sh --with-tests installs it)")
+    sys.exit(77)
+work = tempfile.mkdtemp(prefix="sdfc-web-")
+
+
+def browse(url, png):
+    """Screenshots `url` at W x H; returns the page's final title."""
+    r = subprocess.run([chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                        "--hide-scrollbars", "--force-device-scale-factor=1", f"--window-size={W},{H}",
+                        "--virtual-time-budget=20000", f"--screenshot={png}", "--dump-dom", url],
+                       capture_output=True, text=True, timeout=180)
+    title = r.stdout.split("<title>", 1)[1].split("</title>", 1)[0] if "<title>" in r.stdout else ""
+    status = r.stdout.split('id="sdfc-status"', 1)[1].split("</div>", 1)[0] if 'id="sdfc-status"' in r.stdout else ""
+    return r.returncode, title, status, r.stderr
+
+
+# Can Chromium start at all (and give WebGL2)?
+probe = os.path.join(work, "probe.html")
+with open(probe, "w") as f:
+    f.write("<!doctype html><title>x</title><script>document.title = "
+            "document.createElement('canvas').getContext('webgl2') ? 'webgl2' : 'no webgl2';</script>")
+try:
+    rc, title, _, err = browse("file://" + probe, os.path.join(work, "probe.png"))
+except (OSError, subprocess.TimeoutExpired) as e:
+    print(f"skipped: chromium cannot start: {e}")
+    sys.exit(77)
+if rc != 0 or title != "webgl2":
+    print(f"skipped: chromium cannot start with WebGL2 (exit {rc}, title {title!r}): {err.strip()[-500:]}")
+    sys.exit(77)
+
+failures = 0
+for name in SCENES:
+    scene = os.path.join(source_dir, "examples", name + ".json")
+    page, module = os.path.join(work, name + ".html"), os.path.join(work, name + ".mjs")
+    reference = os.path.join(work, name + "-render.png")
+    c = subprocess.run([sdfc, "compile", scene, "-o", "/dev/null", "--html", page, "--module", module], capture_output=True, text=True)
+    r = subprocess.run([sdfc, "render", scene, "-o", reference, "--width", str(W), "--height", str(H)], capture_output=True, text=True)
+    if c.returncode != 0 or r.returncode != 0:
+        print(f"{name}: compile exited {c.returncode}, render {r.returncode}: {c.stderr}{r.stderr}")
+        failures += 1
+        continue
+    expected = read_png(reference)
+    # The module, imported by a harness the way an engine would use it.
+    module_url = "data:text/javascript;base64," + base64.b64encode(open(module, "rb").read()).decode()
+    harness = os.path.join(work, name + "-module.html")
+    with open(harness, "w") as f:
+        f.write("""<!doctype html><html><head><title>loading</title><style>body{margin:0}canvas{display:block}</style></head>
+<body><canvas id="c" width="%d" height="%d"></canvas><div id="sdfc-status"></div><script type="module">
+const status = document.getElementById("sdfc-status");
+try {
+  const m = await import("%s");
+  const gl = document.getElementById("c").getContext("webgl2", { preserveDrawingBuffer: true, antialias: false });
+  const program = gl.createProgram();
+  for (const [type, source] of [[gl.VERTEX_SHADER, m.vertexShader], [gl.FRAGMENT_SHADER, m.fragmentShader]]) {
+    const s = gl.createShader(type);
+    gl.shaderSource(s, "#version " + m.glslVersion + "\\n" + source);
+    gl.compileShader(s);
+    if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(s));
+    gl.attachShader(program, s);
+  }
+  gl.linkProgram(program);
+  if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error(gl.getProgramInfoLog(program));
+  gl.useProgram(program);
+  gl.bindVertexArray(gl.createVertexArray());
+  m.uniforms.sdfc_resolution.value = [%d, %d];
+  for (const u of m.uniformList) {
+    if (u.role === "tables") {
+      const t = gl.createTexture();
+      gl.bindTexture(gl.TEXTURE_2D, t);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, u.width, u.height, 0, gl.RGBA, gl.FLOAT, new Float32Array(u.texels));
+      continue;
+    }
+    const loc = gl.getUniformLocation(program, u.array_size ? u.name + "[0]" : u.name);
+    if (loc === null) continue;
+    const v = [m.uniforms[u.name].value].flat();
+    if (u.type === "float") gl.uniform1fv(loc, v);
+    else if (u.type === "int") gl.uniform1i(loc, v[0]);
+    else if (u.type === "vec2") gl.uniform2fv(loc, v);
+    else gl.uniform3fv(loc, v);
+  }
+  gl.viewport(0, 0, %d, %d);
+  gl.drawArrays(gl.TRIANGLES, 0, 3);
+  if (gl.getError() !== gl.NO_ERROR) throw new Error("WebGL error");
+  document.title = "sdfc: drawn";
+} catch (e) {
+  status.textContent = String(e);
+  document.title = "sdfc: error";
+}
+</script></body></html>
+""" % (W, H, module_url, W, H, W, H))
+    for what, url in (("page", "file://" + page + "?bare"), ("module", "file://" + harness)):
+        shot = os.path.join(work, f"{name}-{what}.png")
+        rc, title, status, err = browse(url, shot)
+        if title != "sdfc: drawn" or not os.path.exists(shot):
+            print(f"{name} {what}: not drawn (exit {rc}, title {title!r}, status {status!r}): {err.strip()[-300:]}")
+            failures += 1
+            continue
+        off = far_off_fraction(read_png(shot), expected)
+        print(f"{name} {what}: {100 * off:.2f}% of pixels more than 16 levels from sdfc render")
+        if off > 0.02:
+            print(f"{name} {what}: FAILED (more than 2%); kept in {work}")
+            failures += 1
+if failures == 0:
+    shutil.rmtree(work)
+sys.exit(1 if failures else 0)
