@@ -166,6 +166,7 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
     }
     if (!u.min.empty()) e["min"] = u.min.size() == 1 ? json(numbers(u.min)[0]) : numbers(u.min);
     if (!u.max.empty()) e["max"] = u.max.size() == 1 ? json(numbers(u.max)[0]) : numbers(u.max);
+    if (u.animate_rate != 0) e["animate"] = {{"rate", u.animate_rate}, {"mode", u.animate_bounce ? "bounce" : "wrap"}};
     list.push_back(e);
   }
   json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"bounds", bounds_json(bounds)}, {"uniforms", list}};

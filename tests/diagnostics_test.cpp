@@ -392,3 +392,21 @@ TEST_CASE("whole-file errors carry the document pointer") {
   REQUIRE(deep.size() == 1);
   CHECK(deep[0].location == "/");
 }
+
+TEST_CASE("animate takes a float param with a range and a rate and a mode") {
+  auto with = [](const std::string& param) {
+    return errors_of(R"({"version": 1, "params": {"r": )" + param + R"(}, "root": {"op": "sphere", "radius": 1}})");
+  };
+  Scene ok = scene_from(R"({"version": 1, "params": {"r": {"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"rate": 2, "mode": "bounce"}}},
+                    "root": {"op": "sphere", "radius": {"param": "r"}}})");
+  CHECK(ok.params.at(0).animate_rate == 2);
+  CHECK(ok.params.at(0).animate_bounce);
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "animate": {"rate": 1}})"), "/params/r/animate", "finite min below its max"));
+  CHECK(has_error(with(R"({"type": "vec3", "default": [0, 0, 0], "min": 0, "max": 1, "animate": {"rate": 1}})"), "/params/r/animate", "float param"));
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "static": true, "animate": {"rate": 1}})"), "/params/r/animate", "not static"));
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"rate": 0}})"), "/params/r/animate/rate", "rate 0"));
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"mode": "wrap"}})"), "/params/r/animate", "needs a \"rate\""));
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"rate": 1, "mode": "loop"}})"), "/params/r/animate/mode", "\"bounce\""));
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"rate": 1, "speed": 2}})"), "/params/r/animate/speed", ""));
+  CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": 3})"), "/params/r/animate", "an object"));
+}

@@ -317,3 +317,61 @@ TEST_CASE("the Shadertoy and WebGL2 full shaders draw what the glsl410 one draws
   }
 }
 
+
+// Issue 14: params animated by time ("animate"). At --time T, on the GL and the CPU path, the scene
+// draws what the same scene draws with the param's default set to its value at T (the same shader
+// and the same float uniform, so the same bytes); in Shadertoy's output the define of iTime draws it
+// too (float arithmetic in the define against value_at's double: the 2% rule of the test above).
+TEST_CASE("a param animated by time draws at --time T what its value at T draws") {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  auto scene_text = [](const std::string& r) {
+    return R"({"version": 1, "params": {"r": {"type": "float", "default": 0.5, "min": 0.2, "max": 1.5)" + r + R"(}},
+      "render": {"camera": {"position": [0, 1, 4], "target": [0, 0, 0], "fov": 45}},
+      "root": {"op": "box", "half_size": [1, {"param": "r"}, 0.5]}})";
+  };
+  Scene animated = scene_from(scene_text(R"(, "animate": {"rate": 0.4, "mode": "bounce"})"));
+  const Param& r = animated.params.at(0);
+  CHECK(r.value_at(0) == 0.5);
+  CHECK(r.value_at(3) == Approx(1.3).margin(1e-12));   // 0.3 + 1.2 = 1.5 into [0, 1.3] and back: 1.1 above 0.2
+  CHECK(r.value_at(-1) == Approx(0.2 + 0.1).margin(1e-12));  // 0.3 - 0.4 bounces off min
+  Scene wrapping = scene_from(scene_text(R"(, "animate": {"rate": 0.4})"));
+  CHECK(wrapping.params.at(0).value_at(3) == Approx(0.4).margin(1e-12));  // 1.5 wraps to 0.2 in [0, 1.3]
+  const std::string path = dir + "/sdfc-animated.json", still = dir + "/sdfc-animated-still.json";
+  std::ofstream(path) << scene_text(R"(, "animate": {"rate": 0.4, "mode": "bounce"})");
+  std::ofstream(still) << R"({"version": 1, "params": {"r": {"type": "float", "default": )" + std::to_string(r.value_at(3)) +
+                              R"(, "min": 0.2, "max": 1.5}},
+      "render": {"camera": {"position": [0, 1, 4], "target": [0, 0, 0], "fov": 45}},
+      "root": {"op": "box", "half_size": [1, {"param": "r"}, 0.5]}})";
+  for (const char* how : {"", " --cpu"}) {
+    INFO("path" << how);
+    RunResult a = run_sdfc("render " + path + " -o " + path + ".png --width 48 --height 36 --time 3" + how);
+    RunResult b = run_sdfc("render " + still + " -o " + still + ".png --width 48 --height 36" + how);
+    REQUIRE(a.exit_code == 0);
+    REQUIRE(b.exit_code == 0);
+    CHECK(read_text(path + ".png") == read_text(still + ".png"));
+    RunResult at_zero = run_sdfc("render " + path + " -o " + path + ".0.png --width 48 --height 36" + how);
+    REQUIRE(at_zero.exit_code == 0);
+    CHECK(read_text(path + ".0.png") != read_text(path + ".png"));  // it moves
+  }
+  // Shadertoy: the param is a define of iTime.
+  CompileOptions o;
+  o.full_shader = true;
+  o.target = Target::Shadertoy;
+  CompileOutput toy = compile_scene(animated, o, "animated.json");
+  REQUIRE(toy.glsl.find("#define u_r (") != std::string::npos);
+  const int w = 48, h = 36;
+  std::vector<UniformInfo> at_three = {{"iResolution", "vec3", 0, "", "viewport", {double(w), double(h), 1.0}, {}, {}},
+                                       {"iTime", "float", 0, "", "viewport", {3.0}, {}, {}}};
+  std::vector<unsigned char> moved = gl::ImageRenderer(gl_context(), shadertoy_prelude() + toy.glsl + shadertoy_main(), at_three).render(w, h);
+  CompileOutput still_toy = compile_scene(scene_from(read_text(still)), o, "still.json");
+  std::vector<unsigned char> expected =
+      gl::ImageRenderer(gl_context(), shadertoy_prelude() + still_toy.glsl + shadertoy_main(), {at_three[0]}).render(w, h);
+  std::size_t far = 0;
+  for (std::size_t i = 0; i < moved.size(); i += 4)
+    for (std::size_t c = 0; c < 3; ++c)
+      if (std::abs(int(moved[i + c]) - int(expected[i + c])) > 8) {
+        ++far;
+        break;
+      }
+  CHECK(far <= moved.size() / 4 / 50);
+}

@@ -289,6 +289,15 @@ nlohmann::json scene_json_schema() {
                   {"description", {{"type", "string"}}}};
     if (array) props["max_count"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxArrayLength}};
     else props["min"] = bound, props["max"] = bound;
+    // Only a float param animates, and only with a finite range (a cross-field rule: beyond-schema/).
+    if (std::string(type) == "float")
+      props["animate"] = {{"type", "object"},
+                          {"additionalProperties", false},
+                          {"required", {"rate"}},
+                          {"description", "driven by time: rate units per second through [min, max]"},
+                          {"properties",
+                           {{"rate", {{"allOf", {number, {{"not", {{"const", 0}}}}}}}},
+                            {"mode", {{"enum", {"wrap", "bounce"}}}}}}};
     return json{{"if", {{"properties", {{"type", {{"const", type}}}}}}},
                 {"then", {{"properties", props}, {"additionalProperties", false}}}};
   };

@@ -537,6 +537,14 @@ int cmd_render(int argc, char** argv) {
   } else if (a.has("--stats")) {
     std::fprintf(stderr, "physics: none\n");
   }
+  // Params animated by time take their value at --time T (at 0, their defaults).
+  std::vector<std::pair<std::string, double>> animated;
+  for (std::size_t i = 0; i < scene.params.size(); ++i)
+    if (scene.params[i].animated()) {
+      overrides.resize(scene.params.size());
+      overrides[i] = {scene.params[i].value_at(sim_time)};
+      animated.push_back({param_uniform_name(scene.params[i].name), overrides[i][0]});
+    }
   std::vector<unsigned char> image;
   std::string renderer;
   if (a.has("--cpu")) {
@@ -573,6 +581,9 @@ int cmd_render(int argc, char** argv) {
           gpu.set_uniform_values("u_" + scene.params[static_cast<std::size_t>(param)].name,
                                  {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])});
       }
+    for (const auto& [name, value] : animated)
+      for (const auto& u : out.uniforms)
+        if (u.name == name) gpu.set_uniform_values(name, {value});
     image = gpu.render(width, height);
     renderer = ctx->renderer();
   }

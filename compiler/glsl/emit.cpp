@@ -240,6 +240,8 @@ SceneGlsl GlslWriter::finish(NodeId root) {
     const Param& p = module_.params[static_cast<std::size_t>(param)];
     UniformInfo u{uniform_name(p), p.type == ParamType::Float ? "float" : "vec3",
                   p.type == ParamType::Vec3Array ? p.max_count : 0, p.name, "param", p.default_value, p.min, p.max};
+    u.animate_rate = p.animate_rate;
+    u.animate_bounce = p.animate_bounce;
     out.uniforms.push_back(u);
     if (p.type == ParamType::Vec3Array) {
       double n = static_cast<double>(p.default_value.size() / 3);
@@ -348,6 +350,15 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
     for (const auto& u : uniforms) {
       if (u.role == "viewport") {
         c.add("#define " + u.name + " iResolution.xy");
+      } else if (u.animate_rate != 0) {
+        // Param::value_at with Shadertoy's iTime for t.
+        auto f = [](double v) { return glsl_float(static_cast<float>(v)); };
+        const double lo = u.min[0], span = u.max[0] - u.min[0];
+        const std::string x = "(" + f(u.default_value[0] - lo) + " + " + f(u.animate_rate) + " * iTime)";
+        c.add("#define " + u.name + " " +
+              (u.animate_bounce ? "(" + f(lo + span) + " - abs(mod(" + x + ", " + f(2 * span) + ") - " + f(span) + "))"
+                                : "(" + f(lo) + " + mod(" + x + ", " + f(span) + "))") +
+              "  // animated: " + (u.animate_bounce ? "bounces" : "wraps") + " through [" + f(lo) + ", " + f(u.max[0]) + "]");
       } else if (u.array_size) {
         std::string list;
         for (std::size_t i = 0; i < u.array_size; ++i) {

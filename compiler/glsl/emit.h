@@ -22,6 +22,8 @@ struct UniformInfo {
   std::string param;       // the scene param it carries ("" for renderer uniforms)
   std::string role;        // "param", "count" (active length of an array), "camera", "viewport"
   std::vector<double> default_value, min, max;
+  double animate_rate = 0;     // a param animated by time (Param::value_at); 0: not animated
+  bool animate_bounce = false;
 };
 
 // Generated code as lines, each tagged with the IR node that produced it (kNoNode for scaffolding),

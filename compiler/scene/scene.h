@@ -26,7 +26,15 @@ struct Param {
   std::vector<double> min, max;       // per component (1 or 3); +-inf when not given
   bool is_static = false;             // folded into the code as a constant
   std::size_t max_count = 0;          // Vec3Array: size of the uniform array
+  // "animate": a float param driven by time, t seconds from the start (spec/scene-format.md):
+  // "wrap" runs min -> max and starts again, "bounce" runs back and forth; rate 0: not animated.
+  double animate_rate = 0;
+  bool animate_bounce = false;
   std::size_t components() const { return type == ParamType::Float ? 1 : 3; }
+  bool animated() const { return animate_rate != 0; }
+  // The value at time t (the default at t = 0). One formula, written three times: here, in the
+  // Shadertoy define (glsl/emit.cpp) and in the web page's script (web/web_export.cpp).
+  double value_at(double t) const;
 };
 
 // One numeric component: a literal, or a component of a param (component -1: a float param).

@@ -35,6 +35,13 @@ int Scene::find_param(const std::string& name) const {
   return -1;
 }
 
+double Param::value_at(double t) const {
+  if (!animated() || default_value.empty()) return default_value.empty() ? 0.0 : default_value[0];
+  const double span = max[0] - min[0], x = default_value[0] - min[0] + animate_rate * t;
+  auto mod = [](double a, double b) { return a - b * std::floor(a / b); };  // GLSL's mod
+  return animate_bounce ? min[0] + span - std::fabs(mod(x, 2.0 * span) - span) : min[0] + mod(x, span);
+}
+
 namespace {
 
 std::string json_kind(const json& j) {
@@ -164,7 +171,7 @@ class Validator {
         sink_.error(ptr, "param is " + json_kind(d), "an object with \"type\" and \"default\"");
         continue;
       }
-      check_keys(d, ptr, {"type", "default", "min", "max", "static", "max_count", "description"}, "param");
+      check_keys(d, ptr, {"type", "default", "min", "max", "static", "max_count", "description", "animate"}, "param");
       if (d.contains("description") && !d["description"].is_string())
         sink_.error(pointer_join(ptr, "description"), "\"description\" is " + json_kind(d["description"]), "a string");
       if (!d.contains("type") || !d["type"].is_string()) {
@@ -269,10 +276,46 @@ class Validator {
           ok = false;
         }
       }
+      if (ok && d.contains("animate")) ok = read_animate(d["animate"], pointer_join(ptr, "animate"), p);
       invalid_params_.erase(p.name);
       if (ok) scene_.params.push_back(std::move(p));
       else scene_.params.push_back(Param{p.name, ptr, p.type, std::vector<double>(n, 0.0), p.min, p.max, p.is_static, 1});
     }
+  }
+
+  // "animate": {"rate": R, "mode": "wrap" | "bounce"} on a float param with a finite range, not
+  // static: its value follows time (Param::value_at), always inside [min, max].
+  bool read_animate(const json& a, const std::string& ptr, Param& p) {
+    const char* allowed = "an object {\"rate\": units per second, \"mode\": \"wrap\" or \"bounce\"}";
+    if (!a.is_object()) {
+      sink_.error(ptr, "animate is " + json_kind(a), allowed);
+      return false;
+    }
+    check_keys(a, ptr, {"rate", "mode"}, "animate");
+    if (p.type != ParamType::Float || p.is_static || !std::isfinite(p.min[0]) || !std::isfinite(p.max[0]) || !(p.min[0] < p.max[0])) {
+      sink_.error(ptr, "only a float param that is not static and has a finite min below its max can be animated",
+                  "\"type\": \"float\" with \"min\" and \"max\" (the values it runs through)");
+      return false;
+    }
+    double rate = 0;
+    if (!a.contains("rate") || !number(a["rate"], pointer_join(ptr, "rate"), rate, "rate")) {
+      if (!a.contains("rate")) sink_.error(ptr, "animate needs a \"rate\"", "units per second, not 0");
+      return false;
+    }
+    if (rate == 0) {
+      sink_.error(pointer_join(ptr, "rate"), "rate 0 animates nothing", "units per second, not 0 (remove animate instead)");
+      return false;
+    }
+    if (a.contains("mode")) {
+      const json& m = a["mode"];
+      if (!m.is_string() || (m.get<std::string>() != "wrap" && m.get<std::string>() != "bounce")) {
+        sink_.error(pointer_join(ptr, "mode"), "mode " + value_text(m) + " is not allowed", "\"wrap\" (the default) or \"bounce\"");
+        return false;
+      }
+      p.animate_bounce = m.get<std::string>() == "bounce";
+    }
+    p.animate_rate = rate;
+    return true;
   }
 
   void read_named_nodes(const json& j) {

@@ -147,6 +147,27 @@ function draw() {
   status.textContent = "drawn " + frames + (frames === 1 ? " frame" : " frames");
 }
 draw();
+
+// Params animated by time (spec/scene-format.md, "animate"): Param::value_at, every frame.
+const animated = uniformList.filter(u => u.animate);
+if (animated.length) {
+  const start = performance.now();
+  const tick = () => {
+    const t = (performance.now() - start) / 1000;
+    for (const u of animated) values[u.name] = [animatedValue(u, t)];
+    draw();
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+)JS";
+
+// The value of an animated param's entry at t seconds (Param::value_at), for both outputs.
+const char* const kAnimatedValue = R"JS(function animatedValue(u, t) {
+  const lo = u.min, span = u.max - u.min, x = u.default - lo + u.animate.rate * t;
+  const mod = (a, b) => a - b * Math.floor(a / b);  // GLSL's mod
+  return u.animate.mode === "bounce" ? lo + span - Math.abs(mod(x, 2 * span) - span) : lo + mod(x, span);
+}
 )JS";
 
 }  // namespace
@@ -166,6 +187,7 @@ std::string html_page(const WebShaders& s) {
   page += "const vertexShader = " + js_string(s.vertex) + ";\n";
   page += "const fragmentShader = " + js_string(s.fragment) + ";\n";
   page += "const uniformList = " + js_json(s.uniforms["uniforms"]) + ";\n";
+  page += kAnimatedValue;
   page += kPageScript;
   page += "</script>\n</body>\n</html>\n";
   return page;
@@ -184,6 +206,9 @@ std::string es_module(const WebShaders& s) {
   m += "export const uniformList = " + js_json(s.uniforms["uniforms"]) + ";\n";
   m += "export const lipschitz = " + nlohmann::json(s.uniforms["lipschitz"]).dump() + ";\n";
   m += "export const bounds = " + js_json(s.uniforms["bounds"]) + ";\n";
+  m += "// An animated param's value (its uniformList entry has \"animate\") at t seconds; set it every frame.\n"
+       "export ";
+  m += kAnimatedValue;
   m += "// { name: { value } }: numbers, [x, y, z], and flat arrays for vec3 arrays (three.js takes all three).\n"
        "export const uniforms = Object.fromEntries(uniformList.filter(u => u.role !== \"tables\").map(u => {\n"
        "  let v = Array.isArray(u.default) ? u.default.flat(2) : u.default;\n"

@@ -431,6 +431,7 @@ int run(const ViewerOptions& options) {
   const GLFWvidmode* mode = glfwGetVideoMode(glfwGetPrimaryMonitor());
   const double period = 1.0 / std::clamp(mode && mode->refreshRate > 0 ? mode->refreshRate : 60, 30, 240);
   double last_frame = glfwGetTime(), stats_since = last_frame;
+  const double started = last_frame;  // t = 0 for params animated by time
   int frame = 0;
   std::size_t reported = 0;  // physics reset reports printed so far
 
@@ -511,6 +512,11 @@ int run(const ViewerOptions& options) {
             for (int a = 0; a < 3; ++a) c.value[static_cast<std::size_t>(a)] = static_cast<float>(p[static_cast<std::size_t>(a)]);
       for (; reported < world->reports().size(); ++reported) std::cerr << "sdfc view: physics: " << world->reports()[reported] << "\n";
     }
+    // Params animated by time ("animate") move their sliders as a drag would, t seconds from the start.
+    for (const auto& p : state.scene().params)
+      if (p.animated())
+        for (auto& c : state.params())
+          if (c.name == p.name) c.value[0] = static_cast<float>(p.value_at(now - started));
     if (fb_width > 0 && fb_height > 0) w.program->draw(state, camera, fb_width, fb_height);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
