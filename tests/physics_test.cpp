@@ -478,3 +478,23 @@ TEST_CASE("sdfc simulate --stats reports the scene queries per step", "[physics]
   CHECK(plain.err.find("no collision with the scene") != std::string::npos);
   CHECK(test::run_sdfc("simulate " + scene + " --steps 120").out == r.out);  // --stats changes nothing else
 }
+
+TEST_CASE("the geometry bodies collide with follows the params' values") {
+  // The floor's height is a param, as a slider would move it: set to -2, the ball rests on -2.
+  const std::string floor = R"({"op": "plane", "normal": [0, 1, 0], "offset": {"param": "h"}})";
+  std::string text = body_over(floor, "[0, 2, 0]", true);
+  text.replace(text.find("\"params\": {"), 11, R"("params": {"h": {"type": "float", "default": -1.1, "min": -3, "max": 0}, )");
+  Scene s = test::scene_from(text);
+  auto w = World::create(s, 1);
+  std::vector<std::vector<double>> values(s.params.size());
+  for (std::size_t i = 0; i < s.params.size(); ++i)
+    if (s.params[i].name == "h") values[i] = {-2.0};
+  w->set_param_values(values);
+  for (int i = 0; i < 1200; ++i) w->step();
+  CHECK(body_position(*w)[1] == Approx(-2.0 + 0.5).margin(0.01));  // the tolerance of the resting test above
+  // Back at its default the floor is at -1.1 again, and the ball is pushed up onto it.
+  for (auto& v : values) v.clear();
+  w->set_param_values(values);
+  for (int i = 0; i < 1200; ++i) w->step();
+  CHECK(body_position(*w)[1] == Approx(-1.1 + 0.5).margin(0.01));
+}

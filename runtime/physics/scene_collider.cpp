@@ -24,6 +24,12 @@ SceneCollider::SceneCollider(const Scene& scene, const std::vector<int>& driven)
 
 SceneCollider::~SceneCollider() = default;
 
+void SceneCollider::set_param_values(const std::vector<std::vector<double>>& values) {
+  if (values == values_) return;
+  values_ = values;
+  impl_->eval = std::make_unique<Evaluator<Dual<double>>>(impl_->module, values_);
+}
+
 bool SceneCollider::may_touch(const std::array<double, 3>& p, double r, double reach) const {
   if (bounds_.empty) return false;
   // Outside the box the value is at least growth * the distance to it (catalogue/bounds.h).

@@ -16,6 +16,10 @@ class SceneCollider {
  public:
   // `driven`: the param indices the bodies write (their shapes are not obstacles).
   SceneCollider(const Scene& scene, const std::vector<int>& driven);
+  // The other params' values (index by param; an empty entry: its default), as a GUI or time sets
+  // them; the field is rebuilt only when they change. The bounds need no rebuild: they hold over
+  // each param's whole [min, max], where every value must lie.
+  void set_param_values(const std::vector<std::vector<double>>& values);
   ~SceneCollider();
   SceneCollider(const SceneCollider&) = delete;
   SceneCollider& operator=(const SceneCollider&) = delete;
@@ -39,6 +43,7 @@ class SceneCollider {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  std::vector<std::vector<double>> values_;  // what the evaluator was built with
   Bounds bounds_;
   double lipschitz_ = 1.0;
   long long queries_ = 0;

@@ -322,6 +322,10 @@ void World::check_bound_bodies(const char* when) {
 
 bool World::collides_with_scene() const { return impl_->collider != nullptr; }
 
+void World::set_param_values(const std::vector<std::vector<double>>& values) {
+  if (impl_->collider) impl_->collider->set_param_values(values);
+}
+
 void World::collide_with_scene() {
   SceneCollider& scene = *impl_->collider;
   const double h = settings_.time_step;

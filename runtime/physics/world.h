@@ -81,6 +81,9 @@ class World {
   // (body centres whose distance and gradient were evaluated) in the last step and in all steps,
   // and the bodies touching the scene's surface patch after the last step.
   bool collides_with_scene() const;
+  // The params' current values (index by param, an empty entry: its default) for the geometry the
+  // bodies collide with: the viewer passes its sliders each frame. Nothing without the switch.
+  void set_param_values(const std::vector<std::vector<double>>& values);
   int scene_queries() const { return last_queries_; }
   long long total_scene_queries() const { return total_queries_; }
   int scene_contacts() const { return last_scene_contacts_; }

@@ -503,6 +503,17 @@ int run(const ViewerOptions& options) {
     if (world) {
       // Fixed steps with an accumulator; at most max_steps_per_advance a frame, so a slow frame
       // drops time instead of spiralling.
+      if (world->collides_with_scene()) {
+        // The geometry the bodies collide with follows the sliders (the driven params' own shapes
+        // are left out of it anyway).
+        const auto& params = state.scene().params;
+        std::vector<std::vector<double>> values(params.size());
+        for (std::size_t i = 0; i < params.size(); ++i)
+          for (const auto& c : state.params())
+            if (c.name == params[i].name && params[i].type != ParamType::Vec3Array)
+              values[i].assign(c.value.begin(), c.value.begin() + static_cast<long>(params[i].components()));
+        world->set_param_values(values);
+      }
       stats.physics_steps += world->advance(frame > 0 ? dt : 0.0).steps;
       if (world->settings().balls.param >= 0) w.program->set_positions(world->positions_param(), world->positions_floats());
       // A bound body moves its param's slider, which feeds the uniform like a user's drag would.
