@@ -583,7 +583,7 @@ int cmd_render(int argc, char** argv) {
       }
     for (const auto& [name, value] : animated)
       for (const auto& u : out.uniforms)
-        if (u.name == name) gpu.set_uniform_values(name, {value});
+        if (u.name == name) gpu.set_uniform_values(name, {static_cast<float>(value)});
     image = gpu.render(width, height);
     renderer = ctx->renderer();
   }
