@@ -80,13 +80,13 @@ add_test(NAME ctest_entries.every_entry_matches_a_test_case
 
 # The JSON Schema against the compiler, through an independent validator (python3-jsonschema):
 # tests/schema/check_schema.py says what each folder of cases must do.
-add_test(NAME schema.validator_and_compiler_agree
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py --sdfc $<TARGET_FILE:sdfc>
-          --source-dir ${CMAKE_SOURCE_DIR})
-set_tests_properties(schema.validator_and_compiler_agree PROPERTIES TIMEOUT 300)
+# Scripts run whole, like install/run.sh: no arguments (a checker of ctest entries would read them
+# as a Catch2 spec), the sdfc binary in SDFC_BINARY.
+add_test(NAME schema.validator_and_compiler_agree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py)
+set_tests_properties(schema.validator_and_compiler_agree PROPERTIES TIMEOUT 300 ENVIRONMENT "SDFC_BINARY=$<TARGET_FILE:sdfc>")
 
 # The web page and ES module (sdfc compile --html, --module) in headless Chromium against sdfc render
 # (tests/web/check_web.py). Skipped, with its reason, where Chromium is missing or cannot start.
-add_test(NAME web.pages_draw_what_render_draws
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/check_web.py $<TARGET_FILE:sdfc> ${CMAKE_SOURCE_DIR})
-set_tests_properties(web.pages_draw_what_render_draws PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 COST 5000)
+add_test(NAME web.pages_draw_what_render_draws COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/check_web.py)
+set_tests_properties(web.pages_draw_what_render_draws PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 COST 5000
+                     ENVIRONMENT "SDFC_BINARY=$<TARGET_FILE:sdfc>")

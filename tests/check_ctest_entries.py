@@ -51,18 +51,11 @@ def main() -> int:
         if any(os.path.realpath(a) == this for a in argv):
             continue  # this check itself
         exe = argv[0]
-        if exe.endswith(".sh") and os.path.realpath(exe).startswith(os.path.dirname(this) + os.sep):
-            # A test script of this suite (tests/install/run.sh): one check, run whole, that answers
+        if exe.endswith((".sh", ".py")) and os.path.realpath(exe).startswith(os.path.dirname(this) + os.sep):
+            # A test script of this suite (tests/install/run.sh, tests/schema/check_schema.py, run
+            # with no arguments): one check, run whole, that answers
             # --list-test-names-only with its name; its exit status is the result.
             r = subprocess.run([exe, "--list-test-names-only"], capture_output=True, text=True)
-            if r.returncode != 0 or not r.stdout.strip():
-                problems.append("test script does not name its check: " + m.group(1))
-            continue
-        if (os.path.basename(exe).startswith("python") and len(argv) > 1 and argv[1].endswith(".py")
-                and os.path.realpath(argv[1]).startswith(os.path.dirname(this) + os.sep)):
-            # A Python check of this suite (tests/schema/check_schema.py): the same convention as
-            # the scripts above.
-            r = subprocess.run([exe, argv[1], "--list-test-names-only"], capture_output=True, text=True)
             if r.returncode != 0 or not r.stdout.strip():
                 problems.append("test script does not name its check: " + m.group(1))
             continue

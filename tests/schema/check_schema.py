@@ -17,13 +17,15 @@ import subprocess
 import sys
 import time
 
-if "--list-test-names-only" in sys.argv:  # tests/check_ctest_entries.py asks what this checks
-    print("schema.validator_and_compiler_agree")
+if sys.argv[1:2] == ["--list-test-names-only"]:  # tests/check_ctest_entries.py asks what this checks
+    print("validator_and_compiler_agree")
     sys.exit(0)
 
+# ctest runs it with no arguments (sdfc from SDFC_BINARY, the source tree this file is in).
+here_source = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 parser = argparse.ArgumentParser(description=__doc__)
-parser.add_argument("--sdfc", required=True)
-parser.add_argument("--source-dir", required=True)
+parser.add_argument("--sdfc", default=os.environ.get("SDFC_BINARY", os.path.join(here_source, "build", "sdfc")))
+parser.add_argument("--source-dir", default=here_source)
 args = parser.parse_args()
 
 try:

@@ -24,11 +24,13 @@ import sys
 import tempfile
 import zlib
 
-if "--list-test-names-only" in sys.argv:  # tests/check_ctest_entries.py asks what this checks
-    print("web.pages_draw_what_render_draws")
+if sys.argv[1:2] == ["--list-test-names-only"]:  # tests/check_ctest_entries.py asks what this checks
+    print("pages_draw_what_render_draws")
     sys.exit(0)
 
-sdfc, source_dir = sys.argv[1], sys.argv[2]
+# ctest runs it with no arguments: sdfc from SDFC_BINARY, the source tree this file is in.
+source_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sdfc = sys.argv[1] if len(sys.argv) > 1 else os.environ.get("SDFC_BINARY", os.path.join(source_dir, "build", "sdfc"))
 W, H = 320, 240
 SCENES = ["primitives", "bouncy_balls", "city"]  # plain, vec3 arrays with instance groups, a tables texture
 
