@@ -21,6 +21,7 @@ add_library(sdfc_compiler STATIC
   passes/bounds.cpp
   passes/culling.cpp
   passes/without_params.cpp
+  passes/without_colour.cpp
   passes/pipeline.cpp
   web/web_export.cpp
   eval/eval.cpp

@@ -107,6 +107,7 @@ Bounds intersection(const BoundsInput&);
 Bounds subtraction(const BoundsInput&);
 Bounds smooth_union(const BoundsInput&);
 Bounds translate(const BoundsInput&);
+Bounds child(const BoundsInput&);  // the child's own box (a colour)
 Bounds rotate(const BoundsInput&);
 Bounds scale(const BoundsInput&);
 Bounds offset(const BoundsInput&);

@@ -248,6 +248,8 @@ Bounds smooth_union(const BoundsInput& in) {
 }
 
 Bounds translate(const BoundsInput& in) { return shifted(in.kids[0], in.args[0]); }
+// The same field as the child's.
+Bounds child(const BoundsInput& in) { return in.kids[0]; }
 // child(M p) with M orthonormal: the node's box holds the child's box turned by M^T. A constant M
 // turns the eight corners; a param-driven rotation can turn the box any way about the origin, so the
 // box becomes the cube around the ball through its farthest corner.

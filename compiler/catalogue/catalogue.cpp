@@ -17,6 +17,7 @@ const char* category_name(Category c) {
     case Category::Fold: return "fold";
     case Category::Instances: return "instances";
     case Category::Iterate: return "iteration";
+    case Category::Colour: return "colour";
   }
   return "?";
 }
@@ -91,6 +92,7 @@ const Range kSizeRatio{1e-6, 1e6};
 // A triangle's corners, within 1000: a sliver with its short edge 1e6 away (two corners 3 apart near
 // -1e6, one at the origin) is another shape in float (78 units off near the origin; the eval fuzzer).
 const Range kCorner{-1e3, 1e3};
+const Range kColour{0.0, 1.0};
 const Range kPeriod{0.0, std::numeric_limits<double>::infinity(), false, 1e-3};
 
 FieldSpec flt(std::string name, Range r, std::string doc) {
@@ -306,6 +308,14 @@ double displace(const BoundsInput& in, double children) {
   v.back().lipschitz_doc = "children's + |amplitude| × frequency";
 }
 
+[[gnu::noinline]] void add_colour(std::vector<NodeKind>& v) {
+  // The distance is the child's; the colour is the node's own (spec/nodes.md, "Colour"). Any node's
+  // "color" member is this node around it.
+  v.push_back({KindId::Color, "color", Category::Colour, "paints the child one colour",
+               "child(p); colour: the given colour, over any colour inside the child", Exactness::ExactIfChildrenExact, "",
+               {vec("color", kColour, "linear RGB albedo, each component in [0, 1]"), child()}});
+}
+
 [[gnu::noinline]] void add_booleans_and_blends(std::vector<NodeKind>& v) {
   const std::string smooth_note =
       "a bound (never overestimates) inside the blend region of width k; exact outside it";
@@ -379,7 +389,9 @@ double displace(const BoundsInput& in, double children) {
                Exactness::Bound, "as union or smooth_union",
                {{"positions", FieldType::ArrayParam, true, {}, {}, {}, {}, 0, "name of a vec3_array param"},
                 {"combine", FieldType::Enum, false, {}, {}, {"union", "smooth_union"}, "union", 0, "how the copies combine"},
-                blend_k(), kernel(), child()}});
+                blend_k(), kernel(), child(),
+                {"colors", FieldType::ArrayParam, false, {}, kColour, {}, {}, 0,
+                 "name of a vec3_array param: copy i's colour (each component in [0, 1]), as long as positions"}}});
 }
 
 [[gnu::noinline]] void add_iteration(std::vector<NodeKind>& v) {
@@ -449,6 +461,7 @@ double displace(const BoundsInput& in, double children) {
       {KindId::Triangle, bounds_rules::triangle, "the corners' hull grown by the thickness"},
       {KindId::Stretch, bounds_rules::stretch, "the child's box scaled per axis by both ends of each factor's range"},
       {KindId::Displace, bounds_rules::displace, "the child's box grown by |amplitude| / growth"},
+      {KindId::Color, bounds_rules::child, "the child's box"},
   };
   for (const auto& r : rules) {
     v[static_cast<std::size_t>(r.id)].bounds = r.rule;
@@ -464,6 +477,7 @@ std::vector<NodeKind> build() {
   add_iteration(v);
   add_more_primitives(v);
   add_deformations(v);
+  add_colour(v);
   attach_bounds_rules(v);
   return v;
 }

@@ -28,7 +28,7 @@ namespace sdfc {
   X(CutSphere, "cut_sphere") X(CutHollowSphere, "cut_hollow_sphere") X(Pyramid, "pyramid")         \
   X(Rhombus, "rhombus") X(RoundedCylinder, "rounded_cylinder") X(SolidAngle, "solid_angle")        \
   X(InfiniteCylinder, "infinite_cylinder") X(Triangle, "triangle")                                \
-  X(Stretch, "stretch") X(Displace, "displace")
+  X(Stretch, "stretch") X(Displace, "displace") X(Color, "color")
 
 enum class KindId : std::uint16_t {
 #define SDFC_ENUM(id, name) id,
@@ -38,7 +38,7 @@ enum class KindId : std::uint16_t {
 };
 constexpr std::size_t kKindCount = static_cast<std::size_t>(KindId::Count);
 
-enum class Category { Primitive, Boolean, SmoothBlend, Transform, DistanceOffset, Fold, Instances, Iterate };
+enum class Category { Primitive, Boolean, SmoothBlend, Transform, DistanceOffset, Fold, Instances, Iterate, Colour };
 const char* category_name(Category c);
 
 enum class FieldType {
@@ -145,6 +145,16 @@ std::vector<std::string> kind_names();
 // Smooth-blend kernels; the index is stored in the IR, so append only.
 enum class Kernel : std::int32_t { Quadratic = 0, Cubic = 1, Exponential = 2 };
 const std::vector<std::string>& kernel_names();
+
+// Colour (spec/nodes.md, "Colour"): the albedo of every surface no `color` reaches, the lit shading's
+// grey of scenes without colour, and what the other side of a blend mixes with.
+inline constexpr double kDefaultColour[3] = {0.8, 0.8, 0.8};
+// Whether arg `i` of a shape node of kind `k` is a colour (a color node's colour, an instances
+// node's per-instance colours): values that do not shape the distance, which the distance function
+// and the passes about distances (tolerance, physics' without_params) leave out.
+constexpr bool is_colour_arg(KindId k, std::size_t i) {
+  return (k == KindId::Color && i == 0) || (k == KindId::Instances && i == 2);
+}
 
 // Below this blend radius a smooth blend is the hard operation: GLSL may flush subnormals to zero,
 // and the blend divides by k.

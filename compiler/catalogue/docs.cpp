@@ -257,6 +257,12 @@ nlohmann::json scene_json_schema() {
       props[f.name] = s;
       if (f.required) required.push_back(f.name);
     }
+    // Any node's "color" member: a color node around it (validate.cpp).
+    if (!props.contains("color")) {
+      const FieldSpec& colour = *kind_info(KindId::Color).field("color");
+      props["color"] = vec3_of(colour.range, false);
+      props["color"]["description"] = "paints the node: as a color node around it; " + colour.doc;
+    }
     json kind = {{"title", k.op},
                  {"description", k.summary},
                  {"properties", props},

@@ -94,4 +94,60 @@ DifferentialReport compare_to_reference(const Module& m, const Module& tested_mo
   return r;
 }
 
+std::string ColourReport::summary() const {
+  std::string s = tested_name + " colours vs double reference: " + std::to_string(points) + " points, " + std::to_string(outside) +
+                  " outside the tolerance, " + std::to_string(undecided) +
+                  " undecided (surfaces of other colours within twice the distance budget: not compared)";
+  auto v = [](const glm::dvec3& c) { return "(" + fmt(c.x) + ", " + fmt(c.y) + ", " + fmt(c.z) + ")"; };
+  if (points > undecided)
+    s += "\n  worst: error " + fmt(worst_error) + " at " + v(worst_point) + ", reference " + v(worst_reference) + ", tested " +
+         v(worst_tested) + ", allowed " + fmt(worst_allowed);
+  return s;
+}
+
+ColourReport compare_colours(const Module& m, const std::vector<glm::dvec3>& points, const std::vector<glm::dvec3>& tested,
+                             const std::string& tested_name) {
+  ColourReport r;
+  r.tested_name = tested_name;
+  r.points = points.size();
+  if (tested.size() != points.size()) throw InternalError("compare_colours: " + std::to_string(tested.size()) + " colours for " +
+                                                          std::to_string(points.size()) + " points");
+  // Without culling, as the colour function is written.
+  Evaluator<Coloured<double>> reference(m, {}, false);
+  const std::vector<ColourSample> ref = colours_at(reference, points);
+  std::vector<double> distances(ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) distances[i] = ref[i].distance;
+  const TolerancePolicy policy = tolerance_policy(m);
+  const std::vector<double> budgets = policy.budgets(points, distances);
+  double worst_ratio = -1;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!(ref[i].margin > 2 * budgets[i])) {
+      ++r.undecided;
+      continue;
+    }
+    const glm::dvec3 d = glm::abs(tested[i] - ref[i].colour);
+    double error = std::max(d.x, std::max(d.y, d.z));
+    if (!std::isfinite(error)) error = INFINITY;
+    const double allowed = kColourTolerance + ref[i].slack;
+    if (!(error <= allowed)) ++r.outside;
+    if (error / allowed > worst_ratio) {
+      worst_ratio = error / allowed;
+      r.worst_point = points[i];
+      r.worst_reference = ref[i].colour;
+      r.worst_tested = tested[i];
+      r.worst_error = error;
+      r.worst_allowed = allowed;
+    }
+  }
+  return r;
+}
+
+std::vector<glm::dvec3> float_colours(const Module& m, const std::vector<glm::dvec3>& points) {
+  Evaluator<Coloured<float>> e(m, {}, false);
+  std::vector<glm::dvec3> out;
+  out.reserve(points.size());
+  for (const ColourSample& c : colours_at(e, points)) out.push_back(c.colour);
+  return out;
+}
+
 }  // namespace sdfc

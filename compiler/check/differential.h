@@ -27,6 +27,25 @@ struct DifferentialReport {
   std::string summary() const;
 };
 
+// The colours of a scene with colour (spec/tolerance.md, "Colour"): at each point the tested colour
+// is within kColourTolerance + the reference's slack of the double reference's colour (largest
+// component difference), unless the reference's margin is at most twice the point's distance
+// budget: then a float evaluation may rightly decide for another surface, and the point is counted
+// as undecided, not compared.
+inline constexpr double kColourTolerance = 1e-4;
+struct ColourReport {
+  std::string tested_name;
+  std::size_t points = 0, outside = 0, undecided = 0;
+  glm::dvec3 worst_point{0.0}, worst_reference{0.0}, worst_tested{0.0};
+  double worst_error = 0, worst_allowed = 0;
+  bool ok() const { return outside == 0; }
+  std::string summary() const;
+};
+ColourReport compare_colours(const Module& m, const std::vector<glm::dvec3>& points, const std::vector<glm::dvec3>& tested,
+                             const std::string& tested_name);
+// Evaluator<Coloured<float>>'s colours at the points: the float interpreter's side of the check.
+std::vector<glm::dvec3> float_colours(const Module& m, const std::vector<glm::dvec3>& points);
+
 // `reference_module` is evaluated in double at each point; `tested[i]` is the float value at points[i],
 // computed from `tested_module` (the IR the tested evaluator runs: its budget follows that IR's paths,
 // tolerance.h). A point passes when |tested - reference| <= budget(p), or, where the field is

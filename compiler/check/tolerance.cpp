@@ -370,6 +370,7 @@ TolerancePolicy tolerance_policy(const Module& m) {
     if (!n.is_shape) continue;
     for (std::size_t i = 0; i < n.args.size(); ++i) {
       NodeId a = n.args[i];
+      if (is_colour_arg(n.kind(), i)) continue;  // colours shape no distance
       b->error[id] = std::max(b->error[id], value_error[a]);
       b->rotations[id] += value_rotations[a];
       // A translate's offset and an instance's positions count through the points they make.

@@ -443,8 +443,7 @@ int cmd_check(int argc, char** argv) {
               pts.random, pts.planes, pts.cell_borders, pts.near_surface, pts.far);
   gl::ShaderCheck r = gl::check_scene(*ctx, scene, pts.points);
   std::fprintf(stderr, "check: done in %.1f s\n", elapsed());
-  for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
-    std::printf("%s\n  %s\n", d->summary().c_str(), d->ok() ? "PASS" : "FAIL");
+  std::printf("%s", r.text().c_str());
   std::printf("%s\n", r.ok() ? "check passed" : "check FAILED: differences outside the tolerance policy");
   return r.ok() ? kExitOk : kExitBadInput;
 }

@@ -46,6 +46,16 @@ Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>&
 }
 
 template <typename T>
+std::vector<typename Evaluator<T>::S> Evaluator<T>::instance_colours(const Node& n) const {
+  if (n.args.size() < 3) return {};
+  // A colour for every position, zeros past the colours given (as a uniform array reads past those
+  // set), so positions set longer than the colours' default still read inside the array.
+  std::vector<S> c = values_[n.args[2]];
+  c.resize(std::max(c.size(), values_[n.args[0]].size()), S(0));
+  return c;
+}
+
+template <typename T>
 T Evaluator<T>::distance(const vec3& p) const {
   T out;
   distances(&p, 1, &out);
@@ -265,6 +275,12 @@ Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) con
       for (std::size_t i = 0; i < count; ++i) out[i] = out[i] + cpu::displacement(p[i], a, f);
       co_return;
     }
+    case KindId::Color: {
+      co_await shape(run, n.kids[0], pts, out);
+      const auto& rgb = values_[n.args[0]];
+      for (std::size_t i = 0; i < count; ++i) cpu::paint(out[i], rgb.data());
+      co_return;
+    }
     case KindId::Round:
     case KindId::Onion: {
       T r = a0();
@@ -311,13 +327,17 @@ Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) con
       T k = a1();
       bool smooth = n.attrs[attr::kCombine] == 1;
       int kernel = n.attrs[attr::kInstancesKernel];
+      const auto colours = instance_colours(n);
       // As the GLSL: the first instance seeds the result, the rest are combined into it in order.
       std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
       std::vector<T> di(count);
       for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
         vec3 o{T(pos[j]), T(pos[j + 1]), T(pos[j + 2])};  // braces: clang reads the parenthesized form as a function declaration
         Points q = mapped([&](const vec3& x) { return x - o; });
-        co_await shape(run, n.kids[0], q, j == 0 ? out : di.data());
+        T* copy = j == 0 ? out : di.data();
+        co_await shape(run, n.kids[0], q, copy);
+        if (!colours.empty())
+          for (std::size_t i = 0; i < count; ++i) cpu::paint(copy[i], colours.data() + j);
         if (j == 0) continue;
         for (std::size_t i = 0; i < count; ++i) out[i] = smooth ? cpu::smin(kernel, out[i], di[i], k) : cpu::min_(out[i], di[i]);
       }
@@ -401,11 +421,14 @@ Task<> Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCu
   const T k = T(f1(n.args[1]));
   const int kernel = n.attrs[attr::kInstancesKernel];
   auto at = [&](std::size_t j) { return vec3(T(pos[3 * j]), T(pos[3 * j + 1]), T(pos[3 * j + 2])); };
+  const auto colours = instance_colours(n);
   {
     vec3 o = at(0);
     Points q = derive(run, count);
     for (std::size_t i = 0; i < count; ++i) q.p[i] = pts.p[i] - o;
     co_await shape(run, n.kids[0], q, out);
+    if (!colours.empty())
+      for (std::size_t i = 0; i < count; ++i) cpu::paint(out[i], colours.data());
   }
   auto lift = [](float v) { return T(static_cast<S>(v)); };
   const vec3 clo(lift(plan.child.lo[0]), lift(plan.child.lo[1]), lift(plan.child.lo[2]));
@@ -430,6 +453,8 @@ Task<> Evaluator<T>::culled_instances(Run& run, const Node& n, const InstancesCu
       Points q = derive(run, near.size());
       for (std::size_t i = 0; i < near.size(); ++i) q.p[i] = pts.p[near[i]] - o;
       co_await shape(run, n.kids[0], q, di.data());
+      if (!colours.empty())
+        for (std::size_t i = 0; i < near.size(); ++i) cpu::paint(di[i], colours.data() + 3 * j);
       for (std::size_t i = 0; i < near.size(); ++i) {
         T& d = out[near[i]];
         d = smooth ? cpu::smin(kernel, d, di[i], k) : cpu::min_(d, di[i]);
@@ -442,6 +467,30 @@ template class Evaluator<float>;
 template class Evaluator<double>;
 template class Evaluator<Dual<double>>;
 template class Evaluator<Dual<float>>;
+template class Evaluator<Coloured<float>>;
+template class Evaluator<Coloured<double>>;
+
+bool uses_colour(const Module& m) {
+  for (const Node& n : m.nodes())
+    if (n.is_shape && (n.kind() == KindId::Color || (n.kind() == KindId::Instances && n.args.size() > 2))) return true;
+  return false;
+}
+
+template <typename S>
+std::vector<ColourSample> colours_at(const Evaluator<Coloured<S>>& e, const std::vector<glm::dvec3>& points, unsigned threads) {
+  std::vector<cpu::V3<Coloured<S>>> p;
+  p.reserve(points.size());
+  for (const auto& q : points) p.emplace_back(Coloured<S>(static_cast<S>(q.x)), Coloured<S>(static_cast<S>(q.y)), Coloured<S>(static_cast<S>(q.z)));
+  std::vector<Coloured<S>> d(points.size());
+  e.distances_parallel(p.data(), p.size(), d.data(), threads);
+  std::vector<ColourSample> out(points.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    out[i] = {glm::dvec3(d[i].c[0], d[i].c[1], d[i].c[2]), static_cast<double>(d[i].v), static_cast<double>(d[i].margin),
+              static_cast<double>(d[i].slack)};
+  return out;
+}
+template std::vector<ColourSample> colours_at(const Evaluator<Coloured<float>>&, const std::vector<glm::dvec3>&, unsigned);
+template std::vector<ColourSample> colours_at(const Evaluator<Coloured<double>>&, const std::vector<glm::dvec3>&, unsigned);
 
 std::vector<std::vector<double>> value_defaults(const Module& m) {
   std::vector<std::vector<double>> values(m.size());

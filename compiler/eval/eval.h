@@ -76,12 +76,32 @@ class Evaluator {
     return {v[0], v[1], v[2]};
   }
   S f1(NodeId value) const { return values_[value][0]; }
+  // An instances node's colours, one per position (empty without colours).
+  std::vector<S> instance_colours(const Node& n) const;
 };
 
 extern template class Evaluator<float>;
 extern template class Evaluator<double>;
 extern template class Evaluator<Dual<double>>;
 extern template class Evaluator<Dual<float>>;
+extern template class Evaluator<Coloured<float>>;
+extern template class Evaluator<Coloured<double>>;
+
+// Whether the scene has colour: a color node, or instances with colours (spec/nodes.md, "Colour").
+// A scene without colour gets no colour function and is drawn in kDefaultColour.
+bool uses_colour(const Module& m);
+
+// The colour of the surface nearest each point (the field's value decides it, as it decides the
+// distance: spec/nodes.md, "Colour"), with what the differential check holds other evaluators to
+// (eval/colour.h): the margin, in distance units, within which every decision behind the colour
+// is safe, and the slack the blends' weights add. Evaluate with an Evaluator<Coloured<S>> made
+// without culling, as the colour function is written.
+struct ColourSample {
+  glm::dvec3 colour{0.0};
+  double distance = 0, margin = 0, slack = 0;
+};
+template <typename S>
+std::vector<ColourSample> colours_at(const Evaluator<Coloured<S>>& e, const std::vector<glm::dvec3>& points, unsigned threads = 0);
 
 // Every value node's components in double, with params at their defaults (empty for shape nodes):
 // what the shader computes before it looks at p.

@@ -340,11 +340,27 @@ template <typename T> T smin_exponential(T a, T b, T k) {
 //   quadratic (c = h^2 / 4): d/d(larger) = h / 2,   d/d(smaller) = 1 - h / 2,   d/dk = -h (2 - h) / 4
 //   cubic     (c = h^3 / 6): d/d(larger) = h^2 / 2, d/d(smaller) = 1 - h^2 / 2, d/dk = -h^2 (3 - 2h) / 6
 // and on the seam both children weigh 1/2. The value is the scalar formula's, bit for bit.
+// The weight of a in smin(a, b, k): d smin / d a, which is 1 - (d smin / d b) (spec/nodes.md,
+// "Colour": the blends mix colours by it). As the GLSL helpers sdfc_smin_weight_*.
+template <typename S> S smin_weight(int kernel, S a, S b, S k) {
+  if (kernel == 2) {
+    if (k < lit<S>(kMinBlend)) return b < a ? S(0) : S(1);
+    S m = min_(a, b);
+    S ea = exp2_((m - a) / k), eb = exp2_((m - b) / k);
+    return ea / (ea + eb);
+  }
+  S h = max_(k - abs_(a - b), S(0)) / max_(k, lit<S>(kMinBlend));
+  S w_larger = kernel == 1 ? h * h * lit<S>(0.5) : h * lit<S>(0.5);
+  return a < b ? S(1) - w_larger : b < a ? w_larger : lit<S>(0.5);
+}
+// A bound on the rate of change of smin_weight with a - b, times k: 1/4 for the exponential (its
+// largest is ln 2 / 4), 1/2 for the quadratic, 1 for the cubic (h <= 1).
+inline double smin_weight_slope(int kernel) { return kernel == 2 ? 0.25 : kernel == 1 ? 1.0 : 0.5; }
+
 template <typename S> Dual<S> smin_polynomial_dual(bool cubic, Dual<S> a, Dual<S> b, Dual<S> k) {
   S v = cubic ? smin_cubic(a.v, b.v, k.v) : smin_quadratic(a.v, b.v, k.v);
   S h = max_(k.v - abs_(a.v - b.v), S(0)) / max_(k.v, lit<S>(kMinBlend));
-  S w_larger = cubic ? h * h * S(0.5) : h * S(0.5);
-  S wa = a.v < b.v ? S(1) - w_larger : b.v < a.v ? w_larger : S(0.5);
+  S wa = smin_weight(cubic ? 1 : 0, a.v, b.v, k.v);
   S wb = S(1) - wa;
   S wk = cubic ? -(h * h * (S(3) - S(2) * h)) / S(6) : -(h * (S(2) - h)) / S(4);
   Dual<S> r(v);
@@ -359,6 +375,42 @@ template <typename T> T smin(int kernel, T a, T b, T k) {
     case 1: return smin_cubic(a, b, k);
     case 2: return smin_exponential(a, b, k);
     default: return smin_quadratic(a, b, k);
+  }
+}
+
+// A blend of two coloured distances: the distance is the plain blend's, the colour the sides' mixed
+// by a's weight (as GLSL's mix(b, a, w)). Where the colours differ, the margin is what moves the
+// weight by kBlendColourStep / (the largest component difference), and the slack grows by that step.
+template <typename S> Coloured<S> smin(int kernel, Coloured<S> a, Coloured<S> b, Coloured<S> k) {
+  Coloured<S> r = a.painted || !b.painted ? a : b;
+  r.v = smin(kernel, a.v, b.v, k.v);
+  r.painted = a.painted || b.painted;
+  r.margin = std::min(a.margin, b.margin);
+  r.slack = std::max(a.slack, b.slack);
+  if (a.same_colour(b)) return r;
+  const S w = smin_weight(kernel, a.v, b.v, k.v);
+  S spread = 0;
+  for (int i = 0; i < 3; ++i) {
+    r.c[i] = b.c[i] * (S(1) - w) + a.c[i] * w;
+    spread = std::max(spread, S(std::fabs(a.c[i] - b.c[i])));
+  }
+  if (k.v < lit<S>(kMinBlend)) {  // the hard operation: a decision like min's
+    r.margin = std::min(r.margin, S(std::fabs(a.v - b.v)));
+    return r;
+  }
+  r.margin = std::min(r.margin, S(kBlendColourStep * k.v / (smin_weight_slope(kernel) * spread)));
+  r.slack += S(kBlendColourStep);
+  return r;
+}
+
+// A color node's colour on a coloured distance: painted over whatever the child had, which no
+// longer matters (no margin, no slack). A plain distance has no colour to paint.
+template <typename T, typename S> void paint(T& d, const S* rgb) {
+  if constexpr (is_coloured<T>) {
+    for (int i = 0; i < 3; ++i) d.c[i] = static_cast<decltype(d.v)>(rgb[i]);
+    d.painted = true;
+    d.margin = std::numeric_limits<decltype(d.v)>::infinity();
+    d.slack = 0;
   }
 }
 

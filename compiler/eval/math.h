@@ -3,6 +3,7 @@
 // differ: min(x, y) = y < x ? y : x, max(x, y) = x < y ? y : x, mod(x, y) = x - y*floor(x/y).
 #include <cmath>
 
+#include "eval/colour.h"
 #include "eval/dual.h"
 
 namespace sdfc::cpu {
@@ -41,6 +42,26 @@ template <typename S> Dual<S> exp2_(Dual<S> a) {
 }
 template <typename S> Dual<S> sin_(Dual<S> a) { return scale_d(a, std::sin(a.v), std::cos(a.v)); }
 template <typename S> Dual<S> log2_(Dual<S> a) { return scale_d(a, std::log2(a.v), S(1.4426950408889634) / a.v); }
+
+// On Coloured: the functions of one distance keep its colour; min and max take the colour of the
+// side they pick and, where the sides' colours differ, narrow the margin to the gap between them
+// (eval/colour.h).
+template <typename S> Coloured<S> with_value(Coloured<S> a, S v) {
+  a.v = v;
+  return a;
+}
+template <typename S> Coloured<S> sqrt_(Coloured<S> a) { return with_value(a, std::sqrt(a.v)); }
+template <typename S> Coloured<S> abs_(Coloured<S> a) { return with_value(a, std::fabs(a.v)); }
+template <typename S> Coloured<S> floor_(Coloured<S> a) { return with_value(a, std::floor(a.v)); }
+template <typename S> Coloured<S> exp2_(Coloured<S> a) { return with_value(a, std::exp2(a.v)); }
+template <typename S> Coloured<S> sin_(Coloured<S> a) { return with_value(a, std::sin(a.v)); }
+template <typename S> Coloured<S> log2_(Coloured<S> a) { return with_value(a, std::log2(a.v)); }
+template <typename S> Coloured<S> picked(Coloured<S> chosen, const Coloured<S>& a, const Coloured<S>& b) {
+  chosen.margin = a.same_colour(b) ? std::min(a.margin, b.margin) : std::min(chosen.margin, S(std::fabs(a.v - b.v)));
+  return chosen;
+}
+template <typename S> Coloured<S> min_(Coloured<S> a, Coloured<S> b) { return picked(b < a ? b : a, a, b); }
+template <typename S> Coloured<S> max_(Coloured<S> a, Coloured<S> b) { return picked(a < b ? b : a, a, b); }
 
 template <typename T> T mod_(T x, T y) { return x - y * floor_(x / y); }
 

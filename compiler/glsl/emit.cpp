@@ -39,7 +39,7 @@ std::string glsl_vec3_literal(const std::array<float, 3>& v) {
 }
 
 GlslWriter::GlslWriter(const Module& m, Target t, const CullPlan* cull, TableData table_data)
-    : module_(m), target_(t), cull_(cull), table_data_(t == Target::Shadertoy ? TableData::Constants : table_data) {
+    : module_(&m), target_(t), cull_(cull), table_data_(t == Target::Shadertoy ? TableData::Constants : table_data) {
   memo_.emplace_back();
 }
 
@@ -112,16 +112,16 @@ void GlslWriter::use_helper(const std::string& name) {
   helpers_.insert(name);
 }
 
-std::string GlslWriter::array_global(NodeId id) {
-  auto it = arrays_.find(id);
-  if (it != arrays_.end()) return it->second;
+std::string GlslWriter::array_global(NodeId id, const std::string& prefix) {
   const auto& data = node(id).data;
+  auto it = arrays_.find(data);
+  if (it != arrays_.end()) return it->second;
   std::size_t n = data.size() / 3;
-  std::string name = "sdfc_points" + std::to_string(arrays_.size());
+  std::string name = prefix + std::to_string(arrays_.size());
   std::string init;
   for (std::size_t i = 0; i < n; ++i) init += (i ? ", " : "") + glsl_vec3_literal(&data[3 * i]);
   globals_.add("const vec3 " + name + "[" + std::to_string(n) + "] = vec3[" + std::to_string(n) + "](" + init + ");", id);
-  arrays_[id] = name;
+  arrays_[data] = name;
   return name;
 }
 
@@ -132,7 +132,7 @@ std::string GlslWriter::instance_groups(NodeId positions, const InstancesCulling
   if (!n.is_const()) {
     int param = n.attrs[attr::kParam];
     group_params_[param] = {plan.group_size, plan.group_count};
-    return param_groups_uniform_name(module_.params[static_cast<std::size_t>(param)].name);
+    return param_groups_uniform_name(module_->params[static_cast<std::size_t>(param)].name);
   }
   auto it = group_arrays_.find(positions);
   if (it != group_arrays_.end()) return it->second;
@@ -196,7 +196,7 @@ std::string GlslWriter::value(NodeId v) {
     case ValueOp::Uniform: {
       int param = n.attrs[attr::kParam];
       uniform_params_.insert(param);
-      return uniform_name(module_.params[static_cast<std::size_t>(param)]);
+      return uniform_name(module_->params[static_cast<std::size_t>(param)]);
     }
     case ValueOp::MakeVec3: expr = "vec3(" + value(n.args[0]) + ", " + value(n.args[1]) + ", " + value(n.args[2]) + ")"; break;
     case ValueOp::Add: expr = value(n.args[0]) + " + " + value(n.args[1]); break;
@@ -227,21 +227,92 @@ std::string GlslWriter::value(NodeId v) {
   return name;
 }
 
+std::string GlslWriter::colour_var(const std::string& expr, NodeId owner) {
+  std::string name = fresh("c");
+  statement("vec3 " + name + " = " + expr + ";", owner);
+  return name;
+}
+
 Task<std::string> GlslWriter::shape(NodeId id, std::string p) {
   for (auto it = memo_.rbegin(); it != memo_.rend(); ++it) {
     auto found = it->find({id, p});
-    if (found != it->end()) co_return found->second;
+    if (found != it->end()) {
+      colour_ = found->second.second;
+      co_return found->second.first;
+    }
   }
-  std::string d = co_await emit_shape_kind(*this, id, p);
-  memo_.back()[{id, p}] = d;
+  const Node& n = node(id);
+  std::string d;
+  if (n.kind() == KindId::Color && !colour_mode_) {
+    d = co_await shape(n.kids[0], p);  // a colour alone writes no distance code
+  } else {
+    d = co_await emit_shape_kind(*this, id, p);
+    // A leaf's colour is the default; a kind with children leaves the colour its code set, or the
+    // colour of the child it reached last (the one child of a transform, fold or offset).
+    if (n.kids.empty()) colour_ = glsl_vec3_literal(kDefaultColour);
+  }
+  memo_.back()[{id, p}] = {d, colour_};
   co_return d;
 }
 
+GlslCode GlslWriter::function_body(NodeId root, std::string& result) {
+  prelude_ = {};
+  body_ = {};
+  memo_.assign(1, {});
+  value_names_.clear();
+  overrides_.clear();
+  indent_ = 1;
+  result = run_task(shape(root, "p"));
+  GlslCode code = prelude_;
+  code.append(body_);
+  return code;
+}
+
+namespace {
+GlslCode function_text(const std::string& signature, const GlslCode& body, const std::string& result) {
+  GlslCode f;
+  f.add(signature + " {");
+  f.append(body);
+  f.add("  return " + result + ";");
+  f.add("}");
+  return f;
+}
+}  // namespace
+
 SceneGlsl GlslWriter::finish(NodeId root) {
-  std::string d = run_task(shape(root, "p"));
+  std::string d;
+  GlslCode distance = function_body(root, d);
+  SceneGlsl out = declarations();
+  out.function = function_text("float sceneSDF(vec3 p)", distance, d);
+  return out;
+}
+
+SceneGlsl GlslWriter::finish(NodeId root, const Module& coloured) {
+  std::string d;
+  GlslCode distance = function_body(root, d);
+  // The colour function: the coloured module, every child evaluated (no culling: it runs once per
+  // pixel, at the hit), colours written beside the distances. Names continue from sceneSDF's.
+  const Module* distance_module = module_;
+  const CullPlan* cull = cull_;
+  module_ = &coloured;
+  cull_ = nullptr;
+  colour_mode_ = true;
+  std::string unused;
+  GlslCode colour = function_body(coloured.root, unused);
+  const std::string c = colour_;
+  colour_mode_ = false;
+  module_ = distance_module;
+  cull_ = cull;
+  SceneGlsl out = declarations();
+  out.function = function_text("float sceneSDF(vec3 p)", distance, d);
+  out.colour_function = function_text("vec3 sceneColor(vec3 p)", colour, c);
+  return out;
+}
+
+SceneGlsl GlslWriter::declarations() const {
   SceneGlsl out;
   for (int param : uniform_params_) {
-    const Param& p = module_.params[static_cast<std::size_t>(param)];
+    const Param& p = module_->params[static_cast<std::size_t>(param)];
     UniformInfo u{uniform_name(p), p.type == ParamType::Float ? "float" : "vec3",
                   p.type == ParamType::Vec3Array ? p.max_count : 0, p.name, "param", p.default_value, p.min, p.max};
     u.animate_rate = p.animate_rate;
@@ -277,19 +348,19 @@ SceneGlsl GlslWriter::finish(NodeId root) {
       start = end + 1;
     }
   }
-  out.function.add("float sceneSDF(vec3 p) {");
-  out.function.append(prelude_);
-  out.function.append(body_);
-  out.function.add("  return " + d + ";");
-  out.function.add("}");
   return out;
 }
 
-SceneGlsl emit_scene(const Module& m, Target target, bool cull, bool tables, TableData table_data) {
+SceneGlsl emit_scene(const Module& coloured, Target target, bool cull, bool tables, TableData table_data) {
+  // sceneSDF from the field without colours, so that it is the code the same scene without colour
+  // gets; sceneColor, when the scene has colour, from the module itself.
+  const bool colour = uses_colour(coloured);
+  const Module stripped = colour ? without_colour(coloured) : Module{};
+  const Module& m = colour ? stripped : coloured;
   CullPlan plan;
   if (cull) plan = plan_culling(m, tables);
   GlslWriter w(m, target, cull ? &plan : nullptr, table_data);
-  SceneGlsl out = w.finish(m.root);
+  SceneGlsl out = colour ? w.finish(m.root, coloured) : w.finish(m.root);
   out.lipschitz = scene_lipschitz(m);
   out.bounds = scene_bounds(m);
   out.cull = cull;
@@ -406,10 +477,12 @@ GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& 
   GlslCode c;
   c.add("// Generated by sdfc " SDFC_VERSION " from " + comment_safe_name(source_name) + " for " + target_name(target) + ". Do not edit.");
   c.add("// float sceneSDF(vec3 p): signed distance to the scene at p.");
+  if (!s.colour_function.lines.empty()) c.add("// vec3 sceneColor(vec3 p): the albedo of the surface nearest p (linear RGB, each in [0, 1]).");
   c.append(declare_uniforms(s.uniforms, target, s.vulkan));
   c.append(s.globals);
   c.append(s.helpers);
   c.append(s.function);
+  c.append(s.colour_function);
   return c;
 }
 

@@ -86,6 +86,7 @@ struct SceneGlsl {
   GlslCode globals;   // const arrays
   GlslCode helpers;   // only the helpers used
   GlslCode function;  // float sceneSDF(vec3 p)
+  GlslCode colour_function;  // vec3 sceneColor(vec3 p), for scenes with colour only (else empty)
   VulkanBlock vulkan;  // where vulkan450's uniforms are bound (the compile options' choice)
 };
 
@@ -136,10 +137,18 @@ std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& render = {})
 class GlslWriter {
  public:
   GlslWriter(const Module& m, Target t, const CullPlan* cull = nullptr, TableData table_data = TableData::Constants);
-  const Module& module() const { return module_; }
+  const Module& module() const { return *module_; }
   // The culling of a union node, or null (no plan, or the node is not culled).
   const UnionCulling* culling(NodeId id) const { return cull_ ? cull_->find(id) : nullptr; }
-  const Node& node(NodeId id) const { return module_.node(id); }
+  const Node& node(NodeId id) const { return module_->node(id); }
+  // Writing the colour function (spec/nodes.md, "Colour"): each shape also leaves its colour, an
+  // expression read with colour() after co_await shape(...), and the combining kinds write the
+  // colour their rule gives (set_colour). Off: colours are not written, and color nodes are their
+  // child.
+  bool colour_mode() const { return colour_mode_; }
+  const std::string& colour() const { return colour_; }  // of the shape reached last
+  void set_colour(std::string expr) { colour_ = std::move(expr); }
+  std::string colour_var(const std::string& expr, NodeId owner);  // declares a vec3 temporary
   Target target() const { return target_; }
 
   std::string value(NodeId v);                           // an expression for a value node
@@ -153,7 +162,8 @@ class GlslWriter {
   void open_block(const std::string& header, NodeId owner);  // "for (...) {", new memo scope
   void close_block(NodeId owner);
   void use_helper(const std::string& name);
-  std::string array_global(NodeId const_array);           // name of a const vec3 array
+  // The name of a const vec3 array (arrays of equal content share one; `prefix` names a new one).
+  std::string array_global(NodeId const_array, const std::string& prefix = "sdfc_points");
   void global(const std::string& line, NodeId owner);      // a line among the globals (const arrays)
   // While set, value(v) is `expr`: how a union table's model child reads its row's constants
   // (glsl/union_tables.cpp). Only constants are overridden.
@@ -172,18 +182,26 @@ class GlslWriter {
   const InstancesCulling* instances_culling(NodeId id) const { return cull_ ? cull_->find_instances(id) : nullptr; }
 
   SceneGlsl finish(NodeId root);
+  // The same with the colour function too, written from `coloured` (the module before colour was
+  // stripped, without culling); its arrays and uniforms are shared with sceneSDF's.
+  SceneGlsl finish(NodeId root, const Module& coloured);
 
  private:
-  const Module& module_;
+  GlslCode function_body(NodeId root, std::string& result);
+  SceneGlsl declarations() const;  // uniforms, arrays and helpers the functions written so far use
+  const Module* module_;
   Target target_;
   const CullPlan* cull_;
   std::map<std::string, int> counters_;
-  std::vector<std::map<std::pair<NodeId, std::string>, std::string>> memo_;
+  // Per scope: (shape, point) -> (distance variable, colour expression).
+  std::vector<std::map<std::pair<NodeId, std::string>, std::pair<std::string, std::string>>> memo_;
+  bool colour_mode_ = false;
+  std::string colour_;
   std::map<NodeId, std::string> value_names_;
   std::set<std::string> helpers_;
   std::set<int> uniform_params_;
   std::set<int> count_params_;
-  std::map<NodeId, std::string> arrays_;
+  std::map<std::vector<double>, std::string> arrays_;  // by content: sceneSDF and sceneColor share them
   std::map<int, std::pair<std::size_t, std::size_t>> group_params_;  // param -> (group size, count)
   std::map<NodeId, std::string> group_arrays_;
   std::map<NodeId, std::string> overrides_;

@@ -228,6 +228,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   c.append(s.globals);
   c.append(s.helpers);
   c.append(s.function);
+  c.append(s.colour_function);
   std::vector<ClipSide> sides = ray_clip_sides(s, r);
   const bool clip = !sides.empty();
   std::string text = clip ? clip_function(sides) : "";
@@ -358,7 +359,9 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   } else {
     std::string ambient = f(r.ambient);
     if (r.ambient_occlusion) ambient += " * sdfc_ambient_occlusion(pos, n)";
-    text += "    vec3 albedo = vec3(0.8);\n"
+    // The scene's colour where it has one (spec/nodes.md, "Colour"), else the default grey.
+    const std::string albedo = s.colour_function.lines.empty() ? glsl_vec3_literal(kDefaultColour) : "sceneColor(pos)";
+    text += "    vec3 albedo = " + albedo + ";\n"
             "    vec3 light = albedo * " + ambient + ";\n";
     for (const auto& l : r.lights) {
       std::string dir = v3(normalized(l.direction));

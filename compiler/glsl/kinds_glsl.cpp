@@ -1,5 +1,7 @@
 // GLSL implementations of each node kind, and the helper functions they call. Each helper matches
 // its CPU twin in eval/kinds_cpu.h operation for operation; change both together.
+#include <algorithm>
+
 #include "glsl/emit.h"
 #include "support/float_format.h"
 
@@ -276,6 +278,25 @@ float sdfc_smin_exponential(float a, float b, float k) {
   float m = min(a, b);
   return m - k * log2(exp2((m - a) / k) + exp2((m - b) / k));
 })"},
+      // The colour function's blend weights: d smin / d a, the share of a's colour (spec/nodes.md,
+      // "Colour"); the twins of cpu::smin_weight.
+      {"sdfc_smin_weight_quadratic", {}, R"(float sdfc_smin_weight_quadratic(float a, float b, float k) {
+  float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
+  float w = h * 0.5;
+  return a < b ? 1.0 - w : b < a ? w : 0.5;
+})"},
+      {"sdfc_smin_weight_cubic", {}, R"(float sdfc_smin_weight_cubic(float a, float b, float k) {
+  float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
+  float w = h * h * 0.5;
+  return a < b ? 1.0 - w : b < a ? w : 0.5;
+})"},
+      {"sdfc_smin_weight_exponential", {}, R"(float sdfc_smin_weight_exponential(float a, float b, float k) {
+  if (k < 1.17549435e-38) return b < a ? 0.0 : 1.0;
+  float m = min(a, b);
+  float ea = exp2((m - a) / k);
+  float eb = exp2((m - b) / k);
+  return ea / (ea + eb);
+})"},
       {"sdfc_box_distance", {"sdfc_length"}, R"(// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
@@ -308,6 +329,18 @@ vec3 sdfc_repeat_finite(vec3 p, vec3 s, vec3 n) {
 namespace {
 
 const char* kSminHelpers[] = {"sdfc_smin_quadratic", "sdfc_smin_cubic", "sdfc_smin_exponential"};
+const char* kSminWeightHelpers[] = {"sdfc_smin_weight_quadratic", "sdfc_smin_weight_cubic", "sdfc_smin_weight_exponential"};
+
+std::string default_colour() { return glsl_vec3_literal(kDefaultColour); }
+
+// The colour function's blend of colours `ca` (side a) and `cb` by a's weight in smin(a, b, k):
+// a new colour variable, written before the blend's own distance.
+std::string blended_colour(GlslWriter& w, int kernel, const std::string& a, const std::string& b, const std::string& k,
+                           const std::string& ca, const std::string& cb, NodeId owner) {
+  const char* weight = kSminWeightHelpers[kernel];
+  w.use_helper(weight);
+  return w.colour_var("mix(" + cb + ", " + ca + ", " + weight + "(" + a + ", " + b + ", " + k + "))", owner);
+}
 
 // A union culled by its plan (passes/culling.h), as the evaluator walks it (eval/eval.cpp): the
 // first child seeds the value; each group's children are evaluated only where the group's box is
@@ -398,8 +431,25 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
     case KindId::Intersection:
     case KindId::Subtraction: {
       if (const UnionCulling* plan = w.culling(id)) co_return co_await culled_union(w, id, p, *plan);
-      std::vector<std::string> ds;
-      for (NodeId k : n.kids) ds.push_back(co_await w.shape(k, p));
+      std::vector<std::string> ds, cs;
+      for (NodeId k : n.kids) {
+        ds.push_back(co_await w.shape(k, p));
+        cs.push_back(w.colour());
+      }
+      w.set_colour(cs[0]);
+      if (std::any_of(cs.begin(), cs.end(), [&](const std::string& c) { return c != cs[0]; })) {
+        // The colour of the child that decides: min and max as GLSL defines them (min(a, b) is
+        // b < a ? b : a), each step a branch that takes the distance and the colour together.
+        std::string acc = w.dist(ds[0], id), col = w.colour_var(cs[0], id);
+        for (std::size_t i = 1; i < ds.size(); ++i) {
+          const bool sub = n.kind() == KindId::Subtraction;
+          const std::string v = sub ? "-" + ds[i] : ds[i];
+          const std::string wins = n.kind() == KindId::Union ? v + " < " + acc : acc + " < " + v;
+          w.statement("if (" + wins + ") { " + acc + " = " + v + "; " + col + " = " + cs[i] + "; }", id);
+        }
+        w.set_colour(col);
+        co_return acc;
+      }
       std::string acc = ds[0];
       for (std::size_t i = 1; i < ds.size(); ++i) {
         if (n.kind() == KindId::Union) acc = "min(" + acc + ", " + ds[i] + ")";
@@ -418,14 +468,28 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       w.use_helper(smin);
       std::string k = w.value(n.args[0]);
       std::string acc = co_await w.shape(n.kids[0], p);
+      std::string col = w.colour();
+      const int kernel = n.attrs[attr::kKernel];
       for (std::size_t i = 1; i < n.kids.size(); ++i) {
         std::string di = co_await w.shape(n.kids[i], p);
+        if (w.colour() != col) {
+          // a is the fold so far (negated for the intersection and subtraction, as below), b the child.
+          const bool negate_b = n.kind() == KindId::SmoothIntersection;
+          const bool negate_a = n.kind() != KindId::SmoothUnion;
+          col = blended_colour(w, kernel, (negate_a ? "-" : "") + acc, (negate_b ? "-" : "") + di, k, col, w.colour(), id);
+        }
         std::string f = std::string(smin) + "(";
         if (n.kind() == KindId::SmoothUnion) acc = w.dist(f + acc + ", " + di + ", " + k + ")", id);
         else if (n.kind() == KindId::SmoothIntersection) acc = w.dist("-" + f + "-" + acc + ", -" + di + ", " + k + ")", id);
         else acc = w.dist("-" + f + "-" + acc + ", " + di + ", " + k + ")", id);
       }
+      w.set_colour(col);
       co_return acc;
+    }
+    case KindId::Color: {
+      std::string d = co_await w.shape(n.kids[0], p);
+      w.set_colour(w.value(n.args[0]));  // over the child's colour
+      co_return d;
     }
     case KindId::Translate: co_return co_await w.shape(n.kids[0], w.point(p + " - " + w.value(n.args[0]), id));
     case KindId::Rotate: co_return co_await w.shape(n.kids[0], w.point(w.value(n.args[0]) + " * " + p, id));
@@ -495,6 +559,25 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       // primitive. The evaluator (eval.cpp) folds in the same order.
       // A constant array has at least one entry here, so it needs neither the count nor the branch.
       std::string acc = w.dist("1e+30", id);
+      // The colour function: the colour so far beside the distance so far, each copy's colour its
+      // entry of the colours array, or else the child's.
+      const bool colour = w.colour_mode();
+      const bool const_colours = n.args.size() > 2 && w.node(n.args[2]).is_const();
+      const std::string colours = n.args.size() < 3 ? "" : const_colours ? w.array_global(n.args[2], "sdfc_colours") : w.value(n.args[2]);
+      const std::string col = colour ? w.colour_var(default_colour(), id) : "";
+      auto copy_colour = [&](const std::string& index) { return colours.empty() ? w.colour() : colours + "[" + index + "]"; };
+      // Folds copy `di` (colour `ci`) into the value so far.
+      auto fold = [&](const std::string& di, const std::string& ci) {
+        if (!colour) {
+          w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+        } else if (!smooth) {
+          w.statement("if (" + di + " < " + acc + ") { " + acc + " = " + di + "; " + col + " = " + ci + "; }", id);
+        } else {
+          std::string mixed = blended_colour(w, n.attrs[attr::kInstancesKernel], acc, di, k, col, ci, id);
+          w.statement(acc + " = " + smin + "(" + acc + ", " + di + ", " + k + ");", id);
+          w.statement(col + " = " + mixed + ";", id);
+        }
+      };
       if (!positions.is_const()) {
         std::string n_active = w.fresh("n");
         w.statement("int " + n_active + " = " + bound + ";", id);
@@ -503,6 +586,7 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       }
       std::string first = co_await w.shape(n.kids[0], w.point(p + " - " + arr + "[0]", id));
       w.statement(acc + " = " + first + ";", id);
+      if (colour) w.statement(col + " = " + copy_colour("0") + ";", id);
       if (const InstancesCulling* plan = w.instances_culling(id)) {
         // Groups of consecutive positions, each visited where its box (the hull of its positions
         // grown by the child's box) is within reach; the fold keeps the array's order.
@@ -529,10 +613,11 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
         std::string i = w.fresh("i");
         w.open_block("for (int " + i + " = 1; " + i + " < " + bound + "; ++" + i + ")", id);
         std::string di = co_await w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
-        w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+        fold(di, copy_colour(i));
         w.close_block(id);
       }
       if (!positions.is_const()) w.close_block(id);
+      w.set_colour(colour ? col : default_colour());
       co_return acc;
     }
     case KindId::Iterate:

@@ -120,7 +120,7 @@ const std::vector<std::string>& shape_arg_names(KindId k) {
     }
     // Lowering replaces these kinds' fields with derived values.
     t[static_cast<std::size_t>(KindId::Rotate)] = {"matrix"};
-    t[static_cast<std::size_t>(KindId::Instances)] = {"positions", "k"};
+    t[static_cast<std::size_t>(KindId::Instances)] = {"positions", "k", "colors"};
     t[static_cast<std::size_t>(KindId::Iterate)] = {};
     return t;
   }();
@@ -161,7 +161,10 @@ void verify_module(const Module& m, const std::string& after) {
     }
     if (n.is_shape) {
       if (n.kind() == KindId::Iterate) fail(id, "is an iterate node, which lowering must expand");
-      if (n.args.size() != shape_arg_names(n.kind()).size()) fail(id, "has the wrong number of args");
+      const std::size_t arity = shape_arg_names(n.kind()).size();
+      // The last of an instances node's args, its colours, is optional.
+      const bool optional_last = n.kind() == KindId::Instances && n.args.size() + 1 == arity;
+      if (n.args.size() != arity && !optional_last) fail(id, "has the wrong number of args");
     } else {
       if (n.args.size() != value_arity(n.value_op())) fail(id, "has the wrong number of operands");
       if (!n.kids.empty()) fail(id, "is a value with children");

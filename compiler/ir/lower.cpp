@@ -19,7 +19,15 @@ class Lowering {
   Task<NodeId> shape(int index) {
     auto it = memo_.find(index);
     if (it != memo_.end()) co_return it->second;
-    NodeId id = co_await lower_node(scene_.nodes[static_cast<std::size_t>(index)]);
+    const SceneNode& sn = scene_.nodes[static_cast<std::size_t>(index)];
+    NodeId id = co_await lower_node(sn);
+    if (sn.color.present) {  // the "color" member: a color node around the node
+      Node paint = shape_node(KindId::Color);
+      const std::string ptr = pointer_join(sn.pointer, "color");
+      paint.args = {field_value(*kind_info(KindId::Color).field("color"), sn.color, ptr)};
+      paint.kids = {id};
+      id = m_.add(std::move(paint), ptr);
+    }
     memo_[index] = id;
     co_return id;
   }
@@ -109,6 +117,8 @@ class Lowering {
         Node n = shape_node(KindId::Instances);
         n.args = {uniform_or_const_array(sn.field("positions").array_param, pointer_join(sn.pointer, "positions")),
                   value_of(sn, "k")};
+        if (int colours = sn.field("colors").array_param; colours >= 0)
+          n.args.push_back(uniform_or_const_array(colours, pointer_join(sn.pointer, "colors")));
         n.attrs = {sn.field("combine").choice, sn.field("kernel").choice};
         NodeId child = co_await shape(sn.field("child").children.at(0));
         n.kids = {child};

@@ -38,6 +38,10 @@ BoundsAnalysis analyze_bounds(const Module& m);
 // with the scene: the bodies' own shapes are not obstacles to them.
 Module without_params(const Module& m, const std::vector<int>& params);
 
+// The field without its colours (color nodes become their children, instances lose their
+// colours): what the distance function is written from.
+Module without_colour(const Module& m);
+
 struct PassStats {
   std::string pass;
   std::size_t nodes_before, nodes_after;

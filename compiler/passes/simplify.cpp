@@ -3,6 +3,7 @@
 //   identity transforms vanish: translate 0, rotate by the identity, scale 1, round 0,
 //     repeat with every period 0, repeat_finite with one copy per axis;
 //   chains merge: translate∘translate, rotate∘rotate, scale∘scale, round∘round, mirror∘mirror (same);
+//   color(a, color(b, c)) = color(a, c) (the outer colour paints over the inner);
 //   smooth blends with a constant k below the smallest normal float become the hard operation;
 //   unions and intersections flatten nested ones of the same op, drop repeated children (min(a,a) = a),
 //     and a single child stands for itself; subtraction drops repeated subtrahends.
@@ -124,6 +125,10 @@ NodeId simplify_shape(Module& out, Node n, const std::string& ptr) {
     }
     case KindId::Subtraction:
       n.kids = unique_in_order(n.kids, 1);
+      break;
+    case KindId::Color:
+      // The outer colour paints over the inner one: color(a, color(b, c)) = color(a, c).
+      if (kid(0).kind() == KindId::Color) n.kids[0] = kid(0).kids[0];
       break;
     default: break;
   }

@@ -35,7 +35,9 @@ Module without_params(const Module& m, const std::vector<int>& params) {
     const Node& n = m.node(id);
     if (!n.is_shape && n.value_op() == ValueOp::Uniform)
       uses[id] = std::find(params.begin(), params.end(), n.attrs[attr::kParam]) != params.end();
-    for (NodeId a : n.args) uses[id] = uses[id] || uses[a];
+    // A shape painted by the params is not driven by them: colours shape no distance.
+    for (std::size_t i = 0; i < n.args.size(); ++i)
+      if (!(n.is_shape && is_colour_arg(n.kind(), i))) uses[id] = uses[id] || uses[n.args[i]];
   }
   Module out = rebuild(m, [&](Module& o, Node n, NodeId old, const std::string& pointer) {
     if (m.node(old).is_shape && uses[old]) return empty_shape(o, pointer);

@@ -59,6 +59,7 @@ struct SceneNode {
   std::string pointer;              // where the node's JSON object is
   std::string name;                 // set for named nodes
   std::vector<FieldValue> fields;   // parallel to kind->fields
+  FieldValue color;                 // the "color" member of a node whose kind has no color field
   const FieldValue& field(const std::string& field_name) const;
 };
 

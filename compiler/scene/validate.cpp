@@ -410,9 +410,16 @@ class Validator {
     node.kind = kind;
     std::vector<std::string> allowed = {"op", "description"};
     for (const auto& f : kind->fields) allowed.push_back(f.name);
+    // Any node may carry a colour: the "color" member is a color node around it (spec/nodes.md).
+    const bool own_color = kind->field("color") != nullptr;
+    if (!own_color) allowed.push_back("color");
     check_keys(j, ptr, allowed, kind->op);
     if (j.contains("description") && !j["description"].is_string())
       sink_.error(pointer_join(ptr, "description"), "\"description\" is " + json_kind(j["description"]), "a string");
+    if (!own_color && j.contains("color")) {
+      node.color.present = true;
+      read_field(j["color"], pointer_join(ptr, "color"), *kind_info(KindId::Color).field("color"), node.color);
+    }
     node.fields.resize(kind->fields.size());
     for (std::size_t i = 0; i < kind->fields.size(); ++i) {
       const FieldSpec& spec = kind->fields[i];
@@ -730,6 +737,12 @@ class Validator {
           sink_.error(pointer_join(n.pointer, "axis"), "rotation axis is zero", "a non-zero vector");
         break;
       }
+      case KindId::Instances: {
+        const FieldValue& colors = n.fields[idx("colors")];
+        const int positions = n.fields[idx("positions")].array_param;
+        if (colors.array_param >= 0 && positions >= 0) check_instance_colours(n, positions, colors.array_param);
+        break;
+      }
       case KindId::Plane:
         if (literal_zero_vec(n.fields[idx("normal")]))
           sink_.error(pointer_join(n.pointer, "normal"), "plane normal is zero", "a non-zero vector");
@@ -748,6 +761,38 @@ class Validator {
         break;
       }
       default: break;
+    }
+  }
+
+  // An instances node's colours: one for every position it can have, each component in [0, 1] for
+  // every value the param can take.
+  void check_instance_colours(const SceneNode& n, int positions, int colours) {
+    const Param& pos = scene_.params[static_cast<std::size_t>(positions)];
+    const Param& col = scene_.params[static_cast<std::size_t>(colours)];
+    const std::string ptr = pointer_join(n.pointer, "colors");
+    if (col.max_count < pos.max_count || col.default_value.size() < pos.default_value.size()) {
+      sink_.error(ptr,
+                  "colors " + in_quotes(col.name) + " holds " + std::to_string(col.default_value.size() / 3) + " (at most " +
+                      std::to_string(col.max_count) + ") colours for " + std::to_string(pos.default_value.size() / 3) +
+                      " (at most " + std::to_string(pos.max_count) + ") positions",
+                  "a colour for every position: a default at least as long as the positions' and a max_count at least theirs");
+      return;
+    }
+    for (std::size_t c = 0; c < 3; ++c) {
+      double lo = col.min[c], hi = col.max[c];
+      if (col.is_static) {  // the values themselves
+        if (col.default_value.empty()) continue;
+        lo = INFINITY, hi = -INFINITY;
+        for (std::size_t i = c; i < col.default_value.size(); i += 3)
+          lo = std::min(lo, col.default_value[i]), hi = std::max(hi, col.default_value[i]);
+      }
+      if (!(lo >= 0 && hi <= 1)) {
+        sink_.error(ptr,
+                    "colors " + in_quotes(col.name) + " can take " + "xyz"[c] + " components in [" + shortest_double(lo) + ", " +
+                        shortest_double(hi) + "]",
+                    "colour components within [0, 1]: a static param whose values are, or a param with \"min\" and \"max\" within [0, 1]");
+        return;
+      }
     }
   }
 

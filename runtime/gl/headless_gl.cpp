@@ -202,6 +202,15 @@ void main() {
   sdfcgl_distance = sceneSDF(texelFetch(sdfcgl_points, c, 0).xyz);
 }
 )";
+// The same for the colour function of a scene with colour (spec/nodes.md, "Colour").
+const char* const kColourFragmentMain = R"(
+uniform sampler2D sdfcgl_points;
+layout(location = 0) out vec4 sdfcgl_colour;
+void main() {
+  ivec2 c = ivec2(gl_FragCoord.xy);
+  sdfcgl_colour = vec4(sceneColor(texelFetch(sdfcgl_points, c, 0).xyz), 0.0);
+}
+)";
 
 int components_of(const UniformInfo& u) {
   if (u.role == "tables")
@@ -355,13 +364,14 @@ bool HeadlessContext::make_current() const {
 // ---- DistanceEvaluator
 
 DistanceEvaluator::DistanceEvaluator(HeadlessContext& ctx, const std::string& snippet,
-                                     const std::vector<UniformInfo>& uniforms)
-    : ctx_(ctx), uniforms_(uniforms) {
+                                     const std::vector<UniformInfo>& uniforms, FieldOutput output)
+    : ctx_(ctx), uniforms_(uniforms), components_(output == FieldOutput::Colour ? 4 : 1) {
   if (!ctx_.make_current()) throw std::runtime_error("sdfc::gl: eglMakeCurrent failed: " + last_egl_error());
   clear_gl_errors();
   try {
     const std::string fragment_source = "#version 410 core\n" + snippet +
-                                        (snippet.empty() || snippet.back() != '\n' ? "\n" : "") + kFragmentMain;
+                                        (snippet.empty() || snippet.back() != '\n' ? "\n" : "") +
+                                        (output == FieldOutput::Colour ? kColourFragmentMain : kFragmentMain);
     program_ = link_full_screen_program(fragment_source);
     check_gl("compiling the evaluator program");
 
@@ -392,7 +402,8 @@ DistanceEvaluator::DistanceEvaluator(HeadlessContext& ctx, const std::string& sn
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width_, height_, 0, GL_RED, GL_FLOAT, nullptr);
+    glTexImage2D(GL_TEXTURE_2D, 0, components_ == 4 ? GL_RGBA32F : GL_R32F, width_, height_, 0, components_ == 4 ? GL_RGBA : GL_RED,
+                 GL_FLOAT, nullptr);
     glBindTexture(GL_TEXTURE_2D, 0);
     check_gl("creating the point and distance textures");
 
@@ -438,6 +449,14 @@ void DistanceEvaluator::release() noexcept {
   if (vertex_array_) glDeleteVertexArrays(1, &vertex_array_);
   if (program_) glDeleteProgram(program_);
   framebuffer_ = table_texture_ = distance_texture_ = points_texture_ = vertex_array_ = program_ = 0;
+}
+
+std::vector<glm::vec3> DistanceEvaluator::evaluate_colours(const std::vector<glm::vec3>& points) {
+  if (components_ != 4) throw std::logic_error("sdfc::gl: evaluate_colours on an evaluator made for distances");
+  const std::vector<float> rgba = evaluate(points);
+  std::vector<glm::vec3> out(points.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2]};
+  return out;
 }
 
 bool DistanceEvaluator::set_uniform_values(const std::string& name, const std::vector<float>& values) {
@@ -504,11 +523,12 @@ std::vector<float> DistanceEvaluator::evaluate(const std::vector<glm::vec3>& poi
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, static_cast<GLsizei>(rows), GL_RGBA, GL_FLOAT, texels.data());
     glViewport(0, 0, width_, static_cast<GLsizei>(rows));
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    read_back.resize(rows * width);
+    const auto comps = static_cast<std::size_t>(components_);
+    read_back.resize(rows * width * comps);
     // glReadPixels waits for the draw, so no explicit glFinish is needed.
-    glReadPixels(0, 0, width_, static_cast<GLsizei>(rows), GL_RED, GL_FLOAT, read_back.data());
+    glReadPixels(0, 0, width_, static_cast<GLsizei>(rows), comps == 4 ? GL_RGBA : GL_RED, GL_FLOAT, read_back.data());
     check_gl("evaluating a chunk of points");
-    distances.insert(distances.end(), read_back.begin(), read_back.begin() + static_cast<std::ptrdiff_t>(count));
+    distances.insert(distances.end(), read_back.begin(), read_back.begin() + static_cast<std::ptrdiff_t>(count * comps));
   }
 
   glBindTexture(GL_TEXTURE_2D, 0);

@@ -41,6 +41,10 @@ class HeadlessContext {
   bool holds_display_ = false;      // counted in the process-wide users of the shared EGL display
 };
 
+// What a DistanceEvaluator's program computes at each point: sceneSDF, or (for a scene with colour)
+// sceneColor.
+enum class FieldOutput { Distance, Colour };
+
 // Runs the emitted glsl410 snippet (text exactly as the compiler emits it: no #version line; it
 // declares its own uniforms, possibly with initializers) on points. Must not outlive its context.
 class DistanceEvaluator {
@@ -49,7 +53,8 @@ class DistanceEvaluator {
   // GL info log (and the numbered source) on compile/link failure. Sets every uniform from its
   // UniformInfo default (arrays: the active entries; uniforms the GL compiler optimised out are
   // skipped).
-  DistanceEvaluator(HeadlessContext& ctx, const std::string& snippet, const std::vector<UniformInfo>& uniforms);
+  DistanceEvaluator(HeadlessContext& ctx, const std::string& snippet, const std::vector<UniformInfo>& uniforms,
+                    FieldOutput output = FieldOutput::Distance);
   ~DistanceEvaluator();
   DistanceEvaluator(const DistanceEvaluator&) = delete;
   DistanceEvaluator& operator=(const DistanceEvaluator&) = delete;
@@ -63,7 +68,10 @@ class DistanceEvaluator {
 
   // One distance per point, in order, exactly as the shader wrote them (NaN and Inf included).
   // Throws std::runtime_error on a GL error or an incomplete framebuffer.
+  // (FieldOutput::Colour: four floats per point, the colour and a 0.)
   std::vector<float> evaluate(const std::vector<glm::vec3>& points);
+  // FieldOutput::Colour: sceneColor at each point.
+  std::vector<glm::vec3> evaluate_colours(const std::vector<glm::vec3>& points);
 
   // How many points one draw covers; larger batches are split into draws of this size.
   std::size_t chunk_points() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
@@ -74,6 +82,7 @@ class DistanceEvaluator {
   unsigned program_ = 0, vertex_array_ = 0, points_texture_ = 0, distance_texture_ = 0, framebuffer_ = 0;
   unsigned table_texture_ = 0;  // the union tables' texture (gl/table_texture.h), when the shader has one
   int width_ = 0, height_ = 0;  // the chunk: points texture and render target size
+  int components_ = 1;          // floats per point written: 1 (R32F distance) or 4 (RGBA32F colour)
   void release() noexcept;
 };
 

@@ -36,7 +36,23 @@ ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vec
   // lowered IR (a chain of 200 translates, folded into one by the optimizer, is 200 nodes there).
   r.unoptimized = compare_to_reference(compiled.module, compiled.lowered, points, evaluate_float(compiled.lowered, points),
                                        "unoptimized float interpreter");
+  if (uses_colour(compiled.module)) {
+    DistanceEvaluator colours(ctx, compiled.glsl, compiled.uniforms, FieldOutput::Colour);
+    std::vector<glm::vec3> shader_colours = colours.evaluate_colours(fpts);
+    r.shader_colours = compare_colours(compiled.module, points, {shader_colours.begin(), shader_colours.end()},
+                                       "shader (" + ctx.renderer() + ")");
+    r.float_colours = compare_colours(compiled.module, points, float_colours(compiled.module, points), "float interpreter");
+  }
   return r;
+}
+
+std::string ShaderCheck::text() const {
+  std::string s;
+  for (const DifferentialReport* d : {&shader, &float_interpreter, &unoptimized})
+    s += d->summary() + "\n  " + (d->ok() ? "PASS" : "FAIL") + "\n";
+  for (const ColourReport* c : {&shader_colours, &float_colours})
+    if (c->points) s += c->summary() + "\n  " + (c->ok() ? "PASS" : "FAIL") + "\n";
+  return s;
 }
 
 namespace {
@@ -52,6 +68,8 @@ std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, s
     ShaderCheck r = check_scene(ctx, scene, pts.points);
     for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
       if (!d->ok()) return d->tested_name + " outside the budget\n" + d->summary();
+    for (const ColourReport* c : {&r.shader_colours, &r.float_colours})
+      if (!c->ok()) return c->tested_name + " colours outside the tolerance\n" + c->summary();
   } catch (const std::exception& e) {
     return std::string("exception: ") + e.what();
   }

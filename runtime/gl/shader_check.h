@@ -14,7 +14,12 @@ struct ShaderCheck {
   DifferentialReport shader;             // GLSL on the GL driver vs the reference
   DifferentialReport float_interpreter;  // Evaluator<float> vs the reference
   DifferentialReport unoptimized;        // the unoptimized IR in float vs the (optimized) reference
-  bool ok() const { return shader.ok() && float_interpreter.ok() && unoptimized.ok(); }
+  // A scene with colour: sceneColor on the GL driver and Evaluator<Coloured<float>> vs the double
+  // reference's colours (check/differential.h). Empty reports (no points) for a scene without.
+  ColourReport shader_colours, float_colours;
+  bool ok() const { return shader.ok() && float_interpreter.ok() && unoptimized.ok() && shader_colours.ok() && float_colours.ok(); }
+  // Every report's summary and verdict, one after another (what `sdfc check` prints).
+  std::string text() const;
 };
 
 // The reference is the optimized IR in double. Throws InternalError when glslang or the driver

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <thread>
 
 #include "eval/eval.h"
@@ -86,7 +87,9 @@ class RowRenderer {
 
   RowRenderer(const Module& m, const RenderSettings& r, RenderMode mode, int width, int height,
               const std::vector<std::vector<double>>& overrides)
-      : eval_(m, overrides, r.cull), r_(r), mode_(mode), width_(width), height_(height),
+      : eval_(m, overrides, r.cull),
+        colour_eval_(uses_colour(m) ? std::make_unique<Evaluator<Coloured<T>>>(m, overrides, false) : nullptr),
+        r_(r), mode_(mode), width_(width), height_(height),
         step_scale_(static_cast<T>(march_step_factor(r.march, scene_lipschitz(m)))),
         clip_(ray_clip_sides(scene_bounds(m), r.cull, r)) {}
 
@@ -145,8 +148,8 @@ class RowRenderer {
     } else {
       std::vector<T> ambient(hits.size(), static_cast<T>(r_.ambient));
       if (r_.ambient_occlusion) occlusion(pos, n, ambient, evals, stats);
-      const V albedo(T(0.8));
-      for (std::size_t i = 0; i < hits.size(); ++i) color[i] = albedo * ambient[i];
+      const std::vector<V> albedo = albedos(pos);
+      for (std::size_t i = 0; i < hits.size(); ++i) color[i] = albedo[i] * ambient[i];
       for (const Light& l : r_.lights) {
         double len = std::sqrt(l.direction[0] * l.direction[0] + l.direction[1] * l.direction[1] + l.direction[2] * l.direction[2]);
         V dir = to_v<T>({l.direction[0] / len, l.direction[1] / len, l.direction[2] / len});
@@ -154,7 +157,7 @@ class RowRenderer {
         std::vector<T> shadow(hits.size(), T(1));
         if (r_.shadows != Shadows::None) shadows(pos, n, dir, shadow, evals, stats);
         for (std::size_t i = 0; i < hits.size(); ++i)
-          color[i] = color[i] + albedo * light_color * (std::max(cpu::dot(n[i], dir), T(0)) * shadow[i]);
+          color[i] = color[i] + albedo[i] * light_color * (std::max(cpu::dot(n[i], dir), T(0)) * shadow[i]);
       }
     }
     if (r_.fog)
@@ -173,7 +176,22 @@ class RowRenderer {
 
  private:
   Evaluator<T> eval_;
+  // The shader's sceneColor (no culling, as it is written), for scenes with colour only.
+  std::unique_ptr<Evaluator<Coloured<T>>> colour_eval_;
   const RenderSettings& r_;
+
+  // The lit shading's albedo at each hit: sceneColor(pos), or the default grey.
+  std::vector<V> albedos(const std::vector<V>& pos) const {
+    std::vector<V> out(pos.size(), V(static_cast<T>(kDefaultColour[0]), static_cast<T>(kDefaultColour[1]), static_cast<T>(kDefaultColour[2])));
+    if (!colour_eval_) return out;
+    std::vector<cpu::V3<Coloured<T>>> p;
+    p.reserve(pos.size());
+    for (const V& q : pos) p.emplace_back(Coloured<T>(q.x), Coloured<T>(q.y), Coloured<T>(q.z));
+    std::vector<Coloured<T>> c(pos.size());
+    colour_eval_->distances(p.data(), p.size(), c.data());
+    for (std::size_t i = 0; i < pos.size(); ++i) out[i] = V(c[i].c[0], c[i].c[1], c[i].c[2]);
+    return out;
+  }
   RenderMode mode_;
   int width_, height_;
   T step_scale_;
