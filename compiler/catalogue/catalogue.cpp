@@ -107,11 +107,13 @@ FieldSpec vec(std::string name, Range r, std::string doc) {
 FieldSpec vec_opt(std::string name, std::vector<double> def, Range r, std::string doc) {
   return {std::move(name), FieldType::Vec3, false, std::move(def), r, {}, {}, 0, std::move(doc)};
 }
-// An angle in degrees within (0, 179]: (sin, cos) are computed once (Lowered::SinCosDegrees). Not 0
-// (a cone or arc of nothing) and not 180: float's sin(radians(180)) is -8.7e-8, which turns the
-// arc's and the cone's side tests over on their axis.
+// An angle in degrees within [0.001, 179]: (sin, cos) are computed once (Lowered::SinCosDegrees).
+// Not 0 (a cone or arc of nothing), nor so small that its sine is below the smallest normal float
+// (1.2e-38 degrees: GLSL may flush the sine to 0 and draw another shape; random graphs found it),
+// and not 180: float's sin(radians(180)) is -8.7e-8, which turns the arc's and the cone's side tests
+// over on their axis.
 FieldSpec aperture(std::string name, std::string doc) {
-  return {std::move(name), FieldType::Float, true, {}, Range{0.0, 179.0, true}, {}, {}, 0, std::move(doc), Lowered::SinCosDegrees};
+  return {std::move(name), FieldType::Float, true, {}, Range{0.001, 179.0}, {}, {}, 0, std::move(doc), Lowered::SinCosDegrees};
 }
 FieldSpec child() { return {"child", FieldType::Node, true, {}, {}, {}, {}, 0, "the node transformed"}; }
 FieldSpec children(std::size_t min) {

@@ -1,5 +1,6 @@
 #include "check/differential.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -13,6 +14,29 @@ std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+// Whether `matches` holds at one of p's 26 neighbours p + delta (s_x, s_y, s_z), s_i in {-1, 0, 1}
+// (a point can sit on the cell borders of two or three axes at once, and rounding can move it
+// across all of them: found by the eval fuzzer, a repeat's border in z, a random x on its border
+// too, both cells changed), for delta = 4 ulp of the largest magnitude on the walked paths, and
+// then of the point's own magnitude: the walk counts a magnitude below a stretch in whichever axis
+// is largest, so a factor of 1e-6 on z makes the first delta a million times the point's z error,
+// past the jump it is meant to straddle (random graphs: a stretch under a repeat).
+template <typename Match>
+bool matches_at_a_neighbour(const TolerancePolicy& policy, const glm::dvec3& p, Match matches) {
+  const double ulp4 = 4.0 * std::ldexp(1.0, -23);
+  const double own = ulp4 * (1.0 + std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}));
+  const double walked = ulp4 * policy.magnitude(p);
+  for (double delta : {walked, own}) {
+    for (int n = 0; n < 27; ++n) {
+      if (n == 13) continue;  // (0, 0, 0): the point itself
+      cpu::V3<double> q(p.x, p.y, p.z);
+      for (int axis = 0, code = n; axis < 3; ++axis, code /= 3) q[axis] += (code % 3 - 1) * delta;
+      if (matches(q)) return true;
+    }
+    if (own >= walked) break;
+  }
+  return false;
 }
 }  // namespace
 
@@ -63,21 +87,13 @@ DifferentialReport compare_to_reference(const Module& m, const Module& tested_mo
     }
     bool pass = finite && pr.error <= pr.budget;
     if (finite && !pass) {
-      double delta = 4.0 * std::ldexp(1.0, -23) * r.policy.magnitude(points[i]);
-      // The 26 neighbours p + delta (s_x, s_y, s_z), s_i in {-1, 0, 1}: a point can sit on the cell
-      // borders of two or three axes at once, and rounding can move it across all of them (found by
-      // the eval fuzzer: a repeat's border in z, a random x on its border too, both cells changed).
-      for (int n = 0; n < 27 && !pass; ++n) {
-        if (n == 13) continue;  // (0, 0, 0): the point itself
-        cpu::V3<double> q = pts[i];
-        for (int axis = 0, code = n; axis < 3; ++axis, code /= 3) q[axis] += (code % 3 - 1) * delta;
+      pass = matches_at_a_neighbour(r.policy, points[i], [&](const cpu::V3<double>& q) {
         double at_neighbour = std::fabs(ref.distance(q) - pr.tested);
-        if (at_neighbour <= pr.budget) {
-          pass = true;
-          pr.error = at_neighbour;  // the error that counts: against the answer float rounding allows
-          ++r.rescued_by_neighbour;
-        }
-      }
+        if (at_neighbour > pr.budget) return false;
+        pr.error = at_neighbour;  // the error that counts: against the answer float rounding allows
+        return true;
+      });
+      if (pass) ++r.rescued_by_neighbour;
     }
     if (!finite) {
       ++r.non_finite;
@@ -118,18 +134,33 @@ ColourReport compare_colours(const Module& m, const std::vector<glm::dvec3>& poi
   std::vector<double> distances(ref.size());
   for (std::size_t i = 0; i < ref.size(); ++i) distances[i] = ref[i].distance;
   const TolerancePolicy policy = tolerance_policy(m);
-  const std::vector<double> budgets = policy.budgets(points, distances);
+  std::vector<char> unresolved;
+  const std::vector<double> budgets = policy.budgets(points, distances, 0, &unresolved);
+  auto error_of = [](const glm::dvec3& a, const glm::dvec3& b) {
+    const glm::dvec3 d = glm::abs(a - b);
+    double e = std::max(d.x, std::max(d.y, d.z));
+    return std::isfinite(e) ? e : INFINITY;
+  };
   double worst_ratio = -1;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!(ref[i].margin > 2 * budgets[i])) {
+    // Undecided: a surface of another colour within what float may move the distances by, or a
+    // point float cannot place in a repetition's cell (as the distance check, not compared).
+    if (!(ref[i].margin > 2 * budgets[i]) || unresolved[i]) {
       ++r.undecided;
       continue;
     }
-    const glm::dvec3 d = glm::abs(tested[i] - ref[i].colour);
-    double error = std::max(d.x, std::max(d.y, d.z));
-    if (!std::isfinite(error)) error = INFINITY;
+    double error = error_of(tested[i], ref[i].colour);
     const double allowed = kColourTolerance + ref[i].slack;
-    if (!(error <= allowed)) ++r.outside;
+    // At a repetition's cell border the colour may jump as the distance does: either side's colour
+    // is a float answer (the neighbours of the distance check).
+    bool pass = error <= allowed;
+    if (!pass)
+      pass = matches_at_a_neighbour(policy, points[i], [&](const cpu::V3<double>& q) {
+        const ColourSample c = colours_at(reference, {glm::dvec3(q.x, q.y, q.z)}, 1)[0];
+        return error_of(tested[i], c.colour) <= kColourTolerance + c.slack;
+      });
+    if (!pass) ++r.outside;
+    if (pass) error = std::min(error, allowed);  // the error that counts: within a neighbour's
     if (error / allowed > worst_ratio) {
       worst_ratio = error / allowed;
       r.worst_point = points[i];

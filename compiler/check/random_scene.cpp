@@ -264,6 +264,22 @@ class Generator {
     return n;
   }
 
+  // Colours for instances (a field whose values have a finite range): a colour for as many
+  // positions as array_param() can make, each component in the range.
+  json colour_array_param(const Range& r) {
+    const std::size_t n = 66;  // array_param's longest: 64 positions, a max_count 2 above
+    json colours = json::array();
+    for (std::size_t i = 0; i < n; ++i) {
+      json c = json::array();
+      for (int k = 0; k < 3; ++k) c.push_back(nice(between(r.min, r.max), r, {r.min, r.max}));
+      colours.push_back(std::move(c));
+    }
+    json p = {{"type", "vec3_array"}, {"default", std::move(colours)}};
+    if (chance(0.5)) p["static"] = true;
+    else p["min"] = r.min, p["max"] = r.max;
+    return add_param(std::move(p));
+  }
+
   json array_param() {
     std::size_t n = 1 + below(4);
     if (options_.long_array_probability > 0 && chance(options_.long_array_probability)) n = 16 + below(49);
@@ -319,7 +335,7 @@ class Generator {
       }
       case FieldType::Axes: return axes();
       case FieldType::Enum: return f.choices.empty() ? json(f.default_choice) : json(f.choices[below(f.choices.size())]);
-      case FieldType::ArrayParam: return array_param();
+      case FieldType::ArrayParam: return std::isfinite(f.range.max) ? colour_array_param(f.range) : array_param();
       case FieldType::Node: return placeholder_;
       case FieldType::NodeList: {
         std::size_t top = std::max(f.min_children, options_.max_children);
@@ -398,6 +414,9 @@ class Generator {
       json node = {{"op", k.op}};
       for (const auto& f : k.fields)
         if (f.required || chance(0.5)) node[f.name] = field_value(f);
+      // Now and then the color member any node may carry (spec/nodes.md, "Colour").
+      if (!k.field("color") && chance(options_.colour_probability))
+        node["color"] = field_value(*kind_info(KindId::Color).field("color"));
       if (node_is_valid(node)) return node;
     }
     pending_ = json::object();

@@ -21,6 +21,7 @@ struct RandomSceneOptions {
   // (the default) no draw is made for them, so the scenes of a seed stay what they were.
   double long_list_probability = 0;
   double long_array_probability = 0;
+  double colour_probability = 0.1;    // chance a node carries the color member (spec/nodes.md, "Colour")
 };
 
 // A random scene that passes validation (load_scene_text in driver.h), the same JSON for a seed on

@@ -73,6 +73,14 @@ void survey_node(const json& node, const Ptr& ptr, bool named_body, Survey& s) {
   if (!k) return;
   s.nodes.push_back({ptr, k, named_body});
   if (node.contains("description")) s.optionals.push_back({ptr, "description"});
+  if (node.contains("color") && !k->field("color")) {  // the color member (spec/nodes.md, "Colour")
+    s.optionals.push_back({ptr, "color"});
+    const json& v = node["color"];
+    if (v.is_array())
+      for (std::size_t i = 0; i < v.size(); ++i) survey_scalar(v[i], ptr / "color" / i, s);
+    else
+      survey_scalar(v, ptr / "color", s);
+  }
   for (const auto& f : k->fields) {
     if (!node.contains(f.name)) continue;
     const json& v = node[f.name];

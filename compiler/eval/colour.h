@@ -38,16 +38,15 @@ struct Coloured {
 };
 
 namespace coloured_detail {
-// Arithmetic keeps the colour of the painted operand (a's when both are): a child's distance
-// combined with numbers (scale's d * s, round's d - r) is still the child's surface.
+// Whether a value carries a surface's colour: painted, or decided between surfaces (a finite
+// margin). Plain numbers (the point, constants) do not.
+template <typename S> bool carries(const Coloured<S>& x) { return x.painted || std::isfinite(x.margin); }
+// Arithmetic keeps the colour of the operand that carries one (a's when both do): a child's
+// distance combined with numbers (scale's d * s, round's d - r) is still the child's surface.
 template <typename S> Coloured<S> carry(const Coloured<S>& a, const Coloured<S>& b, S value) {
-  Coloured<S> r = a.painted || !b.painted ? a : b;
+  Coloured<S> r = carries(a) || !carries(b) ? a : b;
   r.v = value;
-  return r;
-}
-// Scaling a distance scales the distances its colour was decided by.
-template <typename S> Coloured<S> scaled(Coloured<S> r, S factor) {
-  if (std::isfinite(r.margin)) r.margin *= std::fabs(factor);
+  r.margin = std::min(a.margin, b.margin);
   return r;
 }
 }  // namespace coloured_detail
@@ -58,13 +57,17 @@ template <typename S> Coloured<S> operator-(Coloured<S> a) {
   a.v = -a.v;
   return a;
 }
+// Scaling a distance by a number scales the distances its colour was decided by.
 template <typename S> Coloured<S> operator*(Coloured<S> a, Coloured<S> b) {
   Coloured<S> r = coloured_detail::carry(a, b, a.v * b.v);
-  return a.painted && b.painted ? r : coloured_detail::scaled(r, a.painted ? b.v : a.v);
+  const bool fa = std::isfinite(a.margin), fb = std::isfinite(b.margin);
+  if (fa != fb) r.margin = fa ? a.margin * std::fabs(b.v) : b.margin * std::fabs(a.v);
+  return r;
 }
 template <typename S> Coloured<S> operator/(Coloured<S> a, Coloured<S> b) {
   Coloured<S> r = coloured_detail::carry(a, b, a.v / b.v);
-  return a.painted && !b.painted ? coloured_detail::scaled(r, S(1) / b.v) : r;
+  if (std::isfinite(a.margin) && !std::isfinite(b.margin)) r.margin = a.margin / std::fabs(b.v);
+  return r;
 }
 template <typename S> Coloured<S>& operator+=(Coloured<S>& a, Coloured<S> b) { return a = a + b; }
 template <typename S> Coloured<S>& operator-=(Coloured<S>& a, Coloured<S> b) { return a = a - b; }

@@ -382,8 +382,10 @@ template <typename T> T smin(int kernel, T a, T b, T k) {
 // by a's weight (as GLSL's mix(b, a, w)). Where the colours differ, the margin is what moves the
 // weight by kBlendColourStep / (the largest component difference), and the slack grows by that step.
 template <typename S> Coloured<S> smin(int kernel, Coloured<S> a, Coloured<S> b, Coloured<S> k) {
-  Coloured<S> r = a.painted || !b.painted ? a : b;
-  r.v = smin(kernel, a.v, b.v, k.v);
+  const S value = smin(kernel, a.v, b.v, k.v);
+  if (k.v < lit<S>(kMinBlend)) return with_value(min_(a, b), value);  // the hard operation: min's decision
+  Coloured<S> r = b < a ? b : a;
+  r.v = value;
   r.painted = a.painted || b.painted;
   r.margin = std::min(a.margin, b.margin);
   r.slack = std::max(a.slack, b.slack);
@@ -393,10 +395,6 @@ template <typename S> Coloured<S> smin(int kernel, Coloured<S> a, Coloured<S> b,
   for (int i = 0; i < 3; ++i) {
     r.c[i] = b.c[i] * (S(1) - w) + a.c[i] * w;
     spread = std::max(spread, S(std::fabs(a.c[i] - b.c[i])));
-  }
-  if (k.v < lit<S>(kMinBlend)) {  // the hard operation: a decision like min's
-    r.margin = std::min(r.margin, S(std::fabs(a.v - b.v)));
-    return r;
   }
   r.margin = std::min(r.margin, S(kBlendColourStep * k.v / (smin_weight_slope(kernel) * spread)));
   r.slack += S(kBlendColourStep);

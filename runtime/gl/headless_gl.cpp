@@ -420,8 +420,9 @@ DistanceEvaluator::DistanceEvaluator(HeadlessContext& ctx, const std::string& sn
     check_gl("creating the framebuffer");
 
     const GLint sampler = glGetUniformLocation(program_, "sdfcgl_points");
-    if (sampler < 0) throw std::runtime_error("sdfc::gl: the points sampler is missing from the linked program");
-    glProgramUniform1i(program_, sampler, 0);
+    // A colour function may be one constant colour that never reads the point.
+    if (sampler < 0 && components_ == 1) throw std::runtime_error("sdfc::gl: the points sampler is missing from the linked program");
+    if (sampler >= 0) glProgramUniform1i(program_, sampler, 0);
     for (const auto& u : uniforms_) {
       if (u.role == "tables") continue;  // a texture, below
       // Arrays are addressed by their first element; the name alone means the same in GL.
