@@ -25,6 +25,16 @@ void require_within_policy(const DifferentialReport& r) {
   CHECK(r.non_finite == 0);
 }
 
+// The colour reports of a check (empty for a scene without colour): within the tolerance, and most
+// points decided (an undecided point is one where float may rightly pick another surface).
+void require_colours_within_policy(const gl::ShaderCheck& r) {
+  for (const ColourReport* c : {&r.shader_colours, &r.float_colours}) {
+    INFO(c->summary());
+    CHECK(c->outside == 0);
+    CHECK(c->undecided <= c->points / 4);
+  }
+}
+
 // The transformed scene's shader output against the original scene's reference.
 void check_same_field(const json& original, const json& transformed, std::size_t points = 20000) {
   Scene a = scene_from(original.dump());
@@ -49,6 +59,7 @@ TEST_CASE("every example passes the differential check") {
     require_within_policy(r.shader);
     require_within_policy(r.float_interpreter);
     require_within_policy(r.unoptimized);
+    require_colours_within_policy(r);
     CHECK(r.shader.unresolvable == 0);  // every example is within float's resolution of its cells
     CHECK(pts.near_surface > 10000);
   }
@@ -66,8 +77,74 @@ TEST_CASE("every sample of every node kind passes the differential check") {
       require_within_policy(r.shader);
       require_within_policy(r.float_interpreter);
       require_within_policy(r.unoptimized);
+      require_colours_within_policy(r);
     }
   }
+}
+
+TEST_CASE("the shader's colours agree with the interpreter's in every rule") {
+  // Each rule of spec/nodes.md's "Colour" on the GL path: hard booleans, each kernel's blends (and
+  // their intersection and subtraction forms), instances with colours (a uniform array, and a
+  // static one long enough to be culled in sceneSDF), a colour param, a union long enough for
+  // sceneSDF's culling and tables, and a colour under a repeat (the cells' borders).
+  auto ball = [](double x, double z, json colour) {
+    return json{{"op", "translate"}, {"offset", {x, 0, z}}, {"child", {{"op", "sphere"}, {"radius", 0.7}}}, {"color", colour}};
+  };
+  std::vector<json> roots;
+  for (std::string op : {"union", "intersection", "subtraction"})
+    roots.push_back({{"op", op}, {"children", {ball(-0.4, 0, {1, 0, 0}), ball(0.4, 0, {0, 0, 1}), ball(0, 0.5, {0, 1, 0})}}});
+  for (std::string kernel : {"quadratic", "cubic", "exponential"})
+    for (std::string op : {"smooth_union", "smooth_intersection", "smooth_subtraction"})
+      roots.push_back({{"op", op}, {"k", 0.3}, {"kernel", kernel},
+                       {"children", {ball(-0.4, 0, {1, 0, 0}), ball(0.4, 0, {0, 0, 1}), ball(0, 0.5, {0, 1, 0})}}});
+  json many = json::array();
+  for (int i = 0; i < 40; ++i) many.push_back(ball(i % 8 - 3.5, i / 8 - 2.0, {(i % 5) / 4.0, (i % 3) / 2.0, (i % 7) / 6.0}));
+  roots.push_back({{"op", "union"}, {"children", many}});
+  roots.push_back({{"op", "repeat"}, {"period", {2, 0, 0}}, {"child", {{"op", "union"}, {"children", {ball(-0.5, 0, {1, 0, 0}), ball(0.5, 0, {0, 0, 1})}}}}});
+  roots.push_back({{"op", "sphere"}, {"radius", 1}, {"color", {{"param", "tint"}}}});
+  json positions = json::array(), colours = json::array();
+  for (int i = 0; i < 48; ++i) {
+    positions.push_back({i % 6 - 2.5, (i / 6) % 4 - 1.5, i / 24 - 0.5});
+    colours.push_back({(i % 4) / 3.0, (i % 5) / 4.0, (i % 6) / 5.0});
+  }
+  for (bool uniform : {true, false})
+    for (std::string combine : {"union", "smooth_union"})
+      roots.push_back({{"op", "instances"}, {"positions", uniform ? "pos" : "static_pos"}, {"colors", "col"}, {"combine", combine}, {"k", 0.4},
+                       {"child", {{"op", "sphere"}, {"radius", 0.45}}}});
+  const json params = {{"tint", {{"type", "vec3"}, {"default", {0.2, 0.6, 0.9}}, {"min", 0}, {"max", 1}}},
+                       {"pos", {{"type", "vec3_array"}, {"default", positions}}},
+                       {"static_pos", {{"type", "vec3_array"}, {"default", positions}, {"static", true}}},
+                       {"col", {{"type", "vec3_array"}, {"default", colours}, {"static", true}}}};
+  for (const json& root : roots) {
+    INFO(root.dump());
+    json scene = {{"version", 1}, {"params", params}, {"root", root}};
+    Scene s = scene_from(scene.dump());
+    PointSet pts = check_points(optimized(s), 6000, 5);
+    gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+    require_within_policy(r.shader);
+    require_colours_within_policy(r);
+    CHECK(r.shader_colours.points == pts.points.size());  // the scene has colour: its colours were compared
+  }
+}
+
+TEST_CASE("the colour check catches a shader that paints another colour") {
+  // The scene's own shader against the reference of the same scene with one colour changed by
+  // 0.01, far above the 1e-4 tolerance: nearly every point near that sphere must be outside.
+  auto scene = [](double g) {
+    return json{{"version", 1},
+                {"root", {{"op", "union"}, {"children", {{{"op", "sphere"}, {"radius", 1}, {"color", {1, g, 0}}},
+                                                         {{"op", "translate"}, {"offset", {3, 0, 0}}, {"child", {{"op", "sphere"}, {"radius", 1}}}}}}}}};
+  };
+  Scene tested = scene_from(scene(0.5).dump()), reference = scene_from(scene(0.51).dump());
+  PointSet pts = check_points(optimized(reference), 2000, 7);
+  CompileOutput out = compile_scene(tested, CompileOptions{}, "test.json");
+  gl::DistanceEvaluator gpu(gl_context(), out.glsl, out.uniforms, gl::FieldOutput::Colour);
+  std::vector<glm::vec3> f;
+  for (const auto& p : pts.points) f.push_back(glm::vec3(p));
+  std::vector<glm::vec3> colours = gpu.evaluate_colours(f);
+  ColourReport r = compare_colours(optimized(reference), pts.points, {colours.begin(), colours.end()}, "shader of another colour");
+  INFO(r.summary());
+  CHECK(r.outside > pts.points.size() / 3);
 }
 
 TEST_CASE("the check reports failures: a shader of a different scene is caught") {

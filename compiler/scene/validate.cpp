@@ -567,6 +567,12 @@ class Validator {
           if (ok) fv.scalars = s;
           return;
         }
+        if (!j.is_number() && !(j.is_object() && spec.type == FieldType::Vec3)) {
+          sink_.error(ptr, spec.name + " is " + json_kind(j),
+                      spec.type == FieldType::Vec3 ? "[x, y, z], one number for all three, or {\"param\": NAME}"
+                                                   : "[x, y, z] of whole numbers, or one for all three");
+          return;
+        }
         if (j.is_object() && spec.type == FieldType::Vec3) {
           int idx = param_ref(j, ptr);
           if (idx < 0) return;
