@@ -216,6 +216,18 @@ TEST_CASE("eval prints the distance in float or double") {
   CHECK(piped.out == "-1\n");
 }
 
+TEST_CASE("eval --color prints the colour of the nearest surface") {
+  // Above the gallery's sphere (its colour [0.9, 0.315, 0.315]), in float and in double; a scene
+  // without colour is the default grey everywhere.
+  auto f = run_sdfc("eval " + example("gallery.json") + " -6.5 0.9 -3.9 --color");
+  CHECK(f.exit_code == 0);
+  CHECK(f.out.find("\ncolor 0.9 0.315 0.315\n") != std::string::npos);
+  auto d = run_sdfc("eval " + example("gallery.json") + " -6.5 0.9 -3.9 --color --double");
+  CHECK(d.out.find("\ncolor 0.9 0.315 0.315\n") != std::string::npos);
+  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color").out == "distance 2\ncolor 0.8 0.8 0.8\n");
+  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color --gradient").exit_code == 2);
+}
+
 TEST_CASE("catalogue and schema print") {
   CHECK(run_sdfc("catalogue").out.find("smooth_union (smooth blend)") != std::string::npos);
   CHECK(run_sdfc("catalogue --markdown").out.find("| `sphere` |") != std::string::npos);

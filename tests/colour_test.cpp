@@ -103,8 +103,8 @@ TEST_CASE("colour errors name the member and what is allowed") {
     return scene_of({{"op", "instances"}, {"positions", "pos"}, {"colors", "col"}, {"child", {{"op", "sphere"}, {"radius", 0.2}}}},
                     {{"pos", positions}, {"col", std::move(colours)}});
   };
-  e = errors_of(instances({{"type", "vec3_array"}, {"default", {{1, 0, 0}, {0, 1, 0}}}, {"static", true}}).dump());
-  CHECK(has_error(e, "/root/colors", "a colour for every position"));
+  e = errors_of(instances({{"type", "vec3_array"}, {"default", json::array()}, {"max_count", 2}, {"static", true}}).dump());
+  CHECK(has_error(e, "/root/colors", "at least one colour"));
   e = errors_of(instances({{"type", "vec3_array"}, {"default", {{1, 0, 0}, {0, 1, 0}, {0, 0, 2}}}, {"static", true}}).dump());
   CHECK(has_error(e, "/root/colors", "within [0, 1]"));
   e = errors_of(instances({{"type", "vec3_array"}, {"default", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}).dump());
@@ -191,6 +191,14 @@ TEST_CASE("instances take their colours from the colours array") {
     // The shader reads them from a constant array beside the positions.
     CHECK(snippet(s).find("const vec3 sdfc_colours") != std::string::npos);
   }
+  // A palette shorter than the positions repeats: copy i takes colour i mod 2.
+  json palette = scene_of({{"op", "instances"}, {"positions", "pos"}, {"colors", "col"}, {"child", {{"op", "sphere"}, {"radius", 0.5}}}},
+                          {{"pos", {{"type", "vec3_array"}, {"default", {{0, 0, 0}, {3, 0, 0}, {6, 0, 0}}}, {"max_count", 8}}},
+                           {"col", {{"type", "vec3_array"}, {"default", {{1, 0, 0}, {0, 0, 1}}}, {"min", 0}, {"max", 1}}}});
+  require_colour(colour_at(palette, {0, 0.7, 0}), kRed);
+  require_colour(colour_at(palette, {3, 0.7, 0}), kBlue);
+  require_colour(colour_at(palette, {6, 0.7, 0}), kRed);
+  CHECK(snippet(palette).find(" % max(min(sdfc_count_col, 2), 1)]") != std::string::npos);
 }
 
 TEST_CASE("a scene without colour gets no colour function") {

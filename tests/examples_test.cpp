@@ -9,7 +9,7 @@ using namespace sdfc::test;
 
 TEST_CASE("every example compiles and validates for every target") {
   auto paths = example_paths();
-  REQUIRE(paths.size() == 8);  // a missing or stray file is caught here
+  REQUIRE(paths.size() == 9);  // a missing or stray file is caught here
   for (const auto& path : paths) {
     DiagnosticSink sink(path);
     Scene s;

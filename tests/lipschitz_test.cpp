@@ -82,6 +82,13 @@ TEST_CASE("deformations have factors above 1 from their fields and params and th
       {R"({"version": 1, "params": {"a": {"type": "float", "default": 0.1, "min": -0.3, "max": 0.2}},
           "root": {"op": "displace", "amplitude": {"param": "a"}, "frequency": 4,
                    "child": {"op": "stretch", "factor": [2, 1, 1], "child": {"op": "sphere", "radius": 1}}}})", 2.0 + 1.2},
+      // A box twisted by 90 degrees per unit within radius 1.2: k = pi / 2, 1 + k 1.2 + 1.
+      {R"({"version": 1, "root": {"op": "twist", "rate": 90, "radius": 1.2,
+          "child": {"op": "box", "half_size": [0.8, 1.5, 0.3]}}})", 2.0 + 3.14159265358979 / 2 * 1.2},
+      // A bar bent by 30 degrees per unit (a param up to 45) within radius 2.5.
+      {R"({"version": 1, "params": {"r": {"type": "float", "default": 30, "min": -45, "max": 30}},
+          "root": {"op": "bend", "rate": {"param": "r"}, "radius": 2.5,
+                   "child": {"op": "box", "half_size": [2, 0.2, 0.3]}}})", 2.0 + 3.14159265358979 / 4 * 2.5},
   };
   for (const auto& c : cases) {
     Module m = optimize(lower_scene(scene_from(c.json)));

@@ -293,6 +293,24 @@ TEST_CASE("panel state: a static value outside a field's range is a diagnostic a
   CHECK(s.compile(c, &diagnostics));
 }
 
+TEST_CASE("panel state: a vec3 param that only colours gets a colour picker") {
+  fs::path p = temp_dir() / "colour_param.json";
+  write_file(p, R"({"version": 1,
+    "params": {"tint": {"type": "vec3", "default": [0.9, 0.4, 0.1], "min": 0, "max": 1},
+               "both": {"type": "vec3", "default": [0.5, 0.5, 0.5], "min": 0, "max": 1},
+               "at": {"type": "vec3", "default": [1, 0, 0]}},
+    "root": {"op": "union", "children": [
+      {"op": "sphere", "radius": 1, "color": {"param": "tint"}},
+      {"op": "color", "color": {"param": "both"}, "child": {"op": "translate", "offset": {"param": "at"},
+       "child": {"op": "box", "half_size": {"param": "both"}}}}]}})");
+  SceneState s = load_state(p.string());
+  CHECK(control(s, "tint").colour);
+  CHECK_FALSE(control(s, "both").colour);  // it also sizes a box: sliders
+  CHECK_FALSE(control(s, "at").colour);
+  // The colour reaches the shader as a uniform: moving it needs no recompile.
+  CHECK(compile_state(s).glsl.find("uniform vec3 u_tint") != std::string::npos);
+}
+
 TEST_CASE("panel state: effect toggles exist only for what the render block enables") {
   SceneState prims = load_state(source_dir() + "/examples/primitives.json");
   SceneState plain;

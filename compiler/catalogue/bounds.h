@@ -102,6 +102,8 @@ Bounds infinite_cylinder(const BoundsInput&);
 Bounds triangle(const BoundsInput&);
 Bounds stretch(const BoundsInput&);
 Bounds displace(const BoundsInput&);
+Bounds twist(const BoundsInput&);
+Bounds bend(const BoundsInput&);
 Bounds union_(const BoundsInput&);
 Bounds intersection(const BoundsInput&);
 Bounds subtraction(const BoundsInput&);

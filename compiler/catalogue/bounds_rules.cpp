@@ -295,6 +295,32 @@ Bounds scale(const BoundsInput& in) { return scaled(in.kids[0], {in.args[0][0], 
 // max(s) child(p / s) >= max(s) growth distance(p / s, box) >= growth distance(p, s box): the child's
 // box scaled per axis (both ends of each factor's range), growth unchanged.
 Bounds stretch(const BoundsInput& in) { return scaled(in.kids[0], {in.args[0][0], in.args[0][1], in.args[0][2]}); }
+// twist and bend keep the distance from their axis and the coordinate along it, so a child whose box
+// lies within the cylinder of its corners' radius R_c keeps to that cylinder: for points within
+// `radius` the turned point is as far from the cylinder as the point; past `radius` the value is
+// the pulled-in point's plus the pull, and growth <= 1 (triangle inequality). The box is the square
+// around the cylinder, the axis's range the child's. A child reaching past `radius` (or unbounded
+// across the axis) gets an unbounded plane: the value there depends on the child inside.
+namespace {
+Bounds turn_bounds(const BoundsInput& in, int a, int b, int axis) {
+  const Bounds& c = in.kids[0];
+  if (c.empty) return c;
+  Bounds out = Bounds::unbounded();
+  out.growth = c.growth;
+  out.lo[axis] = c.lo[axis];
+  out.hi[axis] = c.hi[axis];
+  const double ra = std::max(std::fabs(c.lo[a]), std::fabs(c.hi[a])), rb = std::max(std::fabs(c.lo[b]), std::fabs(c.hi[b]));
+  const double rc = std::sqrt(ra * ra + rb * rb);
+  const double radius = in.args[1][0].lo;  // the smallest radius the param can take
+  if (std::isfinite(rc) && rc <= radius) {
+    out.lo[a] = out.lo[b] = -rc;
+    out.hi[a] = out.hi[b] = rc;
+  }
+  return out;
+}
+}  // namespace
+Bounds twist(const BoundsInput& in) { return turn_bounds(in, 0, 2, 1); }
+Bounds bend(const BoundsInput& in) { return turn_bounds(in, 0, 1, 2); }
 // child + offset with |offset| <= |amplitude|: the box grows by |amplitude| / growth.
 Bounds displace(const BoundsInput& in) {
   const Bounds& c = in.kids[0];

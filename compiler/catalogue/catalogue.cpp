@@ -290,6 +290,14 @@ double stretch(const BoundsInput& in, double children) {
 double displace(const BoundsInput& in, double children) {
   return children + in.args[0][0].abs_max() * in.args[1][0].abs_max();
 }
+// twist and bend: child(T(c(p))) + max(r - radius, 0), c pulling the plane onto the disc (1-Lipschitz,
+// a projection onto a convex set), T turning it by k t (k = rate in radians per unit). T's Jacobian is
+// a rotation times I + k w e_t^T with |w| the plane's radius, at most `radius` after c: its norm is at
+// most 1 + k radius. The excess adds at most 1.
+double turn(const BoundsInput& in, double children) {
+  const double k = in.args[0][0].abs_max() * 0.017453292519943295, r = in.args[1][0].abs_max();
+  return children * (1.0 + k * r) + 1.0;
+}
 }  // namespace lipschitz_rules
 
 // Deformations whose Lipschitz factor exceeds 1 (the full shader steps d / L).
@@ -316,6 +324,32 @@ double displace(const BoundsInput& in, double children) {
   v.push_back({KindId::Color, "color", Category::Colour, "paints the child one colour",
                "child(p); colour: the given colour, over any colour inside the child", Exactness::ExactIfChildrenExact, "",
                {vec("color", kColour, "linear RGB albedo, each component in [0, 1]"), child()}});
+}
+
+// The turning deformations, appended after colour (kind ids are stable: append only).
+[[gnu::noinline]] void add_turns(std::vector<NodeKind>& v) {
+  // The turn's gradient grows with the distance from its axis, so the point is first pulled in to
+  // `radius`, which bounds it (lipschitz_rules::turn).
+  const std::string turn_note = "the child's distance, scaled by up to its factor, within radius of the axis; past it, the value there plus the way out";
+  const Range turn_rate{-3600.0, 3600.0};
+  v.push_back({KindId::Twist, "twist", Category::Transform,
+               "twists the child about the y axis: its slice at height y turned by rate * y degrees",
+               "q = p with p.xz pulled onto the disc of radius; a = rate * q.y degrees; "
+               "child(rotate q.xz by -a) + max(length(p.xz) - radius, 0)",
+               Exactness::Scaled, turn_note,
+               {flt("rate", turn_rate, "degrees of turn per unit of y (x towards z)"),
+                flt("radius", kNonNegative, "how far from the y axis the twist reaches: make it the child's extent"), child()}});
+  v.back().lipschitz_rule = lipschitz_rules::turn;
+  v.back().lipschitz_doc = "children's × (1 + k × radius) + 1, k = |rate| in radians per unit";
+  v.push_back({KindId::Bend, "bend", Category::Transform,
+               "bends the child about the z axis: its slice at x turned by rate * x degrees",
+               "q = p with p.xy pulled onto the disc of radius; a = rate * q.x degrees; "
+               "child(rotate q.xy by -a) + max(length(p.xy) - radius, 0)",
+               Exactness::Scaled, turn_note,
+               {flt("rate", turn_rate, "degrees of turn per unit of x (x towards y)"),
+                flt("radius", kNonNegative, "how far from the z axis the bend reaches: make it the child's extent"), child()}});
+  v.back().lipschitz_rule = lipschitz_rules::turn;
+  v.back().lipschitz_doc = "children's × (1 + k × radius) + 1, k = |rate| in radians per unit";
 }
 
 [[gnu::noinline]] void add_booleans_and_blends(std::vector<NodeKind>& v) {
@@ -393,7 +427,7 @@ double displace(const BoundsInput& in, double children) {
                 {"combine", FieldType::Enum, false, {}, {}, {"union", "smooth_union"}, "union", 0, "how the copies combine"},
                 blend_k(), kernel(), child(),
                 {"colors", FieldType::ArrayParam, false, {}, kColour, {}, {}, 0,
-                 "name of a vec3_array param: copy i's colour (each component in [0, 1]), as long as positions"}}});
+                 "name of a vec3_array param of colours (each component in [0, 1]): copy i takes colour i mod their count"}}});
 }
 
 [[gnu::noinline]] void add_iteration(std::vector<NodeKind>& v) {
@@ -464,6 +498,8 @@ double displace(const BoundsInput& in, double children) {
       {KindId::Stretch, bounds_rules::stretch, "the child's box scaled per axis by both ends of each factor's range"},
       {KindId::Displace, bounds_rules::displace, "the child's box grown by |amplitude| / growth"},
       {KindId::Color, bounds_rules::child, "the child's box"},
+      {KindId::Twist, bounds_rules::twist, "xz: the child's xz radius when within radius, else unbounded; y: the child's"},
+      {KindId::Bend, bounds_rules::bend, "xy: the child's xy radius when within radius, else unbounded; z: the child's"},
   };
   for (const auto& r : rules) {
     v[static_cast<std::size_t>(r.id)].bounds = r.rule;
@@ -480,6 +516,7 @@ std::vector<NodeKind> build() {
   add_more_primitives(v);
   add_deformations(v);
   add_colour(v);
+  add_turns(v);
   attach_bounds_rules(v);
   return v;
 }

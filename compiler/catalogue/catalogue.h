@@ -28,7 +28,8 @@ namespace sdfc {
   X(CutSphere, "cut_sphere") X(CutHollowSphere, "cut_hollow_sphere") X(Pyramid, "pyramid")         \
   X(Rhombus, "rhombus") X(RoundedCylinder, "rounded_cylinder") X(SolidAngle, "solid_angle")        \
   X(InfiniteCylinder, "infinite_cylinder") X(Triangle, "triangle")                                \
-  X(Stretch, "stretch") X(Displace, "displace") X(Color, "color")
+  X(Stretch, "stretch") X(Displace, "displace") X(Color, "color")     \
+  X(Twist, "twist") X(Bend, "bend")
 
 enum class KindId : std::uint16_t {
 #define SDFC_ENUM(id, name) id,

@@ -264,10 +264,10 @@ class Generator {
     return n;
   }
 
-  // Colours for instances (a field whose values have a finite range): a colour for as many
-  // positions as array_param() can make, each component in the range.
+  // Colours for instances (a field whose values have a finite range), each component in the range:
+  // as many as the positions or fewer (a palette that repeats).
   json colour_array_param(const Range& r) {
-    const std::size_t n = 66;  // array_param's longest: 64 positions, a max_count 2 above
+    const std::size_t n = 1 + below(8);
     json colours = json::array();
     for (std::size_t i = 0; i < n; ++i) {
       json c = json::array();

@@ -219,6 +219,21 @@ class Walker {
         branch(n.kids[0], V3d(q.x / s.x, q.y / s.y, q.z / s.z), hi);
         break;
       }
+      case KindId::Twist:
+      case KindId::Bend: {
+        // The point turned by an angle computed per point: float's sin and cos of it are off by the
+        // GPU's own error (taken as a rotation's, 2^-11) plus a few ulp of the angle, and the turned
+        // point by that times its distance from the axis. Counted in the node's magnitude, so that it
+        // is both its own rounding (times its Lipschitz bound) and how far it moves the child's point.
+        const double rate = val(n.args[0])[0], radius = val(n.args[1])[0];
+        double excess = 0.0;
+        const V3d to = n.kind() == KindId::Twist ? cpu::twisted(q, rate, radius, excess) : cpu::bent(q, rate, radius, excess);
+        const double angle = std::fabs(rate * 0.017453292519943295) * mq;
+        m = 1.0 + mq + c + (1.0 + mq) * (std::ldexp(1.0, -11) + 8.0 * kUlp * (1.0 + angle)) / (8.0 * kUlp);
+        sens = 3.0 * (1.0 + angle);
+        branch(n.kids[0], to);
+        break;
+      }
       case KindId::Displace: {
         // Three sines of f q, each a few ulp of its argument off in float plus the GPU's own error
         // (taken as a rotation's, 2^-11), times |a|.

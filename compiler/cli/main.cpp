@@ -96,7 +96,8 @@ compile options:
                      and render may be '-', standard output; SCENE may be '-', standard input;
                      a failed write, e.g. a full disk, is an error)
   --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)
-                     instead of the snippet that defines float sceneSDF(vec3 p)
+                     instead of the snippet that defines float sceneSDF(vec3 p) (and, for a
+                     scene with colour, vec3 sceneColor(vec3 p): spec/nodes.md, "Colour")
   --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON
   --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)
   --set N, --binding N, --block NAME
@@ -134,6 +135,9 @@ eval options:
   --double           evaluate in double precision (the reference) instead of float (as GLSL)
   --gradient         also print the gradient (exact, by dual numbers in double) and central
                      differences beside it as a cross-check
+  --color            also print the colour of the surface nearest the point ("color R G B",
+                     linear RGB; the default grey where no colour reaches), as sceneColor
+                     computes it
   --no-opt           evaluate the unoptimized IR
   --no-cull          evaluate every union child (the value may differ only where culling keeps a
                      bound: spec/nodes.md, "Culling")
@@ -357,8 +361,9 @@ int cmd_compile(int argc, char** argv) {
 }
 
 int cmd_eval(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt", "--no-cull", "--gradient"}, {});
+  Args a = parse_args(argc, argv, 2, {"--double", "--no-opt", "--no-cull", "--gradient", "--color"}, {});
   if (a.positional.size() != 4) throw UsageError{"eval takes a scene file and three coordinates"};
+  if (a.has("--gradient") && a.has("--color")) throw UsageError{"eval takes --gradient or --color, not both"};
   double xyz[3];
   for (int i = 0; i < 3; ++i) {
     const std::string& s = a.positional[static_cast<std::size_t>(i + 1)];
@@ -394,6 +399,19 @@ int cmd_eval(int argc, char** argv) {
     std::printf("distance %s\ngradient %s %s %s\nfinite differences (h = 1e-6) %.9g %.9g %.9g\n",
                 shortest_double(g.distance).c_str(), shortest_double(g.gradient.x).c_str(),
                 shortest_double(g.gradient.y).c_str(), shortest_double(g.gradient.z).c_str(), fd.x, fd.y, fd.z);
+    return kExitOk;
+  }
+  if (a.has("--color")) {
+    // The colour function is written without culling (spec/nodes.md, "Colour"): so is this.
+    auto print = [&](const auto& e, auto x, auto y, auto z) {
+      const auto d = e.distance({x, y, z});
+      if (!std::isfinite(double(d.v))) not_finite(double(d.v), "distance");
+      // Each number as the shortest text that reads back to it in the evaluator's precision.
+      auto text = [](auto v) { return std::is_same_v<decltype(v), float> ? glsl_float(float(v)) : shortest_double(double(v)); };
+      std::printf("distance %s\ncolor %s %s %s\n", text(d.v).c_str(), text(d.c[0]).c_str(), text(d.c[1]).c_str(), text(d.c[2]).c_str());
+    };
+    if (a.has("--double")) print(Evaluator<Coloured<double>>(m, {}, false), xyz[0], xyz[1], xyz[2]);
+    else print(Evaluator<Coloured<float>>(m, {}, false), float(xyz[0]), float(xyz[1]), float(xyz[2]));
     return kExitOk;
   }
   if (a.has("--double")) {

@@ -48,10 +48,12 @@ Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>&
 template <typename T>
 std::vector<typename Evaluator<T>::S> Evaluator<T>::instance_colours(const Node& n) const {
   if (n.args.size() < 3) return {};
-  // A colour for every position, zeros past the colours given (as a uniform array reads past those
-  // set), so positions set longer than the colours' default still read inside the array.
-  std::vector<S> c = values_[n.args[2]];
-  c.resize(std::max(c.size(), values_[n.args[0]].size()), S(0));
+  // Copy i takes colour i mod their count (a palette repeats), as the shader indexes them; no
+  // colours at all (a uniform array set to none) read as the shader's unset entry 0, black.
+  const std::vector<S>& given = values_[n.args[2]];
+  std::vector<S> c(values_[n.args[0]].size(), S(0));
+  if (!given.empty())
+    for (std::size_t i = 0; i < c.size(); ++i) c[i] = given[i % given.size()];
   return c;
 }
 
@@ -267,6 +269,18 @@ Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) con
       Points q = mapped([&](const vec3& x) { return x / s; });
       co_await shape(run, n.kids[0], q, out);
       for (std::size_t i = 0; i < count; ++i) out[i] = out[i] * largest;
+      co_return;
+    }
+    case KindId::Twist:
+    case KindId::Bend: {
+      T rate = a0(), radius = a1();
+      const bool twist = n.kind() == KindId::Twist;
+      std::vector<T> excess(count);
+      Points q = derive(run, count);
+      for (std::size_t i = 0; i < count; ++i)
+        q.p[i] = twist ? cpu::twisted(p[i], rate, radius, excess[i]) : cpu::bent(p[i], rate, radius, excess[i]);
+      co_await shape(run, n.kids[0], q, out);
+      for (std::size_t i = 0; i < count; ++i) out[i] = out[i] + excess[i];
       co_return;
     }
     case KindId::Displace: {

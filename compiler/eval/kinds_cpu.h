@@ -310,6 +310,30 @@ template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
   return min_(min_(segment_distance(p, a, b), segment_distance(p, b, c)), segment_distance(p, c, a)) - t;
 }
 
+// twist and bend (spec/nodes.md): the point's (a, b) plane first pulled in to the disc of `radius`
+// (`excess`: by how much, added to the child's value), then turned by -rate * t degrees, t the
+// coordinate `t` of the pulled point: the child's slice at t turns by +rate * t. As sdfc_twist and
+// sdfc_bend spell it.
+template <typename T> V3<T> turned(V3<T> p, int a, int b, int t, T rate, T radius, T& excess) {
+  T r = sdf_length(V2<T>(p[a], p[b]));
+  excess = max_(r - radius, T(0));
+  if (r > radius) {
+    T f = radius / r;
+    p[a] = p[a] * f;
+    p[b] = p[b] * f;
+  }
+  T angle = (rate * lit<T>(0.017453292519943295)) * p[t];
+  T c = cos_(angle), s = sin_(angle);
+  V3<T> q = p;
+  q[a] = c * p[a] + s * p[b];
+  q[b] = c * p[b] - s * p[a];
+  return q;
+}
+// twist: about the y axis, the xz plane turning with y; bend: about the z axis, the xy plane
+// turning with x.
+template <typename T> V3<T> twisted(V3<T> p, T rate, T radius, T& excess) { return turned(p, 0, 2, 1, rate, radius, excess); }
+template <typename T> V3<T> bent(V3<T> p, T rate, T radius, T& excess) { return turned(p, 0, 1, 0, rate, radius, excess); }
+
 // displace's offset: a sin(f x) sin(f y) sin(f z), as sdfc_displacement spells it.
 template <typename T> T displacement(V3<T> p, T a, T f) { return a * (sin_(f * p.x) * sin_(f * p.y) * sin_(f * p.z)); }
 

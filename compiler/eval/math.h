@@ -25,6 +25,8 @@ inline float exp2_(float x) { return std::exp2(x); }
 inline double exp2_(double x) { return std::exp2(x); }
 inline float sin_(float x) { return std::sin(x); }
 inline double sin_(double x) { return std::sin(x); }
+inline float cos_(float x) { return std::cos(x); }
+inline double cos_(double x) { return std::cos(x); }
 inline float log2_(float x) { return std::log2(x); }
 inline double log2_(double x) { return std::log2(x); }
 
@@ -41,6 +43,7 @@ template <typename S> Dual<S> exp2_(Dual<S> a) {
   return scale_d(a, e, e * S(0.69314718055994531));
 }
 template <typename S> Dual<S> sin_(Dual<S> a) { return scale_d(a, std::sin(a.v), std::cos(a.v)); }
+template <typename S> Dual<S> cos_(Dual<S> a) { return scale_d(a, std::cos(a.v), -std::sin(a.v)); }
 template <typename S> Dual<S> log2_(Dual<S> a) { return scale_d(a, std::log2(a.v), S(1.4426950408889634) / a.v); }
 
 // On Coloured: the functions of one distance keep its colour; min and max take the colour of the
@@ -55,6 +58,7 @@ template <typename S> Coloured<S> abs_(Coloured<S> a) { return with_value(a, std
 template <typename S> Coloured<S> floor_(Coloured<S> a) { return with_value(a, std::floor(a.v)); }
 template <typename S> Coloured<S> exp2_(Coloured<S> a) { return with_value(a, std::exp2(a.v)); }
 template <typename S> Coloured<S> sin_(Coloured<S> a) { return with_value(a, std::sin(a.v)); }
+template <typename S> Coloured<S> cos_(Coloured<S> a) { return with_value(a, std::cos(a.v)); }
 template <typename S> Coloured<S> log2_(Coloured<S> a) { return with_value(a, std::log2(a.v)); }
 template <typename S> Coloured<S> picked(Coloured<S> chosen, const Coloured<S>& a, const Coloured<S>& b) {
   chosen.margin = a.same_colour(b) ? std::min(a.margin, b.margin) : std::min(chosen.margin, S(std::fabs(a.v - b.v)));

@@ -253,6 +253,34 @@ float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
   }
   return min(min(sdfc_segment_distance(p, a, b), sdfc_segment_distance(p, b, c)), sdfc_segment_distance(p, c, a)) - t;
 })"},
+      {"sdfc_twist", {"sdfc_length"}, R"(// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
+vec4 sdfc_twist(vec3 p, float rate, float r) {
+  float l = sdfc_length(p.xz);
+  float w = max(l - r, 0.0);
+  if (l > r) {
+    float f = r / l;
+    p.x = p.x * f;
+    p.z = p.z * f;
+  }
+  float a = (rate * 0.0174532924) * p.y;
+  float c = cos(a);
+  float s = sin(a);
+  return vec4(c * p.x + s * p.z, p.y, c * p.z - s * p.x, w);
+})"},
+      {"sdfc_bend", {"sdfc_length"}, R"(// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
+vec4 sdfc_bend(vec3 p, float rate, float r) {
+  float l = sdfc_length(p.xy);
+  float w = max(l - r, 0.0);
+  if (l > r) {
+    float f = r / l;
+    p.x = p.x * f;
+    p.y = p.y * f;
+  }
+  float a = (rate * 0.0174532924) * p.x;
+  float c = cos(a);
+  float s = sin(a);
+  return vec4(c * p.x + s * p.y, c * p.y - s * p.x, p.z, w);
+})"},
       {"sdfc_displacement", {}, R"(float sdfc_displacement(vec3 p, float a, float f) {
   return a * (sin(f * p.x) * sin(f * p.y) * sin(f * p.z));
 })"},
@@ -503,6 +531,14 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       std::string d = co_await w.shape(n.kids[0], w.point(p + " / " + s, id));
       co_return w.dist(d + " * max(" + s + ".x, max(" + s + ".y, " + s + ".z))", id);
     }
+    case KindId::Twist:
+    case KindId::Bend: {
+      // The turned point and, in .w, how far it was pulled in to the radius (added to the value).
+      std::string t = w.fresh("t");
+      w.statement("vec4 " + t + " = " + call(w, n.kind() == KindId::Twist ? "sdfc_twist" : "sdfc_bend", p, n) + ";", id);
+      std::string d = co_await w.shape(n.kids[0], w.point(t + ".xyz", id));
+      co_return w.dist(d + " + " + t + ".w", id);
+    }
     case KindId::Displace: {
       std::string a = w.value(n.args[0]), f = w.value(n.args[1]);
       std::string d = co_await w.shape(n.kids[0], p);
@@ -562,10 +598,22 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       // The colour function: the colour so far beside the distance so far, each copy's colour its
       // entry of the colours array, or else the child's.
       const bool colour = w.colour_mode();
+      // Copy i takes colour i mod their count: a constant array's length, or a uniform one's active
+      // count (at least 1: an array set to none reads its unset entry 0).
       const bool const_colours = n.args.size() > 2 && w.node(n.args[2]).is_const();
       const std::string colours = n.args.size() < 3 ? "" : const_colours ? w.array_global(n.args[2], "sdfc_colours") : w.value(n.args[2]);
+      std::string colour_count;
+      if (!colours.empty()) {
+        const Node& c = w.node(n.args[2]);
+        colour_count = const_colours ? std::to_string(c.data.size() / 3)
+                                     : "max(min(" + uniform_count_name(w.module().params[static_cast<std::size_t>(c.attrs[attr::kParam])]) +
+                                           ", " + std::to_string(w.module().params[static_cast<std::size_t>(c.attrs[attr::kParam])].max_count) + "), 1)";
+      }
       const std::string col = colour ? w.colour_var(default_colour(), id) : "";
-      auto copy_colour = [&](const std::string& index) { return colours.empty() ? w.colour() : colours + "[" + index + "]"; };
+      auto copy_colour = [&](const std::string& index) {
+        if (colours.empty()) return w.colour();
+        return colours + "[" + (index == "0" || colour_count == "1" ? "0" : index + " % " + colour_count) + "]";
+      };
       // Folds copy `di` (colour `ci`) into the value so far.
       auto fold = [&](const std::string& di, const std::string& ci) {
         if (!colour) {

@@ -770,18 +770,13 @@ class Validator {
     }
   }
 
-  // An instances node's colours: one for every position it can have, each component in [0, 1] for
-  // every value the param can take.
-  void check_instance_colours(const SceneNode& n, int positions, int colours) {
-    const Param& pos = scene_.params[static_cast<std::size_t>(positions)];
+  // An instances node's colours (copy i takes colour i mod their count): at least one, each
+  // component in [0, 1] for every value the param can take.
+  void check_instance_colours(const SceneNode& n, int, int colours) {
     const Param& col = scene_.params[static_cast<std::size_t>(colours)];
     const std::string ptr = pointer_join(n.pointer, "colors");
-    if (col.max_count < pos.max_count || col.default_value.size() < pos.default_value.size()) {
-      sink_.error(ptr,
-                  "colors " + in_quotes(col.name) + " holds " + std::to_string(col.default_value.size() / 3) + " (at most " +
-                      std::to_string(col.max_count) + ") colours for " + std::to_string(pos.default_value.size() / 3) +
-                      " (at most " + std::to_string(pos.max_count) + ") positions",
-                  "a colour for every position: a default at least as long as the positions' and a max_count at least theirs");
+    if (col.is_static && col.default_value.empty()) {
+      sink_.error(ptr, "colors " + in_quotes(col.name) + " holds no colour", "at least one colour: copy i takes colour i mod their count");
       return;
     }
     for (std::size_t c = 0; c < 3; ++c) {

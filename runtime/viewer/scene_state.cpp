@@ -29,6 +29,24 @@ bool feeds_count(const Scene& scene, int index) {
   return false;
 }
 
+// Whether a vec3 param is a colour: it feeds a color node's colour or a node's color member
+// (spec/nodes.md, "Colour"), and nothing else: the panel then shows a colour picker.
+bool feeds_only_colours(const Scene& scene, int index) {
+  bool colour = false, other = false;
+  auto look = [&](const FieldValue& fv, bool is_colour) {
+    bool uses = fv.vec_param == index;
+    for (const auto& s : fv.scalars) uses = uses || s.param == index;
+    if (uses) (is_colour ? colour : other) = true;
+  };
+  for (const auto& node : scene.nodes) {
+    if (!node.kind) continue;
+    for (std::size_t f = 0; f < node.kind->fields.size() && f < node.fields.size(); ++f)
+      look(node.fields[f], node.kind->id == KindId::Color && node.kind->fields[f].name == "color");
+    look(node.color, true);
+  }
+  return colour && !other;
+}
+
 ParamControl control_for(const Scene& scene, std::size_t index) {
   const Param& p = scene.params[index];
   ParamControl c;
@@ -36,6 +54,7 @@ ParamControl control_for(const Scene& scene, std::size_t index) {
   c.components = static_cast<int>(p.components());
   c.is_static = p.is_static;
   c.whole = p.is_static && feeds_count(scene, static_cast<int>(index));
+  c.colour = p.type == ParamType::Vec3 && feeds_only_colours(scene, static_cast<int>(index));
   for (std::size_t i = 0; i < p.components(); ++i) {
     double d = p.default_value[i];
     double span = c.whole ? std::max(4.0, std::fabs(d)) : std::max(1.0, std::fabs(d));

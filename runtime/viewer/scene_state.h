@@ -21,6 +21,7 @@ struct ParamControl {
   int components = 1;  // 1 or 3
   bool is_static = false;
   bool whole = false;  // static and feeding a count: the slider moves in whole numbers
+  bool colour = false;  // a vec3 that feeds only colours: a colour picker instead of sliders
   std::array<double, 3> file_default{};  // a reload keeps a moved slider only while the file's default stays
   std::array<float, 3> value{};
   std::array<float, 3> slider_min{}, slider_max{};  // the param's bounds, or default +- a span where it has none

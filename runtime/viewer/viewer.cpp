@@ -145,6 +145,8 @@ bool param_slider(ParamControl& p) {
     p.value[0] = static_cast<float>(v);
   } else if (p.components == 1) {
     changed = slider(label.c_str(), &p.value[0], p.slider_min[0], p.slider_max[0]);
+  } else if (p.colour) {
+    changed = ImGui::ColorEdit3(label.c_str(), p.value.data(), ImGuiColorEditFlags_Float);
   } else if (p.slider_min[0] == p.slider_min[1] && p.slider_min[0] == p.slider_min[2] &&
              p.slider_max[0] == p.slider_max[1] && p.slider_max[0] == p.slider_max[2]) {
     changed = ImGui::SliderFloat3(label.c_str(), p.value.data(), p.slider_min[0], p.slider_max[0], "%.3f");
