@@ -224,7 +224,7 @@ TEST_CASE("eval --color prints the colour of the nearest surface") {
   CHECK(f.out.find("\ncolor 0.9 0.315 0.315\n") != std::string::npos);
   auto d = run_sdfc("eval " + example("gallery.json") + " -6.5 0.9 -3.9 --color --double");
   CHECK(d.out.find("\ncolor 0.9 0.315 0.315\n") != std::string::npos);
-  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color").out == "distance 2\ncolor 0.8 0.8 0.8\n");
+  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color").out == "distance 2.0\ncolor 0.8 0.8 0.8\n");
   CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color --gradient").exit_code == 2);
 }
 

@@ -217,7 +217,8 @@ TEST_CASE("param names that look like generated names compile for every target a
                                            "p0", "v0", "n0", "i0", "main", "mainImage", "sceneSDF", "length",
                                            "float", "uniform", "frag", "uv", "rd", "t", "steps", "n", "focal",
                                            "SDFC_EPSILON", "SDFC_MAX_STEPS", "iResolution", "iTime", "gl_x", "u_p",
-                                           "sdfc_frag_color", "sdfc_resolution", "sdfc_harness_color", "c", "f"};
+                                           "sdfc_frag_color", "sdfc_resolution", "sdfc_harness_color", "c", "f",
+                                           "sceneColor", "c0", "t0", "albedo", "sdfc_colours0"};
   const std::vector<std::string> vec3s = {"camera_position", "camera_target", "pos", "forward", "vec3"};
   const std::vector<std::string> arrays = {"p", "p_", "sdfc", "count"};
   nlohmann::json scene = {{"version", 1}, {"params", nlohmann::json::object()}};
@@ -225,14 +226,19 @@ TEST_CASE("param names that look like generated names compile for every target a
   for (std::size_t i = 0; i < floats.size(); ++i) {
     scene["params"][floats[i]] = {{"type", "float"}, {"default", 0.5}, {"min", 0}, {"max", 1}};
     const std::string& v = vec3s[i % vec3s.size()];
+    // Coloured too, so that the colour function's names (sceneColor, its c0 and t0 locals, the
+    // colour arrays) meet the same names.
     children.push_back({{"op", "translate"},
                         {"offset", {{"param", v}}},
+                        {"color", {{"param", "color"}}},
                         {"child", {{"op", "sphere"}, {"radius", {{"param", floats[i]}}}}}});
   }
+  scene["params"]["color"] = {{"type", "vec3"}, {"default", {0.2, 0.4, 0.6}}, {"min", 0}, {"max", 1}};
+  scene["params"]["colours"] = {{"type", "vec3_array"}, {"default", {{1, 0, 0}}}, {"min", 0}, {"max", 1}, {"max_count", 2}};
   for (const auto& v : vec3s) scene["params"][v] = {{"type", "vec3"}, {"default", {1, 2, 3}}};
   for (const auto& a : arrays) {
     scene["params"][a] = {{"type", "vec3_array"}, {"default", {{0, 0, 0}, {1, 0, 0}}}, {"max_count", 3}};
-    children.push_back({{"op", "instances"}, {"positions", a}, {"child", {{"op", "sphere"}, {"radius", 0.25}}}});
+    children.push_back({{"op", "instances"}, {"positions", a}, {"colors", "colours"}, {"child", {{"op", "sphere"}, {"radius", 0.25}}}});
   }
   scene["root"] = {{"op", "union"}, {"children", children}};
   const Scene parsed = scene_from(scene.dump());

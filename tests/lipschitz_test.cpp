@@ -46,11 +46,15 @@ TEST_CASE("ellipsoids of any aspect ratio are 1-Lipschitz") {
   }
 }
 
-TEST_CASE("the examples report a Lipschitz bound of 1 and honour it") {
+TEST_CASE("the examples report their Lipschitz bounds and honour them") {
+  // 1 for every example but the one of the deformations, whose twist (up to 120 degrees per unit
+  // within radius 0.75) has the largest factor: 1 + (2 pi / 3) 0.75, + 1.
   for (const auto& path : example_paths()) {
+    INFO(path);
     Module m = optimize(lower_scene(scene_from(read_text(path))));
-    CHECK(scene_lipschitz(m) == 1.0);
-    CHECK(max_gradient_norm(m, random_points(4, 3000, 6.0)) <= 1.0 + 1e-9);
+    const bool deformed = path.find("deformations.json") != std::string::npos;
+    CHECK(scene_lipschitz(m) == Approx(deformed ? 2.0 + 2.0 * 3.14159265358979 / 3.0 * 0.75 : 1.0).epsilon(1e-12));
+    CHECK(max_gradient_norm(m, random_points(4, 3000, 6.0)) <= scene_lipschitz(m) * (1 + 1e-9));
   }
 }
 

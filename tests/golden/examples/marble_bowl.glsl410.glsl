@@ -70,7 +70,7 @@ vec3 sceneColor(vec3 p) {
     for (int i2 = 1; i2 < n1; ++i2) {
       vec3 p7 = p - u_marbles[i2];
       float d12 = sdfc_sphere(p7, u_marble_size);
-      if (d12 < d10) { d10 = d12; c0 = sdfc_colours0[i2]; }
+      if (d12 < d10) { d10 = d12; c0 = sdfc_colours0[i2 % 32]; }
     }
   }
   float d13 = d9;
