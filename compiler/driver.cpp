@@ -47,11 +47,19 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   out.module = options.optimize ? optimize(out.lowered, &out.stats) : out.lowered;
   RenderSettings render = scene.render_settings;
   render.cull = render.cull && options.cull;
-  SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables, options.table_data);
+  // sceneSDF of a scene with colour: its field without the colours, through the same pipeline, so
+  // that colour nodes block no simplification (a translate of a colour of a translate still merges).
+  const Module distance = uses_colour(out.module)
+                              ? (options.optimize ? optimize(without_colour(out.lowered)) : without_colour(out.lowered))
+                              : Module{};
+  SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables, options.table_data,
+                               distance.root == kNoNode ? nullptr : &distance);
   parts.vulkan = options.vulkan;
   GlslCode full = assemble_full_shader(parts, options.target, source_name, render, options.mode);
   GlslCode snippet = assemble_snippet(parts, options.target, source_name);
-  if (options.full_shader || options.spirv) validate_generated(full, options.target, out.module, options.spirv ? &out.spirv : nullptr);
+  // Lines of sceneSDF name nodes of the module it was written from (emit_scene).
+  const Module& emitted = distance.root == kNoNode ? out.module : distance;
+  if (options.full_shader || options.spirv) validate_generated(full, options.target, emitted, options.spirv ? &out.spirv : nullptr);
   if (!options.full_shader) {
     // The snippet has no entry point: validate it inside a minimal harness.
     GlslCode harness;
@@ -63,7 +71,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
       harness.add(target_frag_output(options.target, "sdfc_harness_color"));
       harness.add("void main() { sdfc_harness_color = vec4(sceneSDF(vec3(gl_FragCoord.xy, 0.0))); }");
     }
-    validate_generated(harness, options.target, out.module, nullptr);
+    validate_generated(harness, options.target, emitted, nullptr);
   }
   const GlslCode& chosen = options.full_shader ? full : snippet;
   out.glsl = chosen.text();

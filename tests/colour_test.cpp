@@ -232,4 +232,17 @@ TEST_CASE("colours leave sceneSDF as the scene without them writes it") {
     }
   }
   CHECK(coloured >= 2);  // the gallery and another example have colour
+  // A colour between two translates blocks no merge: sceneSDF is the uncoloured scene's still.
+  const json inner = {{"op", "translate"}, {"offset", {0, 2, 0}}, {"child", {{"op", "sphere"}, {"radius", 1}}}};
+  const json painted = {{"op", "color"}, {"color", {1, 0, 0}}, {"child", inner}};
+  json nested = scene_of({{"op", "translate"}, {"offset", {1, 0, 0}}, {"child", painted}});
+  CHECK(function_text(snippet(nested), "float sceneSDF(vec3 p) {") == function_text(snippet(without_colours(nested)), "float sceneSDF(vec3 p) {"));
+  // Empty instances next to a colour: no colour code in sceneSDF, the default colour in sceneColor.
+  const json red = {{"op", "sphere"}, {"radius", 1}, {"color", {1, 0, 0}}};
+  const json none = {{"op", "instances"}, {"positions", "e"}, {"child", {{"op", "sphere"}, {"radius", 1}}}};
+  json empty = scene_of({{"op", "intersection"}, {"children", {red, none}}},
+                        {{"e", {{"type", "vec3_array"}, {"default", json::array()}, {"max_count", 1}, {"static", true}}}});
+  const std::string code = snippet(empty);
+  CHECK(function_text(code, "float sceneSDF(vec3 p) {").find("vec3 c") == std::string::npos);  // no colour temporaries
+  require_colour(colour_at(empty, {0, 0, 0}), kGrey);  // the empty instances decide (1e30 > -1)
 }

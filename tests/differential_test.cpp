@@ -347,6 +347,20 @@ TEST_CASE("a path-following budget still catches a wrong shader near a far-trans
 // centre. At |y| = 4550 float's spacing is 0.0005, so no float evaluation can place the point in its
 // cell, and the double field jumps by 0.58 inside one float step: such points are counted apart, not
 // compared (a NaN there still fails), and points float can resolve are held to the budget as before.
+TEST_CASE("cell borders met by a branch and its mirror image are reported apart") {
+  // Random graphs (seed 40028, shrunk): a repeat intersected with its own y mirror. At a point on a
+  // cell border each branch's float mod may land on either side of its own border, and the branches
+  // see the point mirrored, so no neighbour shows the float answer: 81 of 20,000 points were
+  // outside (0.19 off) before such points were counted as unresolvable.
+  Scene s = scene_from(read_text(source_dir() + "/tests/fuzz/regressions/eval/mirror-and-repeat-borders.json"));
+  PointSet pts = check_points(optimized(s), 20000, 1);
+  gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+  require_within_policy(r.shader);
+  require_within_policy(r.float_interpreter);
+  CHECK(r.shader.unresolvable > 0);
+  CHECK(r.shader.unresolvable < pts.points.size() / 20);  // only points on the borders
+}
+
 TEST_CASE("points float cannot place in a repetition cell are reported apart") {
   auto scene_with_period_y = [](double period_y) {
     json j = json::parse(R"({"version": 1, "root": {"op": "repeat", "period": [1.608, 0.001, 2.196],

@@ -47,7 +47,8 @@ std::string DifferentialReport::summary() const {
   if (rescued_by_neighbour) s += ", " + std::to_string(rescued_by_neighbour) + " within it only at a neighbour (field jumps)";
   if (unresolvable)
     s += ", " + std::to_string(unresolvable) +
-         " not compared (a repetition's period is below twice float's error of the point there: float cannot place it in its cell)";
+         " not compared (float cannot place the point in a repetition's cell there: the period is below twice its error, or "
+         "branches that see it mirrored or turned meet cell borders: spec/tolerance.md)";
   s += "\n  worst: error " + fmt(worst.error) + " at (" + fmt(worst.point.x) + ", " + fmt(worst.point.y) + ", " +
        fmt(worst.point.z) + "), reference " + fmt(worst.reference) + ", tested " + fmt(worst.tested) + ", budget " +
        fmt(worst.budget) + " (" + fmt(worst.budget > 0 ? 100.0 * worst.error / worst.budget : 0.0) + "% of budget)";

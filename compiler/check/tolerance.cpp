@@ -82,31 +82,44 @@ class Walker {
   struct Result {
     double w, magnitude;
     bool unresolved;  // a repetition on a walked path cannot place the point in its cell in float
+    // Cell borders within rounding of the point, by how the path to them turned the point: per axis
+    // a, bit 2a (the path keeps the axis's direction) and bit 2a + 1 (a mirror reversed it); bit 6:
+    // a path that turned the point (rotate, twist, bend), so that no axis is known.
+    std::uint8_t borders;
   };
+  // Borders met on paths that see the point move in opposite (or unknown) directions: each branch's
+  // float `mod` may land on either side of its border on its own, and a neighbour p + delta moves
+  // the branches' points apart, so no neighbour shows what float computed (random graphs: a repeat
+  // intersected with its own y mirror, on a border 1.5 periods out).
+  static bool opposed(std::uint8_t b) {
+    for (int a = 0; a < 3; ++a)
+      if ((b >> (2 * a) & 3) == 3) return true;
+    return (b & 64) && (b & 63);
+  }
 
   // `rounding`: how far the float point is from p before the evaluation starts.
   Result run(const glm::dvec3& p, double rounding) {
     ++epoch_;
     branches_.clear();
     frames_.clear();
-    enter(b_.module.root, V3d(p.x, p.y, p.z), rounding, false);
-    Result last{0, 0, false};
+    enter(b_.module.root, V3d(p.x, p.y, p.z), rounding, false, 0);
+    Result last{0, 0, false, 0};
     while (!frames_.empty()) {
       Frame& f = frames_.back();
       if (f.next < f.end) {
         const Branch br = branches_[f.next];
         const Memo& m = memo_[br.child];
         if (m.epoch == epoch_ && m.q.x == br.q.x && m.q.y == br.q.y && m.q.z == br.q.z && m.moved == br.moved &&
-            m.after_fold == br.after_fold) {
-          fold(f, br, {m.w, m.magnitude, m.unresolved});
+            m.after_fold == br.after_fold && m.orient == br.orient) {
+          fold(f, br, {m.w, m.magnitude, m.unresolved, m.borders});
           continue;
         }
-        enter(br.child, br.q, br.moved, br.after_fold);
+        enter(br.child, br.q, br.moved, br.after_fold, br.orient);
         continue;
       }
-      Result r{f.own + f.best, f.magnitude, f.unresolved};
+      Result r{f.own + f.best, f.magnitude, f.unresolved, f.borders};
       Memo& m = memo_[f.id];
-      m = {epoch_, f.q, f.moved, f.after_fold, r.w, r.magnitude, r.unresolved};
+      m = {epoch_, f.q, f.moved, f.after_fold, f.orient, r.w, r.magnitude, r.unresolved, r.borders};
       branches_.resize(f.begin);
       frames_.pop_back();
       if (frames_.empty()) {
@@ -116,6 +129,7 @@ class Walker {
       Frame& parent = frames_.back();
       fold(parent, branches_[parent.next], r);
     }
+    if (opposed(last.borders)) last.unresolved = true;
     return last;
   }
 
@@ -126,14 +140,17 @@ class Walker {
     double moved;  // how far float rounding may have moved q (in q's units)
     bool after_fold;  // a fold above had q within `moved` of its plane or a cell border
     double factor, extra;
+    std::uint8_t orient = 0;  // bits 0-2: the axes a mirror above reversed; bit 3: a turn above
   };
   struct Frame {
     NodeId id;
     V3d q;
     double moved;
     bool after_fold;
+    std::uint8_t orient;
     double own, best, magnitude;
     bool unresolved;
+    std::uint8_t borders;
     std::size_t begin, end, next;
   };
   struct Memo {
@@ -141,8 +158,10 @@ class Walker {
     V3d q;
     double moved = 0;
     bool after_fold = false;
+    std::uint8_t orient = 0;
     double w = 0, magnitude = 0;
     bool unresolved = false;
+    std::uint8_t borders = 0;
   };
 
   const PathBudget& b_;
@@ -155,6 +174,7 @@ class Walker {
     f.best = std::max(f.best, br.extra + br.factor * r.w);
     f.magnitude = std::max(f.magnitude, br.factor * r.magnitude);
     f.unresolved = f.unresolved || r.unresolved;
+    f.borders |= r.borders;
     ++f.next;
   }
 
@@ -170,7 +190,7 @@ class Walker {
     return c > 0.0 && moved >= 0.5 * c && std::fabs(x) - moved < span;
   }
 
-  void enter(NodeId id, const V3d& q, double moved, bool after_fold) {
+  void enter(NodeId id, const V3d& q, double moved, bool after_fold, std::uint8_t orient) {
     const Node& n = b_.module.node(id);
     const double mq = max_abs(q);
     const double c = b_.largest[id], e = b_.error[id];
@@ -182,6 +202,7 @@ class Walker {
     V3d period(0.0), span(INFINITY);  // a fold's periods and how far its borders reach
     V3d to_locus(INFINITY);  // per axis, how far q is from the fold's plane or nearest cell border
     std::size_t begin = branches_.size();
+    std::uint8_t child_orient = orient;  // how the children's point turns against p
     auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double extra = 0.0) {
       branches_.push_back({kid, to, 0.0, false, factor, extra});
     };
@@ -198,6 +219,7 @@ class Walker {
                k[2] * q.x + k[5] * q.y + k[8] * q.z);
         m = 1.0 + mq;
         sens = 6.0 * (1.0 + mq);
+        child_orient |= 8;
         branch(n.kids[0], to);
         break;
       }
@@ -231,6 +253,7 @@ class Walker {
         const double angle = std::fabs(rate * 0.017453292519943295) * mq;
         m = 1.0 + mq + c + (1.0 + mq) * (std::ldexp(1.0, -11) + 8.0 * kUlp * (1.0 + angle)) / (8.0 * kUlp);
         sens = 3.0 * (1.0 + angle);
+        child_orient |= 8;
         branch(n.kids[0], to);
         break;
       }
@@ -250,6 +273,7 @@ class Walker {
         for (int a = 0; a < 3; ++a)
           if (axes & (1 << a)) {
             to_locus[a] = std::fabs(to[a] - o[a]);
+            if (to[a] - o[a] < 0.0) child_orient ^= static_cast<std::uint8_t>(1 << a);
             to[a] = std::fabs(to[a] - o[a]) + o[a];
           }
         branch(n.kids[0], to);
@@ -310,11 +334,16 @@ class Walker {
     // fold folds both sides of its locus together), so no neighbour of p shows the other side's
     // value (the eval fuzzer: a repeat of period 0.001 on its border, a mirror, another repeat).
     if (after_fold && near_border) unresolved = true;
+    std::uint8_t borders = 0;
+    for (int a = 0; a < 3; ++a)
+      if (period[a] > 0.0 && to_locus[a] <= moved_here)
+        borders |= static_cast<std::uint8_t>(orient & 8 ? 64 : 1 << (2 * a + (orient >> a & 1)));
     for (std::size_t i = begin; i < branches_.size(); ++i) {
       branches_[i].moved = moved_here * moved_scale;
       branches_[i].after_fold = after_fold || near_locus;
+      branches_[i].orient = child_orient;
     }
-    frames_.push_back({id, q, moved, after_fold, own, 0.0, m, unresolved, begin, branches_.size(), begin});
+    frames_.push_back({id, q, moved, after_fold, orient, own, 0.0, m, unresolved, borders, begin, branches_.size(), begin});
   }
 };
 

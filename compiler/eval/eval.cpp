@@ -484,12 +484,6 @@ template class Evaluator<Dual<float>>;
 template class Evaluator<Coloured<float>>;
 template class Evaluator<Coloured<double>>;
 
-bool uses_colour(const Module& m) {
-  for (const Node& n : m.nodes())
-    if (n.is_shape && (n.kind() == KindId::Color || (n.kind() == KindId::Instances && n.args.size() > 2))) return true;
-  return false;
-}
-
 template <typename S>
 std::vector<ColourSample> colours_at(const Evaluator<Coloured<S>>& e, const std::vector<glm::dvec3>& points, unsigned threads) {
   std::vector<cpu::V3<Coloured<S>>> p;

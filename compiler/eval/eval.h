@@ -87,10 +87,6 @@ extern template class Evaluator<Dual<float>>;
 extern template class Evaluator<Coloured<float>>;
 extern template class Evaluator<Coloured<double>>;
 
-// Whether the scene has colour: a color node, or instances with colours (spec/nodes.md, "Colour").
-// A scene without colour gets no colour function and is drawn in kDefaultColour.
-bool uses_colour(const Module& m);
-
 // The colour of the surface nearest each point (the field's value decides it, as it decides the
 // distance: spec/nodes.md, "Colour"), with what the differential check holds other evaluators to
 // (eval/colour.h): the margin, in distance units, within which every decision behind the colour

@@ -60,8 +60,15 @@ template <typename S> Coloured<S> exp2_(Coloured<S> a) { return with_value(a, st
 template <typename S> Coloured<S> sin_(Coloured<S> a) { return with_value(a, std::sin(a.v)); }
 template <typename S> Coloured<S> cos_(Coloured<S> a) { return with_value(a, std::cos(a.v)); }
 template <typename S> Coloured<S> log2_(Coloured<S> a) { return with_value(a, std::log2(a.v)); }
+// Sides of one colour: either may be picked, so the colour's margin and slack are both sides'
+// (a blend's saturated weight gives exactly a painted colour, with the blend's slack).
 template <typename S> Coloured<S> picked(Coloured<S> chosen, const Coloured<S>& a, const Coloured<S>& b) {
-  chosen.margin = a.same_colour(b) ? std::min(a.margin, b.margin) : std::min(chosen.margin, S(std::fabs(a.v - b.v)));
+  if (a.same_colour(b)) {
+    chosen.margin = std::min(a.margin, b.margin);
+    chosen.slack = std::max(a.slack, b.slack);
+  } else {
+    chosen.margin = std::min(chosen.margin, S(std::fabs(a.v - b.v)));
+  }
   return chosen;
 }
 template <typename S> Coloured<S> min_(Coloured<S> a, Coloured<S> b) { return picked(b < a ? b : a, a, b); }

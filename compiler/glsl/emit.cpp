@@ -351,16 +351,21 @@ SceneGlsl GlslWriter::declarations() const {
   return out;
 }
 
-SceneGlsl emit_scene(const Module& coloured, Target target, bool cull, bool tables, TableData table_data) {
-  // sceneSDF from the field without colours, so that it is the code the same scene without colour
-  // gets; sceneColor, when the scene has colour, from the module itself.
+SceneGlsl emit_scene(const Module& coloured, Target target, bool cull, bool tables, TableData table_data,
+                     const Module* distance) {
+  // sceneSDF from the field without colours (`distance`, or the module with its colours stripped),
+  // so that it is the code the same scene without colour gets; sceneColor, when the scene has
+  // colour, from the module itself.
   const bool colour = uses_colour(coloured);
-  const Module stripped = colour ? without_colour(coloured) : Module{};
-  const Module& m = colour ? stripped : coloured;
+  const Module stripped = colour && !distance ? without_colour(coloured) : Module{};
+  const Module& m = !colour ? coloured : distance ? *distance : stripped;
   CullPlan plan;
   if (cull) plan = plan_culling(m, tables);
   GlslWriter w(m, target, cull ? &plan : nullptr, table_data);
   SceneGlsl out = colour ? w.finish(m.root, coloured) : w.finish(m.root);
+  // Every line's owner names a node of the module sceneSDF was written from (driver.h,
+  // validate_generated): the colour function's, of the other module, name none.
+  for (NodeId& owner : out.colour_function.owners) owner = kNoNode;
   out.lipschitz = scene_lipschitz(m);
   out.bounds = scene_bounds(m);
   out.cull = cull;

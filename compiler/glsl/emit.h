@@ -93,8 +93,11 @@ struct SceneGlsl {
 // With `cull`, large unions test their children's boxes before evaluating them (passes/culling.h).
 // With `tables` too, large groups of same-shaped union children become data (passes/culling.h).
 // `table_data` says where tables live; Shadertoy always gets Constants.
+// A module with colour also gets sceneColor; its sceneSDF is written from `distance` when given (the
+// driver's: the lowered IR without colours, optimized, which is what the scene without colour
+// compiles to), else from `m` with its colours stripped.
 SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tables = true,
-                     TableData table_data = TableData::Texture);
+                     TableData table_data = TableData::Texture, const Module* distance = nullptr);
 
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
 // std140 block where `vulkan` says (set 0, binding 0 by default).

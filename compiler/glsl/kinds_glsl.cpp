@@ -309,11 +309,13 @@ float sdfc_smin_exponential(float a, float b, float k) {
       // The colour function's blend weights: d smin / d a, the share of a's colour (spec/nodes.md,
       // "Colour"); the twins of cpu::smin_weight.
       {"sdfc_smin_weight_quadratic", {}, R"(float sdfc_smin_weight_quadratic(float a, float b, float k) {
+  if (k < 1.17549435e-38) return b < a ? 0.0 : 1.0;  // the hard operation, as min picks
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   float w = h * 0.5;
   return a < b ? 1.0 - w : b < a ? w : 0.5;
 })"},
       {"sdfc_smin_weight_cubic", {}, R"(float sdfc_smin_weight_cubic(float a, float b, float k) {
+  if (k < 1.17549435e-38) return b < a ? 0.0 : 1.0;  // the hard operation, as min picks
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   float w = h * h * 0.5;
   return a < b ? 1.0 - w : b < a ? w : 0.5;
@@ -465,7 +467,7 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
         cs.push_back(w.colour());
       }
       w.set_colour(cs[0]);
-      if (std::any_of(cs.begin(), cs.end(), [&](const std::string& c) { return c != cs[0]; })) {
+      if (w.colour_mode() && std::any_of(cs.begin(), cs.end(), [&](const std::string& c) { return c != cs[0]; })) {
         // The colour of the child that decides: min and max as GLSL defines them (min(a, b) is
         // b < a ? b : a), each step a branch that takes the distance and the colour together.
         std::string acc = w.dist(ds[0], id), col = w.colour_var(cs[0], id);
@@ -500,7 +502,7 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       const int kernel = n.attrs[attr::kKernel];
       for (std::size_t i = 1; i < n.kids.size(); ++i) {
         std::string di = co_await w.shape(n.kids[i], p);
-        if (w.colour() != col) {
+        if (w.colour_mode() && w.colour() != col) {
           // a is the fold so far (negated for the intersection and subtraction, as below), b the child.
           const bool negate_b = n.kind() == KindId::SmoothIntersection;
           const bool negate_a = n.kind() != KindId::SmoothUnion;
@@ -574,11 +576,14 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
     case KindId::RepeatFinite: co_return co_await w.shape(n.kids[0], w.point(call(w, "sdfc_repeat_finite", p, n), id));
     case KindId::Instances: {
       const Node& positions = w.node(n.args[0]);
+      if (positions.is_const() && positions.data.empty()) {
+        w.set_colour(default_colour());  // an empty set of instances is nowhere, in no colour
+        co_return w.dist("1e+30", id);
+      }
       std::string arr = w.value(n.args[0]);
       std::string bound;
       if (positions.is_const()) {
         std::size_t count = positions.data.size() / 3;
-        if (count == 0) co_return w.dist("1e+30", id);  // an empty set of instances is nowhere
         bound = std::to_string(count);
       } else {
         const Param& param = w.module().params[static_cast<std::size_t>(positions.attrs[attr::kParam])];

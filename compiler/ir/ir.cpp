@@ -145,6 +145,12 @@ std::size_t value_arity(ValueOp op) {
 }
 }  // namespace
 
+bool uses_colour(const Module& m) {
+  for (const Node& n : m.nodes())
+    if (n.is_shape && (n.kind() == KindId::Color || (n.kind() == KindId::Instances && n.args.size() > 2))) return true;
+  return false;
+}
+
 void verify_module(const Module& m, const std::string& after) {
   auto fail = [&](NodeId id, const std::string& what) {
     throw InternalError("IR invalid after " + after + ": %" + std::to_string(id) + " " + what);

@@ -103,6 +103,10 @@ std::string print_module(const Module& m, bool with_provenance = true);
 // Scene → IR. Expands iterate nodes; folds static params into constants.
 Module lower_scene(const Scene& scene);
 
+// Whether the scene has colour: a color node, or instances with colours (spec/nodes.md, "Colour").
+// A scene without colour gets no colour function and is drawn in kDefaultColour.
+bool uses_colour(const Module& m);
+
 // Checks the invariants every pass must keep (children before parents, operand types, arities).
 // Throws InternalError naming the broken node.
 void verify_module(const Module& m, const std::string& after);

@@ -32,6 +32,7 @@ float sdfc_smin_cubic(float a, float b, float k) {
   return min(a, b) - h * h * h * k * 0.166666672;
 }
 float sdfc_smin_weight_cubic(float a, float b, float k) {
+  if (k < 1.17549435e-38) return b < a ? 0.0 : 1.0;  // the hard operation, as min picks
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   float w = h * h * 0.5;
   return a < b ? 1.0 - w : b < a ? w : 0.5;
