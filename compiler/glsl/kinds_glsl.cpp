@@ -605,8 +605,9 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       const bool colour = w.colour_mode();
       // Copy i takes colour i mod their count: a constant array's length, or a uniform one's active
       // count (at least 1: an array set to none reads its unset entry 0).
-      const bool const_colours = n.args.size() > 2 && w.node(n.args[2]).is_const();
-      const std::string colours = n.args.size() < 3 ? "" : const_colours ? w.array_global(n.args[2], "sdfc_colours") : w.value(n.args[2]);
+      const bool has_colours = colour && n.args.size() > 2;  // sceneSDF reads none
+      const bool const_colours = has_colours && w.node(n.args[2]).is_const();
+      const std::string colours = !has_colours ? "" : const_colours ? w.array_global(n.args[2], "sdfc_colours") : w.value(n.args[2]);
       std::string colour_count;
       if (!colours.empty()) {
         const Node& c = w.node(n.args[2]);
@@ -658,7 +659,7 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
         w.open_block("for (int " + i + " = max(" + first_i + ", 1); " + i + " < min(" + first_i + " + " + size + ", " + bound +
                          "); ++" + i + ")", id);
         std::string di = co_await w.shape(n.kids[0], w.point(p + " - " + arr + "[" + i + "]", id));
-        w.statement(acc + " = " + (smooth ? std::string(smin) + "(" + acc + ", " + di + ", " + k + ")" : "min(" + acc + ", " + di + ")") + ";", id);
+        fold(di, copy_colour(i));
         w.close_block(id);
         w.close_block(id);
         w.close_block(id);

@@ -184,12 +184,13 @@ class RowRenderer {
   std::vector<V> albedos(const std::vector<V>& pos) const {
     std::vector<V> out(pos.size(), V(static_cast<T>(kDefaultColour[0]), static_cast<T>(kDefaultColour[1]), static_cast<T>(kDefaultColour[2])));
     if (!colour_eval_) return out;
-    std::vector<cpu::V3<Coloured<T>>> p;
-    p.reserve(pos.size());
-    for (const V& q : pos) p.emplace_back(Coloured<T>(q.x), Coloured<T>(q.y), Coloured<T>(q.z));
-    std::vector<Coloured<T>> c(pos.size());
-    colour_eval_->distances(p.data(), p.size(), c.data());
-    for (std::size_t i = 0; i < pos.size(); ++i) out[i] = V(c[i].c[0], c[i].c[1], c[i].c[2]);
+    std::vector<glm::dvec3> points;
+    points.reserve(pos.size());
+    for (const V& q : pos) points.emplace_back(q.x, q.y, q.z);  // exact: T widens to double and back
+    // One thread: the rows are already split over the threads.
+    const std::vector<ColourSample> c = colours_at(*colour_eval_, points, 1);
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      out[i] = V(static_cast<T>(c[i].colour.x), static_cast<T>(c[i].colour.y), static_cast<T>(c[i].colour.z));
     return out;
   }
   RenderMode mode_;
