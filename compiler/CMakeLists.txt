@@ -33,6 +33,7 @@ add_library(sdfc_compiler STATIC
   glsl/emit.cpp
   glsl/kinds_glsl.cpp
   glsl/union_tables.cpp
+  glsl/loop_bound.cpp
   glsl/full_shader.cpp
   glsl/targets.cpp
   glsl/validate_glslang.cpp

@@ -86,6 +86,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
     out.vertex_glsl = options.version_line ? vs : fullscreen_vertex_shader(options.target, false);
   }
   out.uniforms = parts.uniforms;
+  out.loop_iterations = parts.loop_iterations;
   if (options.full_shader)
     for (const auto& u : full_shader_uniforms(scene.render_settings)) out.uniforms.push_back(u);
   return out;

@@ -33,6 +33,7 @@ struct CompileOutput {
   std::string glsl;
   std::vector<std::uint32_t> spirv;
   std::vector<UniformInfo> uniforms;
+  double loop_iterations = 0;  // at most this many loop passes per call of sceneSDF (glsl/emit.h)
   std::string vertex_glsl;  // with CompileOptions::vertex_shader
 };
 

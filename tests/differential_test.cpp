@@ -361,6 +361,37 @@ TEST_CASE("cell borders met by a branch and its mirror image are reported apart"
   CHECK(r.shader.unresolvable < pts.points.size() / 20);  // only points on the borders
 }
 
+// The eval fuzzer (tests/fuzz/regressions/eval/cell-border-instances.json): a repeat of period
+// 0.001 under 59 instances, whose copies meet their own cell borders in z at once. Each copy's float
+// mod picks its side on its own, and a neighbour p + delta moves every copy alike, so no neighbour
+// shows the mix (449 of 20,000 points were outside, 1400% of the budget). Two folds deciding borders
+// in one direction make the point unresolvable; one fold reached twice with the same point decides
+// once, and folds on different axes are what the diagonal neighbours cover.
+TEST_CASE("cell borders decided by two copies at once are reported apart") {
+  auto policy = [](const char* positions) {
+    return tolerance_policy(optimized(scene_from(std::string(R"({"version": 1, "params": {"at": {"type": "vec3_array", "static": true,
+        "default": )") + positions + R"(}}, "root": {"op": "instances", "positions": "at", "child": {"op": "repeat", "period": [0.01, 0, 0.01],
+        "child": {"op": "sphere", "radius": 0.002}}}})")));
+  };
+  const glm::dvec3 on_border(0.005, 0.25, 0.0025);  // x on copy 0's border, z mid-cell
+  // Copy 1 at x = 0.3: its point -0.295 lies on a border too (-29.5 periods).
+  CHECK_FALSE(policy("[[0, 0, 0], [0.3, 0, 0]]").resolvable(on_border));
+  // Copy 1 at x = 0.3025: -0.2975 is mid-cell, so one fold decides a border: the neighbours cover it.
+  CHECK(policy("[[0, 0, 0], [0.3025, 0, 0]]").resolvable(on_border));
+  // Two copies at one position are one evaluation of the fold at one point.
+  CHECK(policy("[[0, 0, 0], [0, 0, 0]]").resolvable(on_border));
+  // Copy 1 on a z border instead (z = 0.0025 + 0.0025 = 0.005): borders on two axes, one fold each.
+  CHECK(policy("[[0, 0, 0], [0.3025, 0, -0.0025]]").resolvable(on_border));
+
+  Scene s = scene_from(read_text(source_dir() + "/tests/fuzz/regressions/eval/cell-border-instances.json"));
+  PointSet pts = check_points(optimized(s), 20000, 1);
+  gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+  require_within_policy(r.shader);
+  require_within_policy(r.float_interpreter);
+  CHECK(r.shader.unresolvable > pts.cell_borders / 2);  // the points placed on cell borders
+  CHECK(r.shader.unresolvable < pts.points.size() / 2);
+}
+
 TEST_CASE("points float cannot place in a repetition cell are reported apart") {
   auto scene_with_period_y = [](double period_y) {
     json j = json::parse(R"({"version": 1, "root": {"op": "repeat", "period": [1.608, 0.001, 2.196],
@@ -415,4 +446,61 @@ TEST_CASE("points float cannot place in a repetition cell are reported apart") {
   Module single = optimized(scene_from(R"({"version": 1, "root": {"op": "repeat", "period": [0, 0.001, 0],
       "child": {"op": "capped_cone", "half_height": 1.5, "bottom_radius": 0.6, "top_radius": 0}}})"));
   CHECK(tolerance_policy(single).resolvable({0.25, 0.0015f, 0.5}));  // the neighbours cover a lone border
+}
+
+// llvmpipe (the CI renderer) ends every loop of a shader invocation once their passes together reach
+// 65,535 (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS), after which a shader's values are not the scene's:
+// random graphs (seed 40811) nested instances 29 x 34 x 56 deep and the shader was 0.054 off. The
+// compiler bounds the loop passes of sceneSDF (glsl/loop_bound.cpp); the check does not run a
+// shader past the renderer's limit, and random graphs are drawn again until they fit.
+TEST_CASE("the loop bound holds llvmpipe's limit on both sides and the check says when it cannot run the shader") {
+  // Spheres in a grid: the inner instances along x, the outer along y; unculled, sceneSDF's loops
+  // pass outer * (inner + 1) times, one pass per copy and one failing test per loop.
+  auto grid = [](int outer, int inner) {
+    json xs = json::array(), ys = json::array();
+    for (int i = 0; i < inner; ++i) xs.push_back({0.1 * i, 0.0, 0.0});
+    for (int j = 0; j < outer; ++j) ys.push_back({0.0, 0.1 * j, 0.0});
+    json scene = {{"version", 1},
+                  {"params", {{"xs", {{"type", "vec3_array"}, {"static", true}, {"default", xs}}},
+                              {"ys", {{"type", "vec3_array"}, {"static", true}, {"default", ys}}}}},
+                  {"root", {{"op", "instances"}, {"positions", "ys"},
+                            {"child", {{"op", "instances"}, {"positions", "xs"}, {"child", {{"op", "sphere"}, {"radius", 0.01}}}}}}}};
+    return scene_from(scene.dump());
+  };
+  auto last_copy_value = [&](int outer, int inner, double* bound) {
+    CompileOptions o;
+    o.cull = false;
+    CompileOutput out = compile_scene(grid(outer, inner), o, "grid.json");
+    *bound = out.loop_iterations;
+    gl::DistanceEvaluator gpu(gl_context(), out.glsl, out.uniforms);
+    // At the centre of the last copy, which the last passes of both loops evaluate: -0.01.
+    return gpu.evaluate({glm::vec3(0.1f * static_cast<float>(inner - 1), 0.1f * static_cast<float>(outer - 1), 0.0f)})[0];
+  };
+  double bound = 0;
+  // 255 x 256 passes: within the limit, the last copy is reached.
+  CHECK(last_copy_value(255, 255, &bound) == Approx(-0.01).margin(1e-5));  // float rounding of 0.1 * 254
+  CHECK(bound == 255.0 * 256.0);
+  CHECK(bound <= kLlvmpipeLoopLimit);
+  // 256 x 257 = 65,792 passes: past it. On llvmpipe the loops stop short of the last copy (this
+  // asserts the renderer fact the bound exists for; another driver runs them all).
+  const float past = last_copy_value(256, 256, &bound);
+  CHECK(bound == 256.0 * 257.0);
+  CHECK(bound > kLlvmpipeLoopLimit);
+  if (gl_context().renderer().find("llvmpipe") != std::string::npos) CHECK(past > 0.05f);
+  else CHECK(past == Approx(-0.01).margin(1e-5));
+
+  // Culled, the bound also counts the groups' loop and each group's failing test.
+  CompileOutput culled = compile_scene(grid(256, 256), CompileOptions{}, "grid.json");
+  CHECK(culled.loop_iterations == 256.0 * (256.0 + 2.0 * 16.0) + 256.0 + 2.0 * 16.0);
+  std::vector<glm::dvec3> pts = {{0, 0, 0}, {1.0, 0.5, 0.25}};
+  gl::ShaderCheck r = gl::check_scene(gl_context(), grid(256, 256), pts);
+  INFO(r.text());
+  if (gl_context().renderer().find("llvmpipe") != std::string::npos) {
+    CHECK_FALSE(r.ok());
+    CHECK(r.shader_not_run.find("not run") != std::string::npos);
+    CHECK(r.shader.points == 0);
+    CHECK(r.text().find("NOT CHECKED") != std::string::npos);
+  }
+  CHECK(r.float_interpreter.ok());  // the interpreters are still held to the reference
+  CHECK(r.float_interpreter.points == pts.size());
 }

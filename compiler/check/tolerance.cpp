@@ -1,6 +1,9 @@
 #include "check/tolerance.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <thread>
 
@@ -79,23 +82,51 @@ class Walker {
  public:
   explicit Walker(const PathBudget& b) : b_(b), memo_(b.module.size()) {}
 
+  // Cell borders within rounding of the point, by how the path to them turned the point: per axis
+  // a, bit 2a (the path keeps the axis's direction) and bit 2a + 1 (a mirror reversed it); bit 6:
+  // a path that turned the point (rotate, twist, bend), so that no axis is known. `site` names, per
+  // bit, the fold (node and point) whose float `mod` decided that border: one evaluation decides it
+  // once wherever the same node is reached with the same point, as the evaluator memoizes it.
+  struct Borders {
+    std::uint8_t bits = 0;
+    std::array<std::uint64_t, 7> site{};
+    bool independent = false;  // two folds decided borders in one direction, each on its own
+
+    // Each fold's float `mod` lands on its own side of its border, while a neighbour p + delta
+    // moves every branch's point alike: one delta reproduces any mix of sides only where no two
+    // folds decide borders in the same direction, or where any of them passed a turn (the eval
+    // fuzzer: a repeat under 59 instances, whose copies meet their own cell borders in z at once).
+    void merge(const Borders& o) {
+      for (int i = 0; i < 7; ++i) {
+        if (!o.site[i]) continue;
+        if (site[i] && site[i] != o.site[i]) independent = true;
+        if (!site[i]) site[i] = o.site[i];
+      }
+      auto turned_clash = [](const Borders& t, const Borders& u) {
+        if (!t.site[6]) return false;
+        for (int i = 0; i < 7; ++i)
+          if (u.site[i] && u.site[i] != t.site[6]) return true;
+        return false;
+      };
+      independent = independent || o.independent || turned_clash(*this, o) || turned_clash(o, *this);
+      bits |= o.bits;
+    }
+    // Borders met on paths that see the point move in opposite (or unknown) directions: each
+    // branch's float `mod` may land on either side of its border on its own, and a neighbour
+    // p + delta moves the branches' points apart, so no neighbour shows what float computed (random
+    // graphs: a repeat intersected with its own y mirror, on a border 1.5 periods out).
+    bool unresolvable() const {
+      for (int a = 0; a < 3; ++a)
+        if ((bits >> (2 * a) & 3) == 3) return true;
+      return independent || ((bits & 64) && (bits & 63));
+    }
+  };
+
   struct Result {
     double w, magnitude;
     bool unresolved;  // a repetition on a walked path cannot place the point in its cell in float
-    // Cell borders within rounding of the point, by how the path to them turned the point: per axis
-    // a, bit 2a (the path keeps the axis's direction) and bit 2a + 1 (a mirror reversed it); bit 6:
-    // a path that turned the point (rotate, twist, bend), so that no axis is known.
-    std::uint8_t borders;
+    Borders borders;
   };
-  // Borders met on paths that see the point move in opposite (or unknown) directions: each branch's
-  // float `mod` may land on either side of its border on its own, and a neighbour p + delta moves
-  // the branches' points apart, so no neighbour shows what float computed (random graphs: a repeat
-  // intersected with its own y mirror, on a border 1.5 periods out).
-  static bool opposed(std::uint8_t b) {
-    for (int a = 0; a < 3; ++a)
-      if ((b >> (2 * a) & 3) == 3) return true;
-    return (b & 64) && (b & 63);
-  }
 
   // `rounding`: how far the float point is from p before the evaluation starts.
   Result run(const glm::dvec3& p, double rounding) {
@@ -103,7 +134,7 @@ class Walker {
     branches_.clear();
     frames_.clear();
     enter(b_.module.root, V3d(p.x, p.y, p.z), rounding, false, 0);
-    Result last{0, 0, false, 0};
+    Result last{0, 0, false, {}};
     while (!frames_.empty()) {
       Frame& f = frames_.back();
       if (f.next < f.end) {
@@ -129,7 +160,7 @@ class Walker {
       Frame& parent = frames_.back();
       fold(parent, branches_[parent.next], r);
     }
-    if (opposed(last.borders)) last.unresolved = true;
+    if (last.borders.unresolvable()) last.unresolved = true;
     return last;
   }
 
@@ -150,7 +181,7 @@ class Walker {
     std::uint8_t orient;
     double own, best, magnitude;
     bool unresolved;
-    std::uint8_t borders;
+    Borders borders;
     std::size_t begin, end, next;
   };
   struct Memo {
@@ -161,7 +192,7 @@ class Walker {
     std::uint8_t orient = 0;
     double w = 0, magnitude = 0;
     bool unresolved = false;
-    std::uint8_t borders = 0;
+    Borders borders;
   };
 
   const PathBudget& b_;
@@ -174,12 +205,24 @@ class Walker {
     f.best = std::max(f.best, br.extra + br.factor * r.w);
     f.magnitude = std::max(f.magnitude, br.factor * r.magnitude);
     f.unresolved = f.unresolved || r.unresolved;
-    f.borders |= r.borders;
+    f.borders.merge(r.borders);
     ++f.next;
   }
 
   const std::vector<double>& val(NodeId v) const { return b_.values[v]; }
   V3d v3(NodeId v) const { return {val(v)[0], val(v)[1], val(v)[2]}; }
+
+  // A fold's node, point and orientation as one nonzero key: equal keys are one float evaluation.
+  static std::uint64_t fold_site(NodeId id, const V3d& q, std::uint8_t orient) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull ^ (static_cast<std::uint64_t>(id) << 8 | orient);
+    for (double x : {q.x, q.y, q.z}) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      h = (h ^ bits) * 0x100000001b3ull;
+      h ^= h >> 29;
+    }
+    return h | 1;
+  }
 
   // A fold cannot place a point in its cell when the point's float error `moved` reaches half its
   // period c along an axis that has cell borders there: any phase in the cell, on either side of a
@@ -203,8 +246,8 @@ class Walker {
     V3d to_locus(INFINITY);  // per axis, how far q is from the fold's plane or nearest cell border
     std::size_t begin = branches_.size();
     std::uint8_t child_orient = orient;  // how the children's point turns against p
-    auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double extra = 0.0) {
-      branches_.push_back({kid, to, 0.0, false, factor, extra});
+    auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double branch_extra = 0.0) {
+      branches_.push_back({kid, to, 0.0, false, factor, branch_extra});
     };
     switch (n.kind()) {
       case KindId::Translate: {
@@ -334,10 +377,14 @@ class Walker {
     // fold folds both sides of its locus together), so no neighbour of p shows the other side's
     // value (the eval fuzzer: a repeat of period 0.001 on its border, a mirror, another repeat).
     if (after_fold && near_border) unresolved = true;
-    std::uint8_t borders = 0;
+    Borders borders;
+    const std::uint64_t site = fold_site(id, q, orient);
     for (int a = 0; a < 3; ++a)
-      if (period[a] > 0.0 && to_locus[a] <= moved_here)
-        borders |= static_cast<std::uint8_t>(orient & 8 ? 64 : 1 << (2 * a + (orient >> a & 1)));
+      if (period[a] > 0.0 && to_locus[a] <= moved_here) {
+        const int bit = orient & 8 ? 6 : 2 * a + (orient >> a & 1);
+        borders.bits |= static_cast<std::uint8_t>(1 << bit);
+        borders.site[static_cast<std::size_t>(bit)] = site;
+      }
     for (std::size_t i = begin; i < branches_.size(); ++i) {
       branches_[i].moved = moved_here * moved_scale;
       branches_[i].after_fold = after_fold || near_locus;

@@ -462,7 +462,9 @@ int cmd_check(int argc, char** argv) {
   gl::ShaderCheck r = gl::check_scene(*ctx, scene, pts.points);
   std::fprintf(stderr, "check: done in %.1f s\n", elapsed());
   std::printf("%s", r.text().c_str());
-  std::printf("%s\n", r.ok() ? "check passed" : "check FAILED: differences outside the tolerance policy");
+  std::printf("%s\n", r.ok()                      ? "check passed"
+                       : !r.shader_not_run.empty() ? "check FAILED: the shader could not be run on this renderer"
+                                                   : "check FAILED: differences outside the tolerance policy");
   return r.ok() ? kExitOk : kExitBadInput;
 }
 

@@ -369,6 +369,7 @@ SceneGlsl emit_scene(const Module& coloured, Target target, bool cull, bool tabl
   out.lipschitz = scene_lipschitz(m);
   out.bounds = scene_bounds(m);
   out.cull = cull;
+  out.loop_iterations = loop_iterations(m, cull ? &plan : nullptr);
   return out;
 }
 

@@ -82,6 +82,7 @@ struct SceneGlsl {
   double lipschitz = 1.0;  // the scene's Lipschitz bound; the full shader's march steps d / lipschitz
   Bounds bounds;           // the scene's box (passes/bounds.cpp); the full shader clips rays to it
   bool cull = true;        // emitted with culling (and so with ray clipping in the full shader)
+  double loop_iterations = 0;  // at most this many loop passes per call of sceneSDF (loop_iterations)
   std::vector<UniformInfo> uniforms;
   GlslCode globals;   // const arrays
   GlslCode helpers;   // only the helpers used
@@ -89,6 +90,12 @@ struct SceneGlsl {
   GlslCode colour_function;  // vec3 sceneColor(vec3 p), for scenes with colour only (else empty)
   VulkanBlock vulkan;  // where vulkan450's uniforms are bound (the compile options' choice)
 };
+
+// An upper bound on the loop passes (each test of a loop's condition) one call of sceneSDF, emitted
+// from `m` with `plan` (null: without culling), runs (glsl/loop_bound.cpp). Mesa's llvmpipe stops
+// every loop of an invocation after 65,535 passes in all (kLlvmpipeLoopLimit).
+double loop_iterations(const Module& m, const CullPlan* plan);
+constexpr double kLlvmpipeLoopLimit = 65535;
 
 // With `cull`, large unions test their children's boxes before evaluating them (passes/culling.h).
 // With `tables` too, large groups of same-shaped union children become data (passes/culling.h).

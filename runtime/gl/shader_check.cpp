@@ -5,6 +5,7 @@
 #include "check/shrink.h"
 #include "driver.h"
 #include "eval/eval.h"
+#include "support/float_format.h"
 
 namespace sdfc::gl {
 
@@ -20,23 +21,35 @@ std::vector<double> evaluate_float(const Module& m, const std::vector<glm::dvec3
 }
 }  // namespace
 
+bool renderer_runs_loops(const HeadlessContext& ctx, double loop_iterations) {
+  return loop_iterations <= kLlvmpipeLoopLimit || ctx.renderer().find("llvmpipe") == std::string::npos;
+}
+
 ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points) {
   CompileOptions options;  // glsl410 snippet: exactly what users get
   CompileOutput compiled = compile_scene(scene, options, "check");
-  DistanceEvaluator gpu(ctx, compiled.glsl, compiled.uniforms);
   std::vector<glm::vec3> fpts;
   fpts.reserve(points.size());
   for (const auto& p : points) fpts.push_back(glm::vec3(p));
-  std::vector<float> shader_values = gpu.evaluate(fpts);
   ShaderCheck r;
-  r.shader = compare_to_reference(compiled.module, points, {shader_values.begin(), shader_values.end()},
-                                  "shader (" + ctx.renderer() + ")");
+  const std::string shader_name = "shader (" + ctx.renderer() + ")";
+  if (renderer_runs_loops(ctx, compiled.loop_iterations)) {
+    DistanceEvaluator gpu(ctx, compiled.glsl, compiled.uniforms);
+    std::vector<float> shader_values = gpu.evaluate(fpts);
+    r.shader = compare_to_reference(compiled.module, points, {shader_values.begin(), shader_values.end()}, shader_name);
+  } else {
+    r.shader.tested_name = shader_name;
+    r.shader_not_run = shader_name + " not run: its loops may need " + shortest_double(compiled.loop_iterations) +
+                       " passes per point, and llvmpipe ends an invocation's loops after 65535 in all (Mesa's "
+                       "LP_MAX_TGSI_LOOP_ITERATIONS), so its values would not be the scene's; check it on a GPU "
+                       "(spec/tolerance.md, \"Renderer limits\")";
+  }
   r.float_interpreter = compare_to_reference(compiled.module, points, evaluate_float(compiled.module, points), "float interpreter");
   // Each comparison's budget follows the IR that evaluator runs: the unoptimized interpreter walks the
   // lowered IR (a chain of 200 translates, folded into one by the optimizer, is 200 nodes there).
   r.unoptimized = compare_to_reference(compiled.module, compiled.lowered, points, evaluate_float(compiled.lowered, points),
                                        "unoptimized float interpreter");
-  if (uses_colour(compiled.module)) {
+  if (uses_colour(compiled.module) && r.shader_not_run.empty()) {
     DistanceEvaluator colours(ctx, compiled.glsl, compiled.uniforms, FieldOutput::Colour);
     std::vector<glm::vec3> shader_colours = colours.evaluate_colours(fpts);
     r.shader_colours = compare_colours(compiled.module, points, {shader_colours.begin(), shader_colours.end()},
@@ -48,8 +61,9 @@ ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vec
 
 std::string ShaderCheck::text() const {
   std::string s;
+  if (!shader_not_run.empty()) s += shader_not_run + "\n  NOT CHECKED\n";
   for (const DifferentialReport* d : {&shader, &float_interpreter, &unoptimized})
-    s += d->summary() + "\n  " + (d->ok() ? "PASS" : "FAIL") + "\n";
+    if (d != &shader || shader_not_run.empty()) s += d->summary() + "\n  " + (d->ok() ? "PASS" : "FAIL") + "\n";
   for (const ColourReport* c : {&shader_colours, &float_colours})
     if (c->points) s += c->summary() + "\n  " + (c->ok() ? "PASS" : "FAIL") + "\n";
   return s;
@@ -66,6 +80,7 @@ std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, s
     Module m = optimize(lower_scene(scene));
     PointSet pts = check_points(m, points, seed);
     ShaderCheck r = check_scene(ctx, scene, pts.points);
+    if (!r.shader_not_run.empty()) return "not run: " + r.shader_not_run;
     for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
       if (!d->ok()) return d->tested_name + " outside the budget\n" + d->summary();
     for (const ColourReport* c : {&r.shader_colours, &r.float_colours})
@@ -88,7 +103,21 @@ FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t poi
   RandomSceneOptions options;
   options.long_list_probability = 0.04;
   options.long_array_probability = 0.3;
-  out.scene = random_scene(seed, options);
+  // A graph whose shader needs more loop passes per point than the renderer runs (nested instances
+  // of long arrays: 29 x 34 x 56 copies at seed 40811) cannot be checked on it: draw again, from
+  // seeds derived from this one, so that every graph reported was checked.
+  for (std::uint64_t attempt = 0;; ++attempt) {
+    out.scene = random_scene(seed + attempt * 0x9e3779b97f4a7c15ull, options);
+    if (attempt == 15) break;  // the check below then says why it could not run the shader
+    DiagnosticSink sink("fuzz.json");
+    Scene scene;
+    if (!load_scene_text(out.scene.dump(), sink, scene)) break;  // the check reports it
+    try {
+      if (renderer_runs_loops(ctx, compile_scene(scene, CompileOptions{}, "fuzz").loop_iterations)) break;
+    } catch (const std::exception&) {
+      break;  // the check below reports it
+    }
+  }
   out.failure = failure_of(ctx, out.scene, points, seed);
   out.ok = out.failure.empty();
   if (!out.ok && shrink) {

@@ -17,10 +17,18 @@ struct ShaderCheck {
   // A scene with colour: sceneColor on the GL driver and Evaluator<Coloured<float>> vs the double
   // reference's colours (check/differential.h). Empty reports (no points) for a scene without.
   ColourReport shader_colours, float_colours;
-  bool ok() const { return shader.ok() && float_interpreter.ok() && unoptimized.ok() && shader_colours.ok() && float_colours.ok(); }
+  // Why the shader was not run, when it was not: its loops need more passes per point than the
+  // renderer runs (llvmpipe's 65,535 per invocation: glsl/loop_bound.cpp). The check then fails,
+  // since nothing has held the shader to the reference.
+  std::string shader_not_run;
+  bool ok() const { return shader_not_run.empty() && shader.ok() && float_interpreter.ok() && unoptimized.ok() && shader_colours.ok() && float_colours.ok(); }
   // Every report's summary and verdict, one after another (what `sdfc check` prints).
   std::string text() const;
 };
+
+// Whether the renderer runs every loop pass the scene's shader needs per point (CompileOutput's
+// loop_iterations against llvmpipe's limit; other drivers have none that we know of).
+bool renderer_runs_loops(const HeadlessContext& ctx, double loop_iterations);
 
 // The reference is the optimized IR in double. Throws InternalError when glslang or the driver
 // rejects the generated code.
