@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "check/random_scene.h"
 #include "check/sample_points.h"
 #include "passes/culling.h"
 #include "support/gl_fixture.h"
@@ -19,8 +20,11 @@ namespace {
 
 Module optimized(const Scene& s) { return optimize(lower_scene(s)); }
 
+bool is_llvmpipe() { return gl_context().renderer().find("llvmpipe") != std::string::npos; }
+
 void require_within_policy(const DifferentialReport& r) {
   INFO(r.summary());
+  CHECK(r.points > 0);  // a shader the renderer could not run compared nothing (ShaderCheck::shader_not_run)
   CHECK(r.outside == 0);
   CHECK(r.non_finite == 0);
 }
@@ -477,25 +481,21 @@ TEST_CASE("the loop bound holds llvmpipe's limit on both sides and the check say
     return gpu.evaluate({glm::vec3(0.1f * static_cast<float>(inner - 1), 0.1f * static_cast<float>(outer - 1), 0.0f)})[0];
   };
   double bound = 0;
-  // 255 x 256 passes: within the limit, the last copy is reached.
+  // 255 x 256 + 1 passes (each inner loop's failing pass, and the outer one's with the inner loop
+  // masked): within the limit, the last copy is reached.
   CHECK(last_copy_value(255, 255, &bound) == Approx(-0.01).margin(1e-5));  // float rounding of 0.1 * 254
-  CHECK(bound == 255.0 * 256.0);
   CHECK(bound <= kLlvmpipeLoopLimit);
-  // 256 x 257 = 65,792 passes: past it. On llvmpipe the loops stop short of the last copy (this
+  // 256 x 257 + 1 = 65,793 passes: past it. On llvmpipe the loops stop short of the last copy (this
   // asserts the renderer fact the bound exists for; another driver runs them all).
   const float past = last_copy_value(256, 256, &bound);
-  CHECK(bound == 256.0 * 257.0);
   CHECK(bound > kLlvmpipeLoopLimit);
-  if (gl_context().renderer().find("llvmpipe") != std::string::npos) CHECK(past > 0.05f);
+  if (is_llvmpipe()) CHECK(past > 0.05f);
   else CHECK(past == Approx(-0.01).margin(1e-5));
 
-  // Culled, the bound also counts the groups' loop and each group's failing test.
-  CompileOutput culled = compile_scene(grid(256, 256), CompileOptions{}, "grid.json");
-  CHECK(culled.loop_iterations == 256.0 * (256.0 + 2.0 * 16.0) + 256.0 + 2.0 * 16.0);
   std::vector<glm::dvec3> pts = {{0, 0, 0}, {1.0, 0.5, 0.25}};
   gl::ShaderCheck r = gl::check_scene(gl_context(), grid(256, 256), pts);
   INFO(r.text());
-  if (gl_context().renderer().find("llvmpipe") != std::string::npos) {
+  if (is_llvmpipe()) {
     CHECK_FALSE(r.ok());
     CHECK(r.shader_not_run.find("not run") != std::string::npos);
     CHECK(r.shader.points == 0);
@@ -503,4 +503,50 @@ TEST_CASE("the loop bound holds llvmpipe's limit on both sides and the check say
   }
   CHECK(r.float_interpreter.ok());  // the interpreters are still held to the reference
   CHECK(r.float_interpreter.points == pts.size());
+}
+
+// The bound against llvmpipe's own count: sceneSDF renamed, and after it a loop that counts the
+// passes the invocation has left of its 65,535, at every point of a batch (the lanes share one
+// counter). Scenes: every example (union tables, instances, culled unions), the grids culled and
+// not, and random graphs with long arrays and unions as `sdfc fuzz` draws them.
+TEST_CASE("the loop bound is at least the loop passes llvmpipe counts") {
+  auto passes_used = [](const CompileOutput& out, const std::vector<glm::dvec3>& pts) {
+    std::string glsl = out.glsl;
+    for (std::size_t i = glsl.find("sceneSDF("); i != std::string::npos; i = glsl.find("sceneSDF(", i))
+      glsl.replace(i, 9, "sdfc_measured_scene(");
+    // The loop's count depends on d so that no compiler can fold it away.
+    glsl += "float sceneSDF(vec3 p) {\n  float d = sdfc_measured_scene(p);\n  int left = 0;\n"
+            "  for (int i = 0; i < 200000 + (d == 1234.5678 ? 1 : 0); ++i) ++left;\n  return float(left);\n}\n";
+    gl::DistanceEvaluator gpu(gl_context(), glsl, out.uniforms);
+    std::vector<glm::vec3> f;
+    for (const auto& p : pts) f.push_back(glm::vec3(p));
+    std::vector<double> used;
+    for (float left : gpu.evaluate(f)) used.push_back(is_llvmpipe() ? 65535.0 - left : 200000.0 - left);
+    return used;
+  };
+  std::vector<std::pair<std::string, Scene>> scenes;
+  for (const auto& path : example_paths()) scenes.push_back({path, scene_from(read_text(path))});
+  RandomSceneOptions options;
+  options.long_list_probability = 0.04;
+  options.long_array_probability = 0.3;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed)
+    scenes.push_back({"random graph " + std::to_string(seed), scene_from(random_scene(seed, options).dump())});
+  std::size_t measured = 0, with_loops = 0;
+  for (const auto& [name, scene] : scenes)
+    for (bool cull : {true, false}) {
+      CompileOptions o;
+      o.cull = cull;
+      CompileOutput out = compile_scene(scene, o, "measured.json");
+      if (out.loop_iterations > kLlvmpipeLoopLimit) continue;  // llvmpipe's count ends there
+      PointSet pts = check_points(out.module, 600, 1);
+      std::vector<double> used = passes_used(out, pts.points);
+      const double most = *std::max_element(used.begin(), used.end());
+      INFO(name << (cull ? " culled" : " unculled") << ": bound " << out.loop_iterations << ", llvmpipe's count up to " << most);
+      CHECK(most <= out.loop_iterations);
+      if (!is_llvmpipe()) CHECK(most == 0.0);  // no limit: the counting loop ran all of its passes
+      ++measured;
+      if (most > 0.0) ++with_loops;
+    }
+  CHECK(measured >= scenes.size());  // most of them fit
+  CHECK(with_loops >= 10);
 }

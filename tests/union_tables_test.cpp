@@ -120,6 +120,7 @@ TEST_CASE("table and written-out shaders pass the differential check and the eva
     PointSet pts = check_points(m, 10000, 5);
     gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
     INFO(r.shader.summary());
+    CHECK(r.shader_not_run.empty());
     CHECK(r.shader.outside == 0);
     CHECK(r.shader.non_finite == 0);
     CHECK(r.float_interpreter.outside == 0);

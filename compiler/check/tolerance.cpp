@@ -267,6 +267,22 @@ class Walker {
         break;
       }
       case KindId::Plane: sens = 6.0 * (1.0 + mq); break;
+      case KindId::Triangle: {
+        // Over the inside the value is dot(n, p - a), n from the edges' cross product: rounding an
+        // edge by e tilts n by about e / h (h the triangle's smallest altitude), which moves the
+        // value by that times |p - a|. A sliver is ill-conditioned in its corners (the eval fuzzer:
+        // corners 1000 out, an altitude of 0.42, 0.005 off at the origin against a budget of 0.001).
+        const V3d a = v3(n.args[0]), ba = v3(n.args[1]) - a, ca = v3(n.args[2]) - a;
+        const V3d cb = v3(n.args[2]) - v3(n.args[1]);
+        const double area2 = cpu::length(cpu::cross(ba, ca));
+        const double longest = std::max({cpu::length(ba), cpu::length(ca), cpu::length(cb)});
+        if (area2 > 0.0) {
+          const double tilt = cpu::length(q - a) * longest / area2;  // |p - a| / h
+          m = 1.0 + mq + c * (1.0 + tilt);
+          sens = 2.0 * (1.0 + tilt);
+        }
+        break;
+      }
       case KindId::Scale: {
         double s = val(n.args[0])[0];
         sens = s != 0.0 ? 3.0 * (1.0 + mq) / std::fabs(s) : 0.0;

@@ -36,12 +36,16 @@ Usage:
                                  run the generated GLSL on headless OpenGL (EGL) and hold it, the
                                  float interpreter and the unoptimized IR against the double-precision
                                  interpreter on N points (default 200000); exit 0 within the tolerance
-                                 policy (spec/tolerance.md), 1 outside it; progress on standard error
+                                 policy (spec/tolerance.md), 1 outside it or where the renderer cannot
+                                 run the shader (llvmpipe's 65535 loop passes per point); progress on
+                                 standard error
   sdfc fuzz [--graphs N] [--seed S] [--points P] [--no-shrink]
                                  generate N random scenes (default 100; seeds S, S+1, ...) covering every
                                  node kind, and check each as `check` does on P points (default 2000);
                                  on a failure, shrink the scene to a minimal one that still fails, print
-                                 it as JSON, and exit 1; progress on standard error
+                                 it as JSON, and exit 1; progress on standard error. A scene whose
+                                 shader llvmpipe cannot run (its loop limit) is drawn again from a
+                                 seed derived from its own
   sdfc render SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]
                     [--time T] [--seed S] [--no-cull]
                                  render the scene's full shader headless (EGL; default 640x480) with its

@@ -369,7 +369,10 @@ SceneGlsl emit_scene(const Module& coloured, Target target, bool cull, bool tabl
   out.lipschitz = scene_lipschitz(m);
   out.bounds = scene_bounds(m);
   out.cull = cull;
+  // sceneColor is written from the coloured module without culling, where copies that sceneSDF's
+  // module merged may stay apart: the larger of the two.
   out.loop_iterations = loop_iterations(m, cull ? &plan : nullptr);
+  if (colour) out.loop_iterations = std::max(out.loop_iterations, loop_iterations(coloured, nullptr));
   return out;
 }
 

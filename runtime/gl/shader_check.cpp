@@ -80,11 +80,11 @@ std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, s
     Module m = optimize(lower_scene(scene));
     PointSet pts = check_points(m, points, seed);
     ShaderCheck r = check_scene(ctx, scene, pts.points);
-    if (!r.shader_not_run.empty()) return "not run: " + r.shader_not_run;
     for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
       if (!d->ok()) return d->tested_name + " outside the budget\n" + d->summary();
     for (const ColourReport* c : {&r.shader_colours, &r.float_colours})
       if (!c->ok()) return c->tested_name + " colours outside the tolerance\n" + c->summary();
+    if (!r.shader_not_run.empty()) return "not run: " + r.shader_not_run;
   } catch (const std::exception& e) {
     return std::string("exception: ") + e.what();
   }
@@ -120,7 +120,8 @@ FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t poi
   }
   out.failure = failure_of(ctx, out.scene, points, seed);
   out.ok = out.failure.empty();
-  if (!out.ok && shrink) {
+  // A shader the renderer cannot run is not a defect to shrink (and a smaller graph runs).
+  if (!out.ok && shrink && out.failure.rfind("not run: ", 0) != 0) {
     std::string kind = failure_kind(out.failure);
     out.minimal = shrink_scene(out.scene, [&](const nlohmann::json& candidate) {
       std::string f = failure_of(ctx, candidate, points, seed);
