@@ -304,7 +304,13 @@ template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
   if (big > T(0)) {
     V3<T> n = nor / big;
     n = n / length(n);
-    T s = sign_(dot(cross(ba, n), p - a)) + sign_(dot(cross(cb, n), p - b)) + sign_(dot(cross(ac, n), p - c));
+    // Each edge's side from its corner nearer p: from the far one the dot product of two long
+    // vectors cancels (a needle's tip near p, its other corners 1730 away: 0.04 where the test is
+    // -0.058, so the tip's outside counted as inside; found by the eval fuzzer).
+    V3<T> pa = p - a, pb = p - b, pc = p - c;
+    T da = dot(pa, pa), db = dot(pb, pb), dc = dot(pc, pc);
+    T s = sign_(dot(cross(ba, n), da <= db ? pa : pb)) + sign_(dot(cross(cb, n), db <= dc ? pb : pc)) +
+          sign_(dot(cross(ac, n), dc <= da ? pc : pa));
     if (s >= T(2)) return abs_(dot(n, p - a)) - t;
   }
   return min_(min_(segment_distance(p, a, b), segment_distance(p, b, c)), segment_distance(p, c, a)) - t;

@@ -203,6 +203,7 @@ float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
 }
 // Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
 // The normal from the corner opposite the longest edge: two long, nearly parallel edges cancel.
+// Each edge's side is measured from its corner nearer p, for the same reason.
 float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
   vec3 ba = b - a;
   vec3 cb = c - b;
@@ -215,7 +216,15 @@ float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
   if (big > 0.0) {
     vec3 n = nor / big;
     n = n / length(n);
-    float s = sign(dot(cross(ba, n), p - a)) + sign(dot(cross(cb, n), p - b)) + sign(dot(cross(ac, n), p - c));
+    vec3 pa = p - a;
+    vec3 pb = p - b;
+    vec3 pc = p - c;
+    float da = dot(pa, pa);
+    float db = dot(pb, pb);
+    float dc = dot(pc, pc);
+    // Each edge's side from its corner nearer p (from the far one two long vectors cancel).
+    float s = sign(dot(cross(ba, n), da <= db ? pa : pb)) + sign(dot(cross(cb, n), db <= dc ? pb : pc)) +
+              sign(dot(cross(ac, n), dc <= da ? pc : pa));
     if (s >= 2.0) return abs(dot(n, p - a)) - t;
   }
   return min(min(sdfc_segment_distance(p, a, b), sdfc_segment_distance(p, b, c)), sdfc_segment_distance(p, c, a)) - t;
