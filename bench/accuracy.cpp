@@ -13,6 +13,7 @@
 #include "driver.h"
 #include "image_metrics.h"
 #include "render/cpu_renderer.h"
+#include "gl/image_renderer.h"
 #include "sections.h"
 
 namespace sdfc::bench {

@@ -25,6 +25,8 @@
 #include "passes/pass.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
+#include "gl/image_renderer.h"
+#include "gl/shader_check.h"
 #include "sections.h"
 #include "seed_shaders.h"
 
@@ -64,6 +66,9 @@ struct BallRow {
   int count = 0;
   Sample culled, unculled, seed;
   double steps = 0, evaluations = 0, diff_seed = 0, diff_unculled = 0;
+  // On llvmpipe: the march steps past which the unculled and hand-written shaders, which loop over
+  // every ball at every step, pass the renderer's loop limit and end the ray (0: none; gl/shader_check.h).
+  int cut_after_steps = 0;
 };
 
 Scene city_scene(int count) {
@@ -302,6 +307,8 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     row.culled = t[0];
     row.unculled = t[1];
     row.seed = t[2];
+    // n passes of the loop over the balls and its failing test, at every step.
+    row.cut_after_steps = gl::march_steps_before_cut(ctx, n + 1.0, balls.render_settings.march.max_steps);
     std::vector<std::vector<double>> overrides(balls.params.size());
     overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
     render::CpuRenderStats stats;
@@ -348,13 +355,14 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
                  {"balls", "culled_ms", "culled_min_ms", "culled_max_ms", "unculled_ms", "unculled_min_ms", "unculled_max_ms",
                   "handwritten_ms", "handwritten_min_ms", "handwritten_max_ms", "runs", "unculled_over_culled",
                   "handwritten_over_culled", "steps_per_pixel", "evaluations_per_pixel", "ns_per_evaluation",
-                  "difference_vs_handwritten", "difference_vs_unculled"});
+                  "difference_vs_handwritten", "difference_vs_unculled", "llvmpipe_cut_after_steps"});
   for (const BallRow& r : ball_rows) {
     double ns = r.evaluations > 0 ? r.culled.median / (r.evaluations * ball_size * ball_size) * 1e9 : 0;
     bcsv.row({std::to_string(r.count), ms(r.culled.median, 6), ms(r.culled.min, 6), ms(r.culled.max, 6), ms(r.unculled.median, 6),
               ms(r.unculled.min, 6), ms(r.unculled.max, 6), ms(r.seed.median, 6), ms(r.seed.min, 6), ms(r.seed.max, 6),
               std::to_string(r.culled.runs), ratio(r.unculled.median, r.culled.median), ratio(r.seed.median, r.culled.median),
-              num(r.steps, 4), num(r.evaluations, 4), num(ns, 4), num(r.diff_seed, 3), num(r.diff_unculled, 3)});
+              num(r.steps, 4), num(r.evaluations, 4), num(ns, 4), num(r.diff_seed, 3), num(r.diff_unculled, 3),
+              std::to_string(r.cut_after_steps)});
   }
 
   // --- summary ---
@@ -426,12 +434,21 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     if (r.count == 256) b256 = &r;
     if (r.count == 1024) b1024 = &r;
     double ns = r.evaluations > 0 ? r.culled.median / (r.evaluations * ball_size * ball_size) * 1e9 : 0;
-    md << "| " << r.count << " | " << ms(r.culled.median) << " (" << ms(r.culled.min, 3) << "–" << ms(r.culled.max, 3) << ") | "
+    md << "| " << r.count << (r.cut_after_steps ? " ‡" : "") << " | " << ms(r.culled.median) << " (" << ms(r.culled.min, 3) << "–" << ms(r.culled.max, 3) << ") | "
        << ms(r.unculled.median) << " | " << ms(r.seed.median) << " | " << x_ratio(r.unculled.median, r.culled.median) << " | "
        << x_ratio(r.seed.median, r.culled.median) << " | " << num(r.steps, 3) << " | " << num(r.evaluations, 3) << " | "
        << num(ns, 3) << " | " << num(r.diff_seed * 100, 2) << "% |\n";
   }
   md << "\n";
+  for (const BallRow& r : ball_rows)
+    if (r.cut_after_steps) {
+      md << "‡ " << ctx.renderer() << " ends a pixel's loops after 65,535 passes in all (spec/tolerance.md, \"Renderer "
+            "limits\"), and the unculled and hand-written shaders loop over every ball at every step: from "
+         << r.count << " balls on, a ray of more than " << r.cut_after_steps << " of the march's "
+         << balls.render_settings.march.max_steps << " steps is cut short in those two, so their frames are faster, and "
+            "their images differ, for that reason.\n\n";
+      break;
+    }
   if (b40 && b256)
     md << "- 256 balls culled: " << ms(b256->culled.median, 4) << " ms, " << x_ratio(b256->culled.median, b40->seed.median)
        << " the hand-written shader's 40 balls (" << ms(b40->seed.median, 4) << " ms; target at most 1x).\n";

@@ -14,6 +14,7 @@
 #include "passes/pass.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
+#include "gl/image_renderer.h"
 #include "sections.h"
 #include "seed_shaders.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "bench_support.h"
-#include "gl/headless_gl.h"
+#include "gl/context.h"
 
 namespace sdfc::bench {
 

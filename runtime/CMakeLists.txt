@@ -3,7 +3,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 
-add_library(sdfc_gl STATIC gl/headless_gl.cpp gl/shader_check.cpp gl/table_texture.cpp)
+add_library(sdfc_gl STATIC gl/context.cpp gl/gl_calls.cpp gl/distance_evaluator.cpp gl/image_renderer.cpp
+  gl/shader_check.cpp gl/table_texture.cpp)
 target_include_directories(sdfc_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdfc_gl PUBLIC sdfc_compiler PkgConfig::EPOXY)
 

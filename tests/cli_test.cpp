@@ -55,12 +55,34 @@ TEST_CASE("bad usage exits 2") {
   CHECK(run_sdfc("eval " + example("fractal.json") + " 1 2 nan").exit_code == 2);
 }
 
-TEST_CASE("COMMAND --help prints the help and exits 0") {
-  for (const char* cmd : {"bench --help", "render -h", "compile scene.json --help"}) {
+TEST_CASE("COMMAND --help prints that command's help and exits 0") {
+  // Every command the full help lists (one table in main.cpp feeds the help and the dispatch).
+  const std::string all = run_sdfc("--help").out;
+  std::vector<std::string> commands;
+  for (std::size_t at = all.find("\n  sdfc "); at != std::string::npos; at = all.find("\n  sdfc ", at + 1)) {
+    const std::string name = all.substr(at + 8, all.find_first_of(" \n", at + 8) - (at + 8));
+    if (name != "--help") commands.push_back(name);
+  }
+  CHECK(commands.size() == 10);
+  for (const std::string& name : commands) {
+    for (const std::string& cmd : {name + " --help", name + " scene.json -h", "help " + name}) {
+      INFO(cmd);
+      auto r = run_sdfc(cmd);
+      CHECK(r.exit_code == 0);
+      CHECK(r.out.find("\n  sdfc " + name) != std::string::npos);
+      CHECK(r.out.find("Exit codes:") != std::string::npos);
+      for (const std::string& other : commands)  // that command's usage only
+        if (other != name) CHECK(r.out.find("\n  sdfc " + other + " ") == std::string::npos);
+    }
+  }
+  CHECK(run_sdfc("compile --help").out.find("compile options:") != std::string::npos);
+  CHECK(run_sdfc("compile --help").out.find("eval options:") == std::string::npos);
+  // An unknown command is a usage error with a suggestion, with or without --help.
+  for (const char* cmd : {"help chek", "chek --help"}) {
     INFO(cmd);
     auto r = run_sdfc(cmd);
-    CHECK(r.exit_code == 0);
-    CHECK(r.out.find("sdfc bench [--quick]") != std::string::npos);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("did you mean 'check'?") != std::string::npos);
   }
 }
 

@@ -20,8 +20,6 @@ namespace {
 
 Module optimized(const Scene& s) { return optimize(lower_scene(s)); }
 
-bool is_llvmpipe() { return gl_context().renderer().find("llvmpipe") != std::string::npos; }
-
 void require_within_policy(const DifferentialReport& r) {
   INFO(r.summary());
   CHECK(r.points > 0);  // a shader the renderer could not run compared nothing (ShaderCheck::shader_not_run)
@@ -489,13 +487,13 @@ TEST_CASE("the loop bound holds llvmpipe's limit on both sides and the check say
   // asserts the renderer fact the bound exists for; another driver runs them all).
   const float past = last_copy_value(256, 256, &bound);
   CHECK(bound > kLlvmpipeLoopLimit);
-  if (is_llvmpipe()) CHECK(past > 0.05f);
+  if (gl_context().is_llvmpipe()) CHECK(past > 0.05f);
   else CHECK(past == Approx(-0.01).margin(1e-5));
 
   std::vector<glm::dvec3> pts = {{0, 0, 0}, {1.0, 0.5, 0.25}};
   gl::ShaderCheck r = gl::check_scene(gl_context(), grid(256, 256), pts);
   INFO(r.text());
-  if (is_llvmpipe()) {
+  if (gl_context().is_llvmpipe()) {
     CHECK_FALSE(r.ok());
     CHECK(r.shader_not_run.find("not run") != std::string::npos);
     CHECK(r.shader.points == 0);
@@ -521,7 +519,7 @@ TEST_CASE("the loop bound is at least the loop passes llvmpipe counts") {
     std::vector<glm::vec3> f;
     for (const auto& p : pts) f.push_back(glm::vec3(p));
     std::vector<double> used;
-    for (float left : gpu.evaluate(f)) used.push_back(is_llvmpipe() ? 65535.0 - left : 200000.0 - left);
+    for (float left : gpu.evaluate(f)) used.push_back(gl_context().is_llvmpipe() ? 65535.0 - left : 200000.0 - left);
     return used;
   };
   std::vector<std::pair<std::string, Scene>> scenes;
@@ -543,7 +541,7 @@ TEST_CASE("the loop bound is at least the loop passes llvmpipe counts") {
       const double most = *std::max_element(used.begin(), used.end());
       INFO(name << (cull ? " culled" : " unculled") << ": bound " << out.loop_iterations << ", llvmpipe's count up to " << most);
       CHECK(most <= out.loop_iterations);
-      if (!is_llvmpipe()) CHECK(most == 0.0);  // no limit: the counting loop ran all of its passes
+      if (!gl_context().is_llvmpipe()) CHECK(most == 0.0);  // no limit: the counting loop ran all of its passes
       ++measured;
       if (most > 0.0) ++with_loops;
     }

@@ -12,7 +12,9 @@
 
 #include "driver.h"
 #include "eval/eval.h"
-#include "gl/headless_gl.h"
+#include "gl/context.h"
+#include "gl/distance_evaluator.h"
+#include "gl/image_renderer.h"
 #include "support/test_util.h"
 
 using sdfc::gl::DistanceEvaluator;

@@ -375,3 +375,25 @@ TEST_CASE("a param animated by time draws at --time T what its value at T draws"
       }
   CHECK(far <= moved.size() / 4 / 50);
 }
+
+TEST_CASE("render warns where llvmpipe's loop limit may cut rays short and only there") {
+  // 1,024 instances unculled: up to 1,024 loop passes per sceneSDF call, so on llvmpipe (65,535
+  // passes per pixel in all) a ray of more than 63 steps passes the limit (spec/tolerance.md).
+  nlohmann::json positions = nlohmann::json::array();
+  for (int i = 0; i < 1024; ++i) positions.push_back({(i % 32) * 0.5 - 8, 0, (i / 32) * 0.5 - 8});
+  nlohmann::json scene = {{"version", 1},
+                          {"params", {{"spots", {{"type", "vec3_array"}, {"max_count", 1024}, {"default", positions}}}}},
+                          {"root", {{"op", "instances"}, {"positions", "spots"}, {"child", {{"op", "sphere"}, {"radius", 0.2}}}}}};
+  const std::string heavy = (std::filesystem::temp_directory_path() / "sdfc-loop-limit.json").string();
+  std::ofstream(heavy) << scene.dump();
+  const bool llvmpipe = gl_context().is_llvmpipe();
+  RunResult r = run_sdfc("render " + heavy + " --no-cull -o " + heavy + ".png --width 8 --height 8");
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK((r.err.find("a ray of more than 63 of the march's 256 steps may be cut short") != std::string::npos) == llvmpipe);
+  // A light scene: no warning on any renderer.
+  RunResult light = run_sdfc("render " + source_dir() + "/examples/bouncy_balls.json -o " + heavy + ".light.png --width 8 --height 8");
+  INFO(light.err);
+  CHECK(light.exit_code == 0);
+  CHECK(light.err.find("cut short") == std::string::npos);
+}

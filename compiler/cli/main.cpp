@@ -7,11 +7,13 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <string_view>
 
 #include "bench.h"
 #include "catalogue/docs.h"
 #include "check/sample_points.h"
 #include "gl/shader_check.h"
+#include "gl/image_renderer.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
 #include "viewer/viewer.h"
@@ -23,143 +25,6 @@
 namespace {
 
 using namespace sdfc;
-
-const char* kHelp = R"(sdfc - compiles signed-distance-field scenes (JSON node graphs) to GLSL
-
-Usage:
-  sdfc compile SCENE [options]   compile a scene to GLSL (validated by glslang)
-  sdfc eval SCENE X Y Z [options]
-                                 evaluate the scene's distance at a point on the CPU; each coordinate
-                                 a finite float (a magnitude of at most 3.4028235e38), else exit 2;
-                                 a NaN or infinite result is reported as an internal error, exit 3
-  sdfc check SCENE [--points N] [--seed S]
-                                 run the generated GLSL on headless OpenGL (EGL) and hold it, the
-                                 float interpreter and the unoptimized IR against the double-precision
-                                 interpreter on N points (default 200000); exit 0 within the tolerance
-                                 policy (spec/tolerance.md), 1 outside it or where the renderer cannot
-                                 run the shader (llvmpipe's 65535 loop passes per point); progress on
-                                 standard error
-  sdfc fuzz [--graphs N] [--seed S] [--points P] [--no-shrink]
-                                 generate N random scenes (default 100; seeds S, S+1, ...) covering every
-                                 node kind, and check each as `check` does on P points (default 2000);
-                                 on a failure, shrink the scene to a minimal one that still fails, print
-                                 it as JSON, and exit 1; progress on standard error. A scene whose
-                                 shader llvmpipe cannot run (its loop limit) is drawn again from a
-                                 seed derived from its own
-  sdfc render SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]
-                    [--time T] [--seed S] [--no-cull]
-                                 render the scene's full shader headless (EGL; default 640x480) with its
-                                 render block's camera, shading and effects; --heatmap draws march steps
-                                 per pixel; --cpu renders the same image with the float interpreter;
-                                 --time simulates the scene's physics block up to T seconds (seed S,
-                                 default 1) and draws the bodies where they are then; --stats also
-                                 prints "physics: none" or the bodies, steps, contacts and scene
-                                 queries; --no-cull draws without bounds culling and ray clipping
-  sdfc simulate SCENE --steps N [--seed S] [--impulse-every K] [--stats]
-                                 run the scene's physics alone for N fixed steps (a random impulse on
-                                 every ball at step 0, and every K steps if K > 0; seed S, default 1)
-                                 and print the final body positions and velocities as JSON (17
-                                 significant digits: the same scene, steps and seed print the same
-                                 bytes); --stats prints to stderr the contacts, resets and, with
-                                 physics.collide_with_scene, the scene queries per step
-  sdfc view SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]
-                                 open the scene in a window (GLFW, OpenGL 4.1): orbit with the left mouse
-                                 button, zoom with the wheel, fly with WASD (Q/E down/up, shift faster),
-                                 R resets the camera, Esc quits; a panel with every param, the march
-                                 settings, shaded or heat-map mode, the scene's effects, and frame times.
-                                 The scene reloads when its file changes (an invalid edit shows its
-                                 errors and keeps the last good scene). --frames N exits after N frames,
-                                 --screenshot saves the last one, --stats prints frame work each second
-  sdfc bench [--quick] [--out DIR] [--only SECTIONS] [--no-plots] [--examples DIR]
-                                 measure what accuracy and scene size cost (docs/benchmarks.md): frame
-                                 time against ball count and fractal depth vs a hand-written seed-style
-                                 shader (frames), time against error over the march settings vs a
-                                 double-precision reference with its Pareto front (accuracy), interpreter
-                                 throughput vs native C++ (interp), compile time against graph size
-                                 (compile), and what bounds culling buys on a generated city (culled with
-                                 union tables, culled and written out, unculled) and on 1 to 1024
-                                 balls, culled vs unculled vs hand-written (culling), and physics step
-                                 time against ball count with and without collision with the scene,
-                                 with its scene queries per step (physics).
-                                 Writes CSV files, gnuplot PNG plots and summary.md into DIR
-                                 (default bench-out); progress goes to standard error. --only takes a
-                                 comma-separated list of the sections; --quick takes about 90 seconds
-                                 on 2 cores (llvmpipe), the full run about 15 minutes. Exit 4 when the
-                                 frames, accuracy or culling section cannot get an OpenGL context
-  sdfc catalogue [--markdown]    list the node kinds (--markdown: the table in spec/nodes.md)
-  sdfc schema                    print the JSON Schema of the scene format (spec/scene.schema.json)
-  sdfc --help | --version
-
-compile options:
-  --target T         glsl410 (default; OpenGL 4.1 core), glsl300es (WebGL2),
-                     vulkan450 (Vulkan GLSL; params in a std140 block, by default at set 0,
-                     binding 0),
-                     shadertoy (no uniforms: params become constants; with --full-shader a
-                     mainImage to paste into Shadertoy's Image tab)
-  -o, --output FILE  write the GLSL to FILE instead of standard output (every FILE of compile
-                     and render may be '-', standard output; SCENE may be '-', standard input;
-                     a failed write, e.g. a full disk, is an error)
-  --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)
-                     instead of the snippet that defines float sceneSDF(vec3 p) (and, for a
-                     scene with colour, vec3 sceneColor(vec3 p): spec/nodes.md, "Colour")
-  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON
-  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)
-  --set N, --binding N, --block NAME
-                     vulkan450: put the params' std140 block at descriptor set N (0 to 255, default
-                     0), binding N (0 to 65534, default 0; the union tables' texture takes the next
-                     binding) and call it NAME (an upper-case letter, then letters and digits;
-                     default SdfcParams); --uniforms then gives each member's std140 offset, size
-                     and array stride and the block's size
-  --vertex-shader FILE
-                     also write the full-screen vertex shader for the target (one triangle from
-                     gl_VertexID: draw 3 vertices with no vertex buffer); not for shadertoy
-  --html FILE        also write a self-contained web page that draws the scene with WebGL2 (the
-                     glsl300es full shader; drag to orbit, wheel to zoom, a slider per param with a
-                     range; add ?bare to its address to hide the panel)
-  --module FILE      also write an ES module with the WebGL2 shaders (no #version line), the
-                     uniform list and a uniforms object for three.js's RawShaderMaterial
-  --no-version       leave the #version line out of the output (for hosts that write their own,
-                     such as three.js's RawShaderMaterial); the code is validated with it
-  --no-opt           skip the optimization passes
-  --no-cull          emit every union child unconditionally and march rays to max_distance (no
-                     bounds culling or ray clipping; the render block's "cull": false does the same)
-  --no-tables        with culling, write out every union child instead of keeping 16 or more
-                     children of one shape as data walked by a loop (spec/nodes.md, "Union tables")
-  --table-data W     where that data lives: texture (default: the RGBA32F texture sdfc_tables,
-                     whose texels the --uniforms JSON carries, for the host to upload) or const
-                     (const arrays in the code: self-contained, but drivers limit constant data;
-                     Shadertoy output always uses const arrays)
-  --stats            print node counts before and after each pass, the scene's Lipschitz bound,
-                     its bounding box, how many unions are culled and how many children are in
-                     tables (to standard error)
-  --dump-ir          print the IR as text to standard output instead of the GLSL
-                     (the optimized IR; with --no-opt the lowered one)
-
-eval options:
-  --double           evaluate in double precision (the reference) instead of float (as GLSL)
-  --gradient         also print the gradient (exact, by dual numbers in double) and central
-                     differences beside it as a cross-check
-  --color            also print the colour of the surface nearest the point ("color R G B",
-                     linear RGB; the default grey where no colour reaches), as sceneColor
-                     computes it
-  --no-opt           evaluate the unoptimized IR
-  --no-cull          evaluate every union child (the value may differ only where culling keeps a
-                     bound: spec/nodes.md, "Culling")
-
-Exit codes:
-  0  success
-  1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...);
-     for check and fuzz: a comparison outside the tolerance policy; for bench: an --examples
-     folder without the example scenes, or an --out folder that cannot be written
-  2  bad usage: unknown command or option, missing or malformed argument (e.g. an eval
-     coordinate that is not a finite float)
-  3  internal error: a bug in sdfc (please report it with the scene), e.g. eval computing a
-     NaN or infinite distance
-  4  no OpenGL: check, fuzz, render and bench (frames, accuracy, culling) could not create a headless
-     OpenGL context, or view could not open a window
-
-The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.
-)";
 
 struct UsageError {
   std::string message;
@@ -454,8 +319,8 @@ int cmd_check(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   std::fprintf(stderr, "check: placing %zu points (near-surface ones by Newton steps on the exact gradient) ...\n", n);
-  Module m = optimize(lower_scene(scene));
-  PointSet pts = check_points(m, n, seed);
+  const CompileOutput compiled = compile_scene(scene, CompileOptions{}, "check");  // the glsl410 snippet users get
+  PointSet pts = check_points(compiled.module, n, seed);
   std::fprintf(stderr, "check: points placed in %.1f s; evaluating the shader on %s, the float interpreter and the "
                        "unoptimized IR, and the double reference ...\n",
                elapsed(), ctx->renderer().c_str());
@@ -463,7 +328,7 @@ int cmd_check(int argc, char** argv) {
               "%zu on repeat cell borders, %zu near the surface, %zu far\n",
               a.positional[0].c_str(), pts.points.size(), static_cast<unsigned long long>(seed), pts.origin_and_axes,
               pts.random, pts.planes, pts.cell_borders, pts.near_surface, pts.far);
-  gl::ShaderCheck r = gl::check_scene(*ctx, scene, pts.points);
+  gl::ShaderCheck r = gl::check_compiled(*ctx, compiled, pts.points);
   std::fprintf(stderr, "check: done in %.1f s\n", elapsed());
   std::printf("%s", r.text().c_str());
   std::printf("%s\n", r.ok()                      ? "check passed"
@@ -585,6 +450,14 @@ int cmd_render(int argc, char** argv) {
   } else {
     auto ctx = open_gl();
     if (!ctx) return 4;
+    const int max_steps = scene.render_settings.march.max_steps;
+    if (const int cut = gl::march_steps_before_cut(*ctx, out.loop_iterations, max_steps))
+      std::fprintf(stderr,
+                   "sdfc: warning: on %s a ray of more than %d of the march's %d steps may be cut short: each step's "
+                   "sceneSDF may take up to %s loop passes and llvmpipe ends a pixel's loops after 65535 in all, "
+                   "so such pixels may be wrong; render on a GPU or with --cpu (spec/tolerance.md, \"Renderer "
+                   "limits\")\n",
+                   ctx->renderer().c_str(), cut, max_steps, shortest_double(out.loop_iterations).c_str());
     gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
     if (world && world->settings().balls.param >= 0) {
       const std::string u = param_uniform_name(world->positions_param());
@@ -685,41 +558,254 @@ int cmd_bench(int argc, char** argv) {
   }
 }
 
+int cmd_catalogue(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
+  if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
+  std::fputs(a.has("--markdown") ? catalogue_markdown().c_str() : catalogue_text().c_str(), stdout);
+  return kExitOk;
+}
+
+int cmd_schema(int argc, char** argv) {
+  Args a = parse_args(argc, argv, 2, {}, {});
+  if (!a.positional.empty()) throw UsageError{"schema takes no arguments"};
+  std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
+  return kExitOk;
+}
+
+// The one list of commands: dispatch, the help text and the did-you-mean of an unknown command all
+// read it, so a command added here is documented and suggested with nothing else to keep in step.
+struct Command {
+  std::string_view name;
+  std::string_view synopsis;     // after "sdfc NAME "; a line after the first is a continuation
+  std::string_view description;  // lines, printed from column 33
+  std::string_view options;      // the "NAME options:" section of the help, or empty
+  int (*run)(int argc, char** argv);
+};
+
+const Command kCommands[] = {
+    {"compile",
+     "SCENE [options]",
+     "compile a scene to GLSL (validated by glslang)",
+     "  --target T         glsl410 (default; OpenGL 4.1 core), glsl300es (WebGL2),\n"
+     "                     vulkan450 (Vulkan GLSL; params in a std140 block, by default at set 0,\n"
+     "                     binding 0),\n"
+     "                     shadertoy (no uniforms: params become constants; with --full-shader a\n"
+     "                     mainImage to paste into Shadertoy's Image tab)\n"
+     "  -o, --output FILE  write the GLSL to FILE instead of standard output (every FILE of compile\n"
+     "                     and render may be '-', standard output; SCENE may be '-', standard input;\n"
+     "                     a failed write, e.g. a full disk, is an error)\n"
+     "  --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)\n"
+     "                     instead of the snippet that defines float sceneSDF(vec3 p) (and, for a\n"
+     "                     scene with colour, vec3 sceneColor(vec3 p): spec/nodes.md, \"Colour\")\n"
+     "  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON\n"
+     "  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)\n"
+     "  --set N, --binding N, --block NAME\n"
+     "                     vulkan450: put the params' std140 block at descriptor set N (0 to 255, default\n"
+     "                     0), binding N (0 to 65534, default 0; the union tables' texture takes the next\n"
+     "                     binding) and call it NAME (an upper-case letter, then letters and digits;\n"
+     "                     default SdfcParams); --uniforms then gives each member's std140 offset, size\n"
+     "                     and array stride and the block's size\n"
+     "  --vertex-shader FILE\n"
+     "                     also write the full-screen vertex shader for the target (one triangle from\n"
+     "                     gl_VertexID: draw 3 vertices with no vertex buffer); not for shadertoy\n"
+     "  --html FILE        also write a self-contained web page that draws the scene with WebGL2 (the\n"
+     "                     glsl300es full shader; drag to orbit, wheel to zoom, a slider per param with a\n"
+     "                     range; add ?bare to its address to hide the panel)\n"
+     "  --module FILE      also write an ES module with the WebGL2 shaders (no #version line), the\n"
+     "                     uniform list and a uniforms object for three.js's RawShaderMaterial\n"
+     "  --no-version       leave the #version line out of the output (for hosts that write their own,\n"
+     "                     such as three.js's RawShaderMaterial); the code is validated with it\n"
+     "  --no-opt           skip the optimization passes\n"
+     "  --no-cull          emit every union child unconditionally and march rays to max_distance (no\n"
+     "                     bounds culling or ray clipping; the render block's \"cull\": false does the same)\n"
+     "  --no-tables        with culling, write out every union child instead of keeping 16 or more\n"
+     "                     children of one shape as data walked by a loop (spec/nodes.md, \"Union tables\")\n"
+     "  --table-data W     where that data lives: texture (default: the RGBA32F texture sdfc_tables,\n"
+     "                     whose texels the --uniforms JSON carries, for the host to upload) or const\n"
+     "                     (const arrays in the code: self-contained, but drivers limit constant data;\n"
+     "                     Shadertoy output always uses const arrays)\n"
+     "  --stats            print node counts before and after each pass, the scene's Lipschitz bound,\n"
+     "                     its bounding box, how many unions are culled and how many children are in\n"
+     "                     tables (to standard error)\n"
+     "  --dump-ir          print the IR as text to standard output instead of the GLSL\n"
+     "                     (the optimized IR; with --no-opt the lowered one)\n",
+     cmd_compile},
+    {"eval",
+     "SCENE X Y Z [options]",
+     "evaluate the scene's distance at a point on the CPU; each coordinate\n"
+     "a finite float (a magnitude of at most 3.4028235e38), else exit 2;\n"
+     "a NaN or infinite result is reported as an internal error, exit 3",
+     "  --double           evaluate in double precision (the reference) instead of float (as GLSL)\n"
+     "  --gradient         also print the gradient (exact, by dual numbers in double) and central\n"
+     "                     differences beside it as a cross-check\n"
+     "  --color            also print the colour of the surface nearest the point (\"color R G B\",\n"
+     "                     linear RGB; the default grey where no colour reaches), as sceneColor\n"
+     "                     computes it\n"
+     "  --no-opt           evaluate the unoptimized IR\n"
+     "  --no-cull          evaluate every union child (the value may differ only where culling keeps a\n"
+     "                     bound: spec/nodes.md, \"Culling\")\n",
+     cmd_eval},
+    {"check",
+     "SCENE [--points N] [--seed S]",
+     "run the generated GLSL on headless OpenGL (EGL) and hold it, the\n"
+     "float interpreter and the unoptimized IR against the double-precision\n"
+     "interpreter on N points (default 200000); exit 0 within the tolerance\n"
+     "policy (spec/tolerance.md), 1 outside it or where the renderer cannot\n"
+     "run the shader (llvmpipe's 65535 loop passes per point); progress on\n"
+     "standard error",
+     "",
+     cmd_check},
+    {"fuzz",
+     "[--graphs N] [--seed S] [--points P] [--no-shrink]",
+     "generate N random scenes (default 100; seeds S, S+1, ...) covering every\n"
+     "node kind, and check each as `check` does on P points (default 2000);\n"
+     "on a failure, shrink the scene to a minimal one that still fails, print\n"
+     "it as JSON, and exit 1; progress on standard error. A scene whose\n"
+     "shader llvmpipe cannot run (its loop limit) is drawn again from a\n"
+     "seed derived from its own",
+     "",
+     cmd_fuzz},
+    {"render",
+     "SCENE -o OUT.png [--width W] [--height H] [--heatmap] [--cpu] [--stats]\n"
+     "                    [--time T] [--seed S] [--no-cull]",
+     "render the scene's full shader headless (EGL; default 640x480) with its\n"
+     "render block's camera, shading and effects; --heatmap draws march steps\n"
+     "per pixel; --cpu renders the same image with the float interpreter;\n"
+     "--time simulates the scene's physics block up to T seconds (seed S,\n"
+     "default 1) and draws the bodies where they are then; --stats also\n"
+     "prints \"physics: none\" or the bodies, steps, contacts and scene\n"
+     "queries; --no-cull draws without bounds culling and ray clipping",
+     "",
+     cmd_render},
+    {"simulate",
+     "SCENE --steps N [--seed S] [--impulse-every K] [--stats]",
+     "run the scene's physics alone for N fixed steps (a random impulse on\n"
+     "every ball at step 0, and every K steps if K > 0; seed S, default 1)\n"
+     "and print the final body positions and velocities as JSON (17\n"
+     "significant digits: the same scene, steps and seed print the same\n"
+     "bytes); --stats prints to stderr the contacts, resets and, with\n"
+     "physics.collide_with_scene, the scene queries per step",
+     "",
+     cmd_simulate},
+    {"view",
+     "SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]",
+     "open the scene in a window (GLFW, OpenGL 4.1): orbit with the left mouse\n"
+     "button, zoom with the wheel, fly with WASD (Q/E down/up, shift faster),\n"
+     "R resets the camera, Esc quits; a panel with every param, the march\n"
+     "settings, shaded or heat-map mode, the scene's effects, and frame times.\n"
+     "The scene reloads when its file changes (an invalid edit shows its\n"
+     "errors and keeps the last good scene). --frames N exits after N frames,\n"
+     "--screenshot saves the last one, --stats prints frame work each second",
+     "",
+     cmd_view},
+    {"bench",
+     "[--quick] [--out DIR] [--only SECTIONS] [--no-plots] [--examples DIR]",
+     "measure what accuracy and scene size cost (docs/benchmarks.md): frame\n"
+     "time against ball count and fractal depth vs a hand-written seed-style\n"
+     "shader (frames), time against error over the march settings vs a\n"
+     "double-precision reference with its Pareto front (accuracy), interpreter\n"
+     "throughput vs native C++ (interp), compile time against graph size\n"
+     "(compile), and what bounds culling buys on a generated city (culled with\n"
+     "union tables, culled and written out, unculled) and on 1 to 1024\n"
+     "balls, culled vs unculled vs hand-written (culling), and physics step\n"
+     "time against ball count with and without collision with the scene,\n"
+     "with its scene queries per step (physics).\n"
+     "Writes CSV files, gnuplot PNG plots and summary.md into DIR\n"
+     "(default bench-out); progress goes to standard error. --only takes a\n"
+     "comma-separated list of the sections; --quick takes about 90 seconds\n"
+     "on 2 cores (llvmpipe), the full run about 15 minutes. Exit 4 when the\n"
+     "frames, accuracy or culling section cannot get an OpenGL context",
+     "",
+     cmd_bench},
+    {"catalogue",
+     "[--markdown]",
+     "list the node kinds (--markdown: the table in spec/nodes.md)",
+     "",
+     cmd_catalogue},
+    {"schema",
+     "",
+     "print the JSON Schema of the scene format (spec/scene.schema.json)",
+     "",
+     cmd_schema},
+};
+
+constexpr std::string_view kHelpTitle = "sdfc - compiles signed-distance-field scenes (JSON node graphs) to GLSL\n";
+constexpr std::string_view kExitCodes =
+    "Exit codes:\n"
+    "  0  success\n"
+    "  1  bad input: the scene is invalid (diagnostics on standard error as FILE:/json/pointer: error: ...);\n"
+    "     for check and fuzz: a comparison outside the tolerance policy; for bench: an --examples\n"
+    "     folder without the example scenes, or an --out folder that cannot be written\n"
+    "  2  bad usage: unknown command or option, missing or malformed argument (e.g. an eval\n"
+    "     coordinate that is not a finite float)\n"
+    "  3  internal error: a bug in sdfc (please report it with the scene), e.g. eval computing a\n"
+    "     NaN or infinite distance\n"
+    "  4  no OpenGL: check, fuzz, render and bench (frames, accuracy, culling) could not create a headless\n"
+    "     OpenGL context, or view could not open a window\n";
+constexpr std::string_view kHelpFooter = "The scene format is documented in spec/scene-format.md; node kinds in spec/nodes.md.\n";
+
+// One command's lines of the usage list: its synopsis, then its description from column 33 (on the
+// synopsis's last line when that leaves room).
+std::string usage_lines(const Command& c) {
+  constexpr std::size_t kColumn = 33;
+  std::string out = "  sdfc " + std::string(c.name) + (c.synopsis.empty() ? "" : " ") + std::string(c.synopsis);
+  std::size_t line_start = out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1;
+  std::string_view rest = c.description;
+  bool first = true;
+  while (!rest.empty()) {
+    const std::size_t nl = rest.find('\n');
+    const std::string_view line = rest.substr(0, nl);
+    if (first && out.size() - line_start + 2 <= kColumn) out += std::string(kColumn - (out.size() - line_start), ' ');
+    else out += "\n" + std::string(kColumn, ' ');
+    out += line;
+    first = false;
+    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+  }
+  return out + "\n";
+}
+
+// `sdfc --help`: every command, every options section, the exit codes. `sdfc COMMAND --help`: that
+// command's usage and options, and the exit codes.
+std::string help_text(const Command* only) {
+  std::string out = std::string(kHelpTitle) + "\nUsage:\n";
+  for (const Command& c : kCommands)
+    if (!only || only == &c) out += usage_lines(c);
+  if (!only) out += "  sdfc --help | --version\n";
+  for (const Command& c : kCommands)
+    if ((!only || only == &c) && !c.options.empty()) out += "\n" + std::string(c.name) + " options:\n" + std::string(c.options);
+  out += "\n" + std::string(kExitCodes) + "\n" + std::string(kHelpFooter);
+  if (only) out += "'sdfc --help' lists every command.\n";
+  return out;
+}
+
+const Command* find_command(std::string_view name) {
+  for (const Command& c : kCommands)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
-  // `sdfc COMMAND --help` too: one help text covers every command.
-  bool help_anywhere = false;
-  for (int i = 2; i < argc; ++i) help_anywhere |= std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0;
-  if (cmd == "--help" || cmd == "-h" || cmd == "help" || help_anywhere) {
-    std::fputs(kHelp, stdout);
+  // Help: `sdfc --help` (and `sdfc help`) for everything; `sdfc help COMMAND` and `sdfc COMMAND --help`
+  // for one command. An unknown COMMAND gets the did-you-mean below either way.
+  bool help = cmd == "--help" || cmd == "-h" || cmd == "help";
+  if (cmd == "help" && argc > 2) cmd = argv[2];
+  else
+    for (int i = 2; i < argc; ++i) help |= std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0;
+  const Command* command = find_command(cmd);
+  if (help && (command || cmd == "help" || cmd == "--help" || cmd == "-h")) {
+    std::fputs(help_text(command).c_str(), stdout);
     return kExitOk;
   }
   if (cmd == "--version") {
     std::printf("sdfc %s\n", SDFC_VERSION);
     return kExitOk;
   }
-  if (cmd == "compile") return cmd_compile(argc, argv);
-  if (cmd == "eval") return cmd_eval(argc, argv);
-  if (cmd == "check") return cmd_check(argc, argv);
-  if (cmd == "fuzz") return cmd_fuzz(argc, argv);
-  if (cmd == "render") return cmd_render(argc, argv);
-  if (cmd == "view") return cmd_view(argc, argv);
-  if (cmd == "simulate") return cmd_simulate(argc, argv);
-  if (cmd == "bench") return cmd_bench(argc, argv);
-  if (cmd == "catalogue") {
-    Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
-    if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
-    std::fputs(a.has("--markdown") ? catalogue_markdown().c_str() : catalogue_text().c_str(), stdout);
-    return kExitOk;
-  }
-  if (cmd == "schema") {
-    Args a = parse_args(argc, argv, 2, {}, {});
-    if (!a.positional.empty()) throw UsageError{"schema takes no arguments"};
-    std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
-    return kExitOk;
-  }
-  std::string hint = did_you_mean(cmd, {"compile", "eval", "check", "fuzz", "render", "simulate", "view", "bench", "catalogue", "schema"});
+  if (command) return command->run(argc, argv);
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) names.emplace_back(c.name);
+  std::string hint = did_you_mean(cmd, names);
   return usage_error("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 

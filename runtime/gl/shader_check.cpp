@@ -5,6 +5,10 @@
 #include "check/shrink.h"
 #include "driver.h"
 #include "eval/eval.h"
+#include "gl/distance_evaluator.h"
+
+#include <cmath>
+#include <optional>
 #include "support/float_format.h"
 
 namespace sdfc::gl {
@@ -22,12 +26,20 @@ std::vector<double> evaluate_float(const Module& m, const std::vector<glm::dvec3
 }  // namespace
 
 bool renderer_runs_loops(const HeadlessContext& ctx, double loop_iterations) {
-  return loop_iterations <= kLlvmpipeLoopLimit || ctx.renderer().find("llvmpipe") == std::string::npos;
+  return loop_iterations <= kLlvmpipeLoopLimit || !ctx.is_llvmpipe();
+}
+
+int march_steps_before_cut(const HeadlessContext& ctx, double loop_iterations, int max_steps) {
+  if (!ctx.is_llvmpipe()) return 0;
+  const double steps = std::floor(kLlvmpipeLoopLimit / (loop_iterations + 1.0));
+  return steps < max_steps ? static_cast<int>(steps) : 0;
 }
 
 ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points) {
-  CompileOptions options;  // glsl410 snippet: exactly what users get
-  CompileOutput compiled = compile_scene(scene, options, "check");
+  return check_compiled(ctx, compile_scene(scene, CompileOptions{}, "check"), points);
+}
+
+ShaderCheck check_compiled(HeadlessContext& ctx, const CompileOutput& compiled, const std::vector<glm::dvec3>& points) {
   std::vector<glm::vec3> fpts;
   fpts.reserve(points.size());
   for (const auto& p : points) fpts.push_back(glm::vec3(p));
@@ -71,15 +83,29 @@ std::string ShaderCheck::text() const {
 
 namespace {
 
-// "" when the scene passes; otherwise what failed. Invalid scenes (a shrink candidate) count as passing.
-std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, std::size_t points, std::uint64_t seed) {
+// The scene compiled for the check, or null (with why in *failure) when the compiler throws; null
+// and no failure for a scene validation rejects (a shrink candidate), its diagnostics in *rejected.
+std::optional<CompileOutput> compiled_for_check(const nlohmann::json& scene_json, std::string* failure,
+                                                std::string* rejected = nullptr) {
   DiagnosticSink sink("fuzz.json");
   Scene scene;
-  if (!load_scene_text(scene_json.dump(), sink, scene)) return "";
+  if (!load_scene_text(scene_json.dump(), sink, scene)) {
+    if (rejected) *rejected = sink.format_all();
+    return std::nullopt;
+  }
   try {
-    Module m = optimize(lower_scene(scene));
-    PointSet pts = check_points(m, points, seed);
-    ShaderCheck r = check_scene(ctx, scene, pts.points);
+    return compile_scene(scene, CompileOptions{}, "check");
+  } catch (const std::exception& e) {
+    *failure = std::string("exception: ") + e.what();
+    return std::nullopt;
+  }
+}
+
+// "" when the compiled scene passes; otherwise what failed.
+std::string failure_of(HeadlessContext& ctx, const CompileOutput& compiled, std::size_t points, std::uint64_t seed) {
+  try {
+    PointSet pts = check_points(compiled.module, points, seed);
+    ShaderCheck r = check_compiled(ctx, compiled, pts.points);
     for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
       if (!d->ok()) return d->tested_name + " outside the budget\n" + d->summary();
     for (const ColourReport* c : {&r.shader_colours, &r.float_colours})
@@ -89,6 +115,13 @@ std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, s
     return std::string("exception: ") + e.what();
   }
   return "";
+}
+
+// The same for a scene as JSON. Invalid scenes (a shrink candidate) count as passing.
+std::string failure_of(HeadlessContext& ctx, const nlohmann::json& scene_json, std::size_t points, std::uint64_t seed) {
+  std::string failure;
+  std::optional<CompileOutput> compiled = compiled_for_check(scene_json, &failure);
+  return compiled ? failure_of(ctx, *compiled, points, seed) : failure;
 }
 
 // The first words of a failure: the comparison (or "exception"), so shrinking keeps the same kind.
@@ -106,19 +139,19 @@ FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t poi
   // A graph whose shader needs more loop passes per point than the renderer runs (nested instances
   // of long arrays: 29 x 34 x 56 copies at seed 40811) cannot be checked on it: draw again, from
   // seeds derived from this one, so that every graph reported was checked.
+  // Each graph is compiled once: the draw reads its loop bound, the check runs it.
+  std::optional<CompileOutput> compiled;
+  std::string failure;
   for (std::uint64_t attempt = 0;; ++attempt) {
     out.scene = random_scene(seed + attempt * 0x9e3779b97f4a7c15ull, options);
-    if (attempt == 15) break;  // the check below then says why it could not run the shader
-    DiagnosticSink sink("fuzz.json");
-    Scene scene;
-    if (!load_scene_text(out.scene.dump(), sink, scene)) break;  // the check reports it
-    try {
-      if (renderer_runs_loops(ctx, compile_scene(scene, CompileOptions{}, "fuzz").loop_iterations)) break;
-    } catch (const std::exception&) {
-      break;  // the check below reports it
-    }
+    std::string rejected;
+    compiled = compiled_for_check(out.scene, &failure, &rejected);
+    // The generator draws valid scenes only: one that validation rejects is a defect of ours.
+    if (!compiled && failure.empty()) failure = "exception: internal error: the generator made an invalid scene:\n" + rejected;
+    // Past 16 draws the check below says why it could not run the shader.
+    if (!compiled || attempt == 15 || renderer_runs_loops(ctx, compiled->loop_iterations)) break;
   }
-  out.failure = failure_of(ctx, out.scene, points, seed);
+  out.failure = compiled ? failure_of(ctx, *compiled, points, seed) : failure;
   out.ok = out.failure.empty();
   // A shader the renderer cannot run is not a defect to shrink (and a smaller graph runs).
   if (!out.ok && shrink && out.failure.rfind("not run: ", 0) != 0) {

@@ -5,7 +5,8 @@
 #include <vector>
 
 #include "check/differential.h"
-#include "gl/headless_gl.h"
+#include "driver.h"
+#include "gl/context.h"
 #include "scene/scene.h"
 
 namespace sdfc::gl {
@@ -30,9 +31,17 @@ struct ShaderCheck {
 // loop_iterations against llvmpipe's limit; other drivers have none that we know of).
 bool renderer_runs_loops(const HeadlessContext& ctx, double loop_iterations);
 
+// A full shader on llvmpipe: each march step calls sceneSDF (up to `loop_iterations` passes) and is a
+// pass of the march's own loop, so a ray of more than floor(65535 / (loop_iterations + 1)) steps
+// passes the limit and is cut short (with shadows or occlusion, sooner). That step count when it is
+// below `max_steps`, else 0 (no ray is cut by its march; always 0 off llvmpipe).
+int march_steps_before_cut(const HeadlessContext& ctx, double loop_iterations, int max_steps);
+
 // The reference is the optimized IR in double. Throws InternalError when glslang or the driver
 // rejects the generated code.
 ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points);
+// The same for a scene already compiled with the default options (the glsl410 snippet: what users get).
+ShaderCheck check_compiled(HeadlessContext& ctx, const CompileOutput& compiled, const std::vector<glm::dvec3>& points);
 
 // One random graph through the whole check: points from check_points(seed), all three comparisons.
 // A failure (a comparison outside the budget, or an internal error) is shrunk to a minimal scene

@@ -8,7 +8,9 @@
 #include "check/differential.h"
 #include "driver.h"
 #include "eval/eval.h"
-#include "gl/headless_gl.h"
+#include "gl/context.h"
+#include "gl/distance_evaluator.h"
+#include "gl/image_renderer.h"
 #include "gl/shader_check.h"
 
 namespace sdfc::test {
