@@ -44,7 +44,7 @@ std::string numbered(const std::string& source) {
   return out.str();
 }
 
-GLuint compile_shader(GLenum stage, const std::string& source) {
+GLuint compile_shader(GLenum stage, const std::string& source, bool list_source) {
   GLuint shader = glCreateShader(stage);
   if (shader == 0) throw std::runtime_error("sdfc::gl: glCreateShader failed: " + gl_error_name(glGetError()));
   const char* text = source.c_str();
@@ -60,7 +60,7 @@ GLuint compile_shader(GLenum stage, const std::string& source) {
   glDeleteShader(shader);
   // Drivers number lines from the #version line, so the listing is numbered the same way.
   throw std::runtime_error(std::string("sdfc::gl: ") + (stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
-                           " shader failed to compile:\n" + log + "\nsource:\n" + numbered(source));
+                           " shader failed to compile:\n" + log + (list_source ? "\nsource:\n" + numbered(source) : std::string()));
 }
 
 }  // namespace
@@ -103,12 +103,12 @@ std::string framebuffer_status_name(GLenum status) {
 // GLSL ES 3.00 fragment shader (glsl300es and Shadertoy output) gets the ES one: a program cannot
 // mix ES and desktop shaders, and an OpenGL 4.3+ context compiles ES 3.00 (ARB_ES3_compatibility).
 // Throws with the info log and the numbered fragment source when compiling or linking fails.
-GLuint link_full_screen_program(const std::string& fragment_source) {
+GLuint link_full_screen_program(const std::string& fragment_source, bool list_source) {
   const bool es = fragment_source.rfind("#version 300 es", 0) == 0;
-  GLuint vs = compile_shader(GL_VERTEX_SHADER, fullscreen_vertex_shader(es ? Target::Glsl300es : Target::Glsl410));
+  GLuint vs = compile_shader(GL_VERTEX_SHADER, fullscreen_vertex_shader(es ? Target::Glsl300es : Target::Glsl410), true);
   GLuint fs = 0;
   try {
-    fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source);
+    fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source, list_source);
   } catch (...) {
     glDeleteShader(vs);
     throw;
@@ -129,7 +129,8 @@ GLuint link_full_screen_program(const std::string& fragment_source) {
     glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
     log.resize(std::strlen(log.c_str()));
     glDeleteProgram(program);
-    throw std::runtime_error("sdfc::gl: program failed to link:\n" + log + "\nfragment source:\n" + numbered(fragment_source));
+    throw std::runtime_error("sdfc::gl: program failed to link:\n" + log +
+                             (list_source ? "\nfragment source:\n" + numbered(fragment_source) : std::string()));
   }
   return program;
 }

@@ -20,8 +20,9 @@ std::string framebuffer_status_name(unsigned status);
 
 // The full-screen-triangle vertex shader that `sdfc compile --vertex-shader` writes (driver.h),
 // linked with `fragment_source`; a "#version 300 es" fragment shader gets the ES one. Throws
-// std::runtime_error with the info log and the numbered source when compiling or linking fails.
-unsigned link_full_screen_program(const std::string& fragment_source);
+// std::runtime_error with the info log (and, with `list_source`, the numbered source) when compiling
+// or linking fails.
+unsigned link_full_screen_program(const std::string& fragment_source, bool list_source = true);
 
 // Floats per entry of a uniform of this type (1 for "int"); std::invalid_argument for the union
 // tables' texture (uploaded with the program) and for a type the runtime cannot set.

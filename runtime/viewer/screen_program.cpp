@@ -1,5 +1,6 @@
 #include "viewer/screen_program.h"
 #include "glsl/emit.h"
+#include "gl/gl_calls.h"
 #include "gl/table_texture.h"
 #include "driver.h"
 
@@ -10,58 +11,14 @@
 
 namespace sdfc::viewer {
 
-namespace {
-
-
-std::string info_log(GLuint object, bool program) {
-  GLint length = 0;
-  if (program) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
-  else glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
-  std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
-  if (program) glGetProgramInfoLog(object, length, nullptr, log.data());
-  else glGetShaderInfoLog(object, length, nullptr, log.data());
-  log.resize(log.find('\0') == std::string::npos ? log.size() : log.find('\0'));
-  return log;
-}
-
-GLuint compile_shader(GLenum kind, const std::string& source, std::string* error) {
-  GLuint shader = glCreateShader(kind);
-  const char* text = source.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok == GL_TRUE) return shader;
-  *error = std::string(kind == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader rejected by the GL driver:\n" +
-           info_log(shader, false);
-  glDeleteShader(shader);
-  return 0;
-}
-
-}  // namespace
-
 std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, std::string* error) {
   auto start = std::chrono::steady_clock::now();
-  GLuint vs = compile_shader(GL_VERTEX_SHADER, fullscreen_vertex_shader(Target::Glsl410), error);
-  if (!vs) return nullptr;
-  GLuint fs = compile_shader(GL_FRAGMENT_SHADER, scene.glsl, error);
-  if (!fs) {
-    glDeleteShader(vs);
-    return nullptr;
-  }
   std::unique_ptr<ScreenProgram> p(new ScreenProgram);
-  p->program_ = glCreateProgram();
-  glAttachShader(p->program_, vs);
-  glAttachShader(p->program_, fs);
-  glLinkProgram(p->program_);
-  glDetachShader(p->program_, vs);
-  glDetachShader(p->program_, fs);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(p->program_, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    *error = "the GL driver could not link the shader:\n" + info_log(p->program_, true);
+  try {
+    // The panel shows the driver's log; the shader itself is one `sdfc compile --full-shader` away.
+    p->program_ = gl::link_full_screen_program(scene.glsl, /*list_source=*/false);
+  } catch (const std::exception& e) {
+    *error = std::string("the GL driver rejected the shader: ") + e.what();
     return nullptr;
   }
   glGenVertexArrays(1, &p->vertex_array_);
