@@ -66,9 +66,11 @@ struct BallRow {
   int count = 0;
   Sample culled, unculled, seed;
   double steps = 0, evaluations = 0, diff_seed = 0, diff_unculled = 0;
-  // On llvmpipe: the march steps past which the unculled and hand-written shaders, which loop over
-  // every ball at every step, pass the renderer's loop limit and end the ray (0: none; gl/shader_check.h).
-  int cut_after_steps = 0;
+  // On llvmpipe, the unculled and hand-written shaders loop over every ball in every sceneSDF call,
+  // and a pixel's loops end after so many calls (gl/shader_check.h; 0: no limit): the share of the
+  // CPU twin's pixels that make more calls (march, normals) is cut short there.
+  int cut_after_calls = 0;
+  double cut_share = 0;
 };
 
 Scene city_scene(int count) {
@@ -307,12 +309,22 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     row.culled = t[0];
     row.unculled = t[1];
     row.seed = t[2];
-    // n passes of the loop over the balls and its failing test, at every step.
-    row.cut_after_steps = gl::march_steps_before_cut(ctx, n + 1.0, balls.render_settings.march.max_steps);
     std::vector<std::vector<double>> overrides(balls.params.size());
     overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
     render::CpuRenderStats stats;
-    render::render_cpu(balls_module, balls.render_settings, RenderMode::Shaded, count_size, count_size, &stats, 0, overrides);
+    render::CpuRenderOptions cpu_options;
+    cpu_options.param_overrides = overrides;
+    std::vector<render::PixelGeometry> geometry;
+    cpu_options.geometry = &geometry;
+    render::render_cpu(balls_module, balls.render_settings, RenderMode::Shaded, count_size, count_size, cpu_options, &stats);
+    // n passes of the loop over the balls and its failing test, in every call.
+    const double calls = gl::sdf_calls_before_cut(ctx, n + 1.0);
+    if (std::isfinite(calls)) {
+      row.cut_after_calls = static_cast<int>(calls);
+      std::size_t cut = 0;
+      for (const render::PixelGeometry& g : geometry) cut += g.evaluations > calls;
+      row.cut_share = static_cast<double>(cut) / static_cast<double>(geometry.size());
+    }
     row.steps = stats.mean_steps;
     row.evaluations = stats.evaluations / (double(count_size) * count_size);
     ball_rows.push_back(row);
@@ -355,14 +367,15 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
                  {"balls", "culled_ms", "culled_min_ms", "culled_max_ms", "unculled_ms", "unculled_min_ms", "unculled_max_ms",
                   "handwritten_ms", "handwritten_min_ms", "handwritten_max_ms", "runs", "unculled_over_culled",
                   "handwritten_over_culled", "steps_per_pixel", "evaluations_per_pixel", "ns_per_evaluation",
-                  "difference_vs_handwritten", "difference_vs_unculled", "llvmpipe_cut_after_steps"});
+                  "difference_vs_handwritten", "difference_vs_unculled", "llvmpipe_cut_after_calls",
+                  "llvmpipe_cut_pixels"});
   for (const BallRow& r : ball_rows) {
     double ns = r.evaluations > 0 ? r.culled.median / (r.evaluations * ball_size * ball_size) * 1e9 : 0;
     bcsv.row({std::to_string(r.count), ms(r.culled.median, 6), ms(r.culled.min, 6), ms(r.culled.max, 6), ms(r.unculled.median, 6),
               ms(r.unculled.min, 6), ms(r.unculled.max, 6), ms(r.seed.median, 6), ms(r.seed.min, 6), ms(r.seed.max, 6),
               std::to_string(r.culled.runs), ratio(r.unculled.median, r.culled.median), ratio(r.seed.median, r.culled.median),
               num(r.steps, 4), num(r.evaluations, 4), num(ns, 4), num(r.diff_seed, 3), num(r.diff_unculled, 3),
-              std::to_string(r.cut_after_steps)});
+              std::to_string(r.cut_after_calls), num(r.cut_share, 3)});
   }
 
   // --- summary ---
@@ -434,21 +447,24 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     if (r.count == 256) b256 = &r;
     if (r.count == 1024) b1024 = &r;
     double ns = r.evaluations > 0 ? r.culled.median / (r.evaluations * ball_size * ball_size) * 1e9 : 0;
-    md << "| " << r.count << (r.cut_after_steps ? " ‡" : "") << " | " << ms(r.culled.median) << " (" << ms(r.culled.min, 3) << "–" << ms(r.culled.max, 3) << ") | "
+    md << "| " << r.count << (r.cut_share > 0 ? " ‡" : "") << " | " << ms(r.culled.median) << " (" << ms(r.culled.min, 3) << "–" << ms(r.culled.max, 3) << ") | "
        << ms(r.unculled.median) << " | " << ms(r.seed.median) << " | " << x_ratio(r.unculled.median, r.culled.median) << " | "
        << x_ratio(r.seed.median, r.culled.median) << " | " << num(r.steps, 3) << " | " << num(r.evaluations, 3) << " | "
        << num(ns, 3) << " | " << num(r.diff_seed * 100, 2) << "% |\n";
   }
   md << "\n";
+  std::string cut_rows;
   for (const BallRow& r : ball_rows)
-    if (r.cut_after_steps) {
-      md << "‡ " << ctx.renderer() << " ends a pixel's loops after 65,535 passes in all (spec/tolerance.md, \"Renderer "
-            "limits\"), and the unculled and hand-written shaders loop over every ball at every step: from "
-         << r.count << " balls on, a ray of more than " << r.cut_after_steps << " of the march's "
-         << balls.render_settings.march.max_steps << " steps is cut short in those two, so their frames are faster, and "
-            "their images differ, for that reason.\n\n";
-      break;
-    }
+    if (r.cut_share > 0)
+      cut_rows += std::string(cut_rows.empty() ? "" : "; ") + "at " + std::to_string(r.count) + " balls " +
+                  num(r.cut_share * 100, 2) + "% of its pixels make more than " + std::to_string(r.cut_after_calls);
+  if (!cut_rows.empty())
+    md << "‡ " << ctx.renderer() << " ends a pixel's loops after " << num(kLlvmpipeLoopLimit, 6)
+       << " passes in all (spec/tolerance.md, \"Renderer limits\"), and the unculled and hand-written shaders loop "
+          "over every ball in every sceneSDF call, so a pixel that makes too many calls is cut short in those two: "
+       << cut_rows
+       << " (the CPU twin's count, march and normals). Their frames there are faster, and their images differ, for "
+          "that reason (on at least those pixels: llvmpipe runs pixels in batches that share the count).\n\n";
   if (b40 && b256)
     md << "- 256 balls culled: " << ms(b256->culled.median, 4) << " ms, " << x_ratio(b256->culled.median, b40->seed.median)
        << " the hand-written shader's 40 balls (" << ms(b40->seed.median, 4) << " ms; target at most 1x).\n";

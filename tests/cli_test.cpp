@@ -61,7 +61,7 @@ TEST_CASE("COMMAND --help prints that command's help and exits 0") {
   std::vector<std::string> commands;
   for (std::size_t at = all.find("\n  sdfc "); at != std::string::npos; at = all.find("\n  sdfc ", at + 1)) {
     const std::string name = all.substr(at + 8, all.find_first_of(" \n", at + 8) - (at + 8));
-    if (name != "--help") commands.push_back(name);
+    if (name != "--help" && name != "help") commands.push_back(name);
   }
   CHECK(commands.size() == 10);
   for (const std::string& name : commands) {

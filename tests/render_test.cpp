@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "render/cpu_renderer.h"
 #include "support/gl_fixture.h"
 #include "support/test_util.h"
@@ -377,23 +379,28 @@ TEST_CASE("a param animated by time draws at --time T what its value at T draws"
 }
 
 TEST_CASE("render warns where llvmpipe's loop limit may cut rays short and only there") {
-  // 1,024 instances unculled: up to 1,024 loop passes per sceneSDF call, so on llvmpipe (65,535
-  // passes per pixel in all) a ray of more than 63 steps passes the limit (spec/tolerance.md).
+  // 1,024 instances unculled: up to 1,025 loop passes per sceneSDF call (the failing test included),
+  // so on llvmpipe (65,535 passes per pixel in all) a ray of more than 63 steps passes the limit
+  // (spec/tolerance.md).
   nlohmann::json positions = nlohmann::json::array();
   for (int i = 0; i < 1024; ++i) positions.push_back({(i % 32) * 0.5 - 8, 0, (i / 32) * 0.5 - 8});
   nlohmann::json scene = {{"version", 1},
                           {"params", {{"spots", {{"type", "vec3_array"}, {"max_count", 1024}, {"default", positions}}}}},
                           {"root", {{"op", "instances"}, {"positions", "spots"}, {"child", {{"op", "sphere"}, {"radius", 0.2}}}}}};
-  const std::string heavy = (std::filesystem::temp_directory_path() / "sdfc-loop-limit.json").string();
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("sdfc-loop-limit-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string heavy = (dir / "heavy.json").string();
   std::ofstream(heavy) << scene.dump();
   const bool llvmpipe = gl_context().is_llvmpipe();
   RunResult r = run_sdfc("render " + heavy + " --no-cull -o " + heavy + ".png --width 8 --height 8");
   INFO(r.err);
   CHECK(r.exit_code == 0);
-  CHECK((r.err.find("a ray of more than 63 of the march's 256 steps may be cut short") != std::string::npos) == llvmpipe);
+  CHECK((r.err.find("whose ray takes more than 63 of the march's 256 steps") != std::string::npos) == llvmpipe);
   // A light scene: no warning on any renderer.
   RunResult light = run_sdfc("render " + source_dir() + "/examples/bouncy_balls.json -o " + heavy + ".light.png --width 8 --height 8");
   INFO(light.err);
   CHECK(light.exit_code == 0);
   CHECK(light.err.find("cut short") == std::string::npos);
+  std::filesystem::remove_all(dir);
 }

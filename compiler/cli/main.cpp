@@ -453,11 +453,13 @@ int cmd_render(int argc, char** argv) {
     const int max_steps = scene.render_settings.march.max_steps;
     if (const int cut = gl::march_steps_before_cut(*ctx, out.loop_iterations, max_steps))
       std::fprintf(stderr,
-                   "sdfc: warning: on %s a ray of more than %d of the march's %d steps may be cut short: each step's "
-                   "sceneSDF may take up to %s loop passes and llvmpipe ends a pixel's loops after 65535 in all, "
-                   "so such pixels may be wrong; render on a GPU or with --cpu (spec/tolerance.md, \"Renderer "
+                   "sdfc: warning: on %s a pixel whose ray takes more than %d of the march's %d steps (fewer with "
+                   "normals, shadows or occlusion, or beside a longer ray: llvmpipe runs pixels in batches) may be cut "
+                   "short: each sceneSDF call may take up to %s loop passes and llvmpipe ends a pixel's loops after %s "
+                   "in all, so such pixels may be wrong; render on a GPU or with --cpu (spec/tolerance.md, \"Renderer "
                    "limits\")\n",
-                   ctx->renderer().c_str(), cut, max_steps, shortest_double(out.loop_iterations).c_str());
+                   ctx->renderer().c_str(), cut, max_steps, shortest_double(out.loop_iterations).c_str(),
+                   shortest_double(kLlvmpipeLoopLimit).c_str());
     gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
     if (world && world->settings().balls.param >= 0) {
       const std::string u = param_uniform_name(world->positions_param());
@@ -770,7 +772,7 @@ std::string help_text(const Command* only) {
   std::string out = std::string(kHelpTitle) + "\nUsage:\n";
   for (const Command& c : kCommands)
     if (!only || only == &c) out += usage_lines(c);
-  if (!only) out += "  sdfc --help | --version\n";
+  if (!only) out += "  sdfc --help | --version\n  sdfc help COMMAND              one command's help (also: sdfc COMMAND --help)\n";
   for (const Command& c : kCommands)
     if ((!only || only == &c) && !c.options.empty()) out += "\n" + std::string(c.name) + " options:\n" + std::string(c.options);
   out += "\n" + std::string(kExitCodes) + "\n" + std::string(kHelpFooter);
@@ -787,10 +789,10 @@ const Command* find_command(std::string_view name) {
 int run(int argc, char** argv) {
   if (argc < 2) return usage_error("no command given");
   std::string cmd = argv[1];
-  // Help: `sdfc --help` (and `sdfc help`) for everything; `sdfc help COMMAND` and `sdfc COMMAND --help`
-  // for one command. An unknown COMMAND gets the did-you-mean below either way.
+  // Help: `sdfc --help` (and `sdfc help`) for everything; `sdfc help COMMAND` (`--help COMMAND`) and
+  // `sdfc COMMAND --help` for one command. An unknown COMMAND gets the did-you-mean below either way.
   bool help = cmd == "--help" || cmd == "-h" || cmd == "help";
-  if (cmd == "help" && argc > 2) cmd = argv[2];
+  if (help && argc > 2) cmd = argv[2];
   else
     for (int i = 2; i < argc; ++i) help |= std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0;
   const Command* command = find_command(cmd);

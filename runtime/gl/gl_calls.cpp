@@ -102,7 +102,7 @@ std::string framebuffer_status_name(GLenum status) {
 // --vertex-shader` writes for engines (driver.h), so every GL test draws with the shipped one. A
 // GLSL ES 3.00 fragment shader (glsl300es and Shadertoy output) gets the ES one: a program cannot
 // mix ES and desktop shaders, and an OpenGL 4.3+ context compiles ES 3.00 (ARB_ES3_compatibility).
-// Throws with the info log and the numbered fragment source when compiling or linking fails.
+// Throws with the info log (and, with list_source, the numbered source) when compiling or linking fails.
 GLuint link_full_screen_program(const std::string& fragment_source, bool list_source) {
   const bool es = fragment_source.rfind("#version 300 es", 0) == 0;
   GLuint vs = compile_shader(GL_VERTEX_SHADER, fullscreen_vertex_shader(es ? Target::Glsl300es : Target::Glsl410), true);

@@ -1,6 +1,6 @@
 #pragma once
-// Renders a complete fragment shader of the compiler's offscreen into an image: the same shader the
-// viewer draws, for `sdfc render`, the image tests and the benchmarks.
+// Renders a complete fragment shader from the compiler (the full shader) into an image, offscreen:
+// the same shader the viewer draws, for `sdfc render`, the image tests and the benchmarks.
 #include <string>
 #include <vector>
 

@@ -8,6 +8,7 @@
 #include "gl/distance_evaluator.h"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include "support/float_format.h"
 
@@ -29,9 +30,13 @@ bool renderer_runs_loops(const HeadlessContext& ctx, double loop_iterations) {
   return loop_iterations <= kLlvmpipeLoopLimit || !ctx.is_llvmpipe();
 }
 
+double sdf_calls_before_cut(const HeadlessContext& ctx, double loop_iterations) {
+  if (!ctx.is_llvmpipe()) return std::numeric_limits<double>::infinity();
+  return std::floor(kLlvmpipeLoopLimit / (loop_iterations + 1.0));
+}
+
 int march_steps_before_cut(const HeadlessContext& ctx, double loop_iterations, int max_steps) {
-  if (!ctx.is_llvmpipe()) return 0;
-  const double steps = std::floor(kLlvmpipeLoopLimit / (loop_iterations + 1.0));
+  const double steps = sdf_calls_before_cut(ctx, loop_iterations);
   return steps < max_steps ? static_cast<int>(steps) : 0;
 }
 
@@ -141,20 +146,23 @@ FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t poi
   // seeds derived from this one, so that every graph reported was checked.
   // Each graph is compiled once: the draw reads its loop bound, the check runs it.
   std::optional<CompileOutput> compiled;
-  std::string failure;
   for (std::uint64_t attempt = 0;; ++attempt) {
     out.scene = random_scene(seed + attempt * 0x9e3779b97f4a7c15ull, options);
-    std::string rejected;
+    std::string failure, rejected;
     compiled = compiled_for_check(out.scene, &failure, &rejected);
-    // The generator draws valid scenes only: one that validation rejects is a defect of ours.
-    if (!compiled && failure.empty()) failure = "exception: internal error: the generator made an invalid scene:\n" + rejected;
+    if (!compiled) {
+      // The generator draws valid scenes only: one that validation rejects is a defect of ours.
+      out.failure = failure.empty() ? "generator: internal error: random_scene made an invalid scene:\n" + rejected : failure;
+      break;
+    }
     // Past 16 draws the check below says why it could not run the shader.
-    if (!compiled || attempt == 15 || renderer_runs_loops(ctx, compiled->loop_iterations)) break;
+    if (attempt == 15 || renderer_runs_loops(ctx, compiled->loop_iterations)) break;
   }
-  out.failure = compiled ? failure_of(ctx, *compiled, points, seed) : failure;
+  if (compiled) out.failure = failure_of(ctx, *compiled, points, seed);
   out.ok = out.failure.empty();
-  // A shader the renderer cannot run is not a defect to shrink (and a smaller graph runs).
-  if (!out.ok && shrink && out.failure.rfind("not run: ", 0) != 0) {
+  // A shader the renderer cannot run is not a defect to shrink (and a smaller graph runs), nor is an
+  // invalid scene (the shrinker takes valid scenes only).
+  if (!out.ok && shrink && out.failure.rfind("not run: ", 0) != 0 && out.failure.rfind("generator: ", 0) != 0) {
     std::string kind = failure_kind(out.failure);
     out.minimal = shrink_scene(out.scene, [&](const nlohmann::json& candidate) {
       std::string f = failure_of(ctx, candidate, points, seed);

@@ -31,10 +31,13 @@ struct ShaderCheck {
 // loop_iterations against llvmpipe's limit; other drivers have none that we know of).
 bool renderer_runs_loops(const HeadlessContext& ctx, double loop_iterations);
 
-// A full shader on llvmpipe: each march step calls sceneSDF (up to `loop_iterations` passes) and is a
-// pass of the march's own loop, so a ray of more than floor(65535 / (loop_iterations + 1)) steps
-// passes the limit and is cut short (with shadows or occlusion, sooner). That step count when it is
-// below `max_steps`, else 0 (no ray is cut by its march; always 0 off llvmpipe).
+// A full shader on llvmpipe: each call of sceneSDF (up to `loop_iterations` passes) inside a loop of
+// the shader's (the march, a shadow ray) is one pass of that loop too, so a pixel's loops pass the
+// limit after floor(kLlvmpipeLoopLimit / (loop_iterations + 1)) such calls: that count, or infinity
+// off llvmpipe.
+double sdf_calls_before_cut(const HeadlessContext& ctx, double loop_iterations);
+// The march steps past which a ray is cut short that way (sooner with normals, shadows, occlusion or
+// a longer ray in the same batch of pixels) when that is below `max_steps`, else 0.
 int march_steps_before_cut(const HeadlessContext& ctx, double loop_iterations, int max_steps);
 
 // The reference is the optimized IR in double. Throws InternalError when glslang or the driver

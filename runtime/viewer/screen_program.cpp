@@ -18,7 +18,7 @@ std::unique_ptr<ScreenProgram> ScreenProgram::build(const CompiledScene& scene, 
     // The panel shows the driver's log; the shader itself is one `sdfc compile --full-shader` away.
     p->program_ = gl::link_full_screen_program(scene.glsl, /*list_source=*/false);
   } catch (const std::exception& e) {
-    *error = std::string("the GL driver rejected the shader: ") + e.what();
+    *error = e.what();  // "sdfc::gl: fragment shader failed to compile: ..." with the driver's log
     return nullptr;
   }
   glGenVertexArrays(1, &p->vertex_array_);
