@@ -242,6 +242,7 @@ class Walker {
     double moved_scale = 1.0;  // the children's point is q / s below a scale
     double extra = 0.0;        // a node's own rounding beyond the 8 ulp of its magnitude (displace)
     bool maps_point = true;    // false for the nodes that hand their point on as it is
+    bool collapses = false;    // the map sends a neighbourhood of q onto fewer dimensions (a pull)
     V3d period(0.0), span(INFINITY);  // a fold's periods and how far its borders reach
     V3d to_locus(INFINITY);  // per axis, how far q is from the fold's plane or nearest cell border
     std::size_t begin = branches_.size();
@@ -310,6 +311,11 @@ class Walker {
         double excess = 0.0;
         const V3d to = n.kind() == KindId::Twist ? cpu::twisted(q, rate, radius, excess) : cpu::bent(q, rate, radius, excess);
         const double angle = std::fabs(rate * 0.017453292519943295) * mq;
+        // From the radius out the point is pulled onto the disc's rim (radius 0: onto the axis), where
+        // a neighbour p + delta that moves it radially reaches the child at the same point: as after
+        // a fold, no neighbour shows the other side of a cell border below (the eval fuzzer: a twist
+        // of radius 0 over a repeat_finite of even counts, whose child sees the axis, a border, only).
+        collapses = std::hypot(q.x, n.kind() == KindId::Twist ? q.z : q.y) >= radius;
         m = 1.0 + mq + c + (1.0 + mq) * (std::ldexp(1.0, -11) + 8.0 * kUlp * (1.0 + angle)) / (8.0 * kUlp);
         sens = 3.0 * (1.0 + angle);
         child_orient |= 8;
@@ -385,7 +391,7 @@ class Walker {
     bool unresolved = false, near_locus = false, near_border = false;
     for (int a = 0; a < 3; ++a) {
       unresolved = unresolved || unresolvable(q[a], period[a], moved_here, span[a]);
-      near_locus = near_locus || to_locus[a] <= moved_here;
+      near_locus = near_locus || collapses || to_locus[a] <= moved_here;
       near_border = near_border || (period[a] > 0.0 && to_locus[a] <= moved_here);
     }
     // A cell border within rounding of a point that an earlier fold had on its plane or border: the
