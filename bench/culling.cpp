@@ -457,13 +457,13 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
   for (const BallRow& r : ball_rows)
     if (r.cut_share > 0)
       cut_rows += std::string(cut_rows.empty() ? "" : "; ") + "at " + std::to_string(r.count) + " balls " +
-                  num(r.cut_share * 100, 2) + "% of its pixels make more than " + std::to_string(r.cut_after_calls);
+                  num(r.cut_share * 100, 2) + "% of the pixels make more than " + std::to_string(r.cut_after_calls) + " calls";
   if (!cut_rows.empty())
     md << "‡ " << ctx.renderer() << " ends a pixel's loops after " << num(kLlvmpipeLoopLimit, 6)
        << " passes in all (spec/tolerance.md, \"Renderer limits\"), and the unculled and hand-written shaders loop "
           "over every ball in every sceneSDF call, so a pixel that makes too many calls is cut short in those two: "
        << cut_rows
-       << " (the CPU twin's count, march and normals). Their frames there are faster, and their images differ, for "
+       << " (the CPU twin's count at " << count_size << "x" << count_size << ", march and normals). Their frames there are faster, and their images differ, for "
           "that reason (on at least those pixels: llvmpipe runs pixels in batches that share the count).\n\n";
   if (b40 && b256)
     md << "- 256 balls culled: " << ms(b256->culled.median, 4) << " ms, " << x_ratio(b256->culled.median, b40->seed.median)
