@@ -319,7 +319,7 @@ int cmd_check(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   std::fprintf(stderr, "check: placing %zu points (near-surface ones by Newton steps on the exact gradient) ...\n", n);
-  const CompileOutput compiled = compile_scene(scene, CompileOptions{}, "check");  // the glsl410 snippet users get
+  const CompileOutput compiled = gl::compile_for_check(scene);
   PointSet pts = check_points(compiled.module, n, seed);
   std::fprintf(stderr, "check: points placed in %.1f s; evaluating the shader on %s, the float interpreter and the "
                        "unoptimized IR, and the double reference ...\n",

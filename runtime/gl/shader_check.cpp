@@ -41,8 +41,10 @@ int march_steps_before_cut(const HeadlessContext& ctx, double loop_iterations, i
 }
 
 ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points) {
-  return check_compiled(ctx, compile_scene(scene, CompileOptions{}, "check"), points);
+  return check_compiled(ctx, compile_for_check(scene), points);
 }
+
+CompileOutput compile_for_check(const Scene& scene) { return compile_scene(scene, CompileOptions{}, "check"); }
 
 ShaderCheck check_compiled(HeadlessContext& ctx, const CompileOutput& compiled, const std::vector<glm::dvec3>& points) {
   std::vector<glm::vec3> fpts;
@@ -99,7 +101,7 @@ std::optional<CompileOutput> compiled_for_check(const nlohmann::json& scene_json
     return std::nullopt;
   }
   try {
-    return compile_scene(scene, CompileOptions{}, "check");
+    return compile_for_check(scene);
   } catch (const std::exception& e) {
     *failure = std::string("exception: ") + e.what();
     return std::nullopt;

@@ -43,7 +43,9 @@ int march_steps_before_cut(const HeadlessContext& ctx, double loop_iterations, i
 // The reference is the optimized IR in double. Throws InternalError when glslang or the driver
 // rejects the generated code.
 ShaderCheck check_scene(HeadlessContext& ctx, const Scene& scene, const std::vector<glm::dvec3>& points);
-// The same for a scene already compiled with the default options (the glsl410 snippet: what users get).
+// The scene compiled as the check runs it: the default options, the glsl410 snippet users get.
+CompileOutput compile_for_check(const Scene& scene);
+// The same for a scene compile_for_check compiled (to place the points from its module first).
 ShaderCheck check_compiled(HeadlessContext& ctx, const CompileOutput& compiled, const std::vector<glm::dvec3>& points);
 
 // One random graph through the whole check: points from check_points(seed), all three comparisons.
