@@ -22,6 +22,7 @@ add_library(sdfc_compiler STATIC
   passes/culling.cpp
   passes/without_params.cpp
   passes/without_colour.cpp
+  passes/turn_reach.cpp
   passes/pipeline.cpp
   web/web_export.cpp
   eval/eval.cpp

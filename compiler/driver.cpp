@@ -14,7 +14,9 @@ std::string base_name(const std::string& path) {
 bool load_scene_text(const std::string& bytes, DiagnosticSink& sink, Scene& scene) {
   nlohmann::json doc;
   if (!read_scene_json(bytes, sink, doc)) return false;
-  return validate_scene(doc, sink, scene);
+  if (!validate_scene(doc, sink, scene)) return false;
+  warn_turns_beyond_radius(scene, sink);
+  return true;
 }
 
 bool load_scene_file(const std::string& path, DiagnosticSink& sink, Scene& scene) {
@@ -55,6 +57,12 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables, options.table_data,
                                distance.root == kNoNode ? nullptr : &distance);
   parts.vulkan = options.vulkan;
+  if (options.target == Target::Vulkan450)
+    for (const auto& u : parts.uniforms)
+      if (u.type == "sampler2D" && options.vulkan.texture_binding() > kMaxVulkanBinding)
+        throw OptionError("--binding " + std::to_string(options.vulkan.binding) + ": this scene's union tables texture takes the binding after the params block, " +
+                          std::to_string(options.vulkan.texture_binding()) + ", past the largest, " + std::to_string(kMaxVulkanBinding) +
+                          "; give a binding of at most " + std::to_string(kMaxVulkanBinding - 1) + " (or --table-data const)");
   GlslCode full = assemble_full_shader(parts, options.target, source_name, render, options.mode);
   GlslCode snippet = assemble_snippet(parts, options.target, source_name);
   // Lines of sceneSDF name nodes of the module it was written from (emit_scene).

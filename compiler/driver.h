@@ -2,6 +2,7 @@
 // The pipeline in one place: read → validate → lower → optimize → emit → glslang. The CLI, the tests
 // and the benchmarks all go through here, so they exercise exactly what users run.
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,14 @@
 #include "scene/scene.h"
 
 namespace sdfc {
+
+// A compile option this scene cannot take, known only once the scene is compiled (a vulkan450
+// binding whose tables texture would land past kMaxVulkanBinding): the caller's choice, not the
+// scene's fault nor sdfc's, so the CLI reports it as a usage error (exit 2).
+class OptionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct CompileOptions {
   Target target = Target::Glsl410;

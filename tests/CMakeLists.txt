@@ -4,6 +4,10 @@ include(Catch)
 # One test binary per layer; catch_discover_tests registers every TEST_CASE with ctest by name.
 # Every entry runs with --warn=NoTests (one argument, so tools that read the spec from the arguments not starting with "-" see only the spec), so an entry whose spec matches no test case fails instead of passing
 # with "No tests ran"; test names carry no `,` or `;` (ctest splits at `;`, Catch2 reads `,` as "or").
+# Every entry runs inside the source_tree fixture (the end of this file): tests write under the build
+# tree only, and a change to the source tree fails the suite.
+set(SDFC_TREE_FIXTURE FIXTURES_REQUIRED source_tree)
+
 add_library(sdfc_test_support STATIC support/test_main.cpp support/scene_samples.cpp support/test_util.cpp)
 target_include_directories(sdfc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdfc_test_support PUBLIC sdfc_compiler Catch2::Catch2)
@@ -16,7 +20,7 @@ foreach(suite diagnostics ir passes glsl golden examples catalogue support cli l
   # The pass and evaluator tests compare float results: no contraction here either.
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
   add_dependencies(test_${suite} sdfc)
-  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS --warn=NoTests)
+  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 endforeach()
 
 # The physics runtime (Bullet): no GL needed.
@@ -24,14 +28,14 @@ add_executable(test_physics physics_test.cpp)
 target_link_libraries(test_physics PRIVATE sdfc_test_support sdfc_physics)
 target_compile_options(test_physics PRIVATE -ffp-contract=off)
 add_dependencies(test_physics sdfc)
-catch_discover_tests(test_physics TEST_PREFIX "physics." EXTRA_ARGS --warn=NoTests)
+catch_discover_tests(test_physics TEST_PREFIX "physics." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 
 # The CPU renderer on its own (geometry, double precision): no GL needed.
 add_executable(test_cpu_renderer cpu_renderer_test.cpp)
 target_link_libraries(test_cpu_renderer PRIVATE sdfc_test_support sdfc_render)
 target_compile_options(test_cpu_renderer PRIVATE -ffp-contract=off)
 add_dependencies(test_cpu_renderer sdfc)
-catch_discover_tests(test_cpu_renderer TEST_PREFIX "cpu_renderer." EXTRA_ARGS --warn=NoTests)
+catch_discover_tests(test_cpu_renderer TEST_PREFIX "cpu_renderer." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
 foreach(suite gl differential numerics fuzz render union_tables)
@@ -39,14 +43,14 @@ foreach(suite gl differential numerics fuzz render union_tables)
   target_link_libraries(test_${suite} PRIVATE sdfc_test_support sdfc_gl sdfc_render)
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
   add_dependencies(test_${suite} sdfc)
-  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS --warn=NoTests)
+  catch_discover_tests(test_${suite} TEST_PREFIX "${suite}." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 endforeach()
 
 # The benchmark harness (bench/): its metrics, its baselines, and `sdfc bench --quick` end to end.
 add_executable(test_bench bench_test.cpp)
 target_link_libraries(test_bench PRIVATE sdfc_test_support sdfc_bench)
 add_dependencies(test_bench sdfc)
-catch_discover_tests(test_bench TEST_PREFIX "bench." EXTRA_ARGS --warn=NoTests)
+catch_discover_tests(test_bench TEST_PREFIX "bench." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 
 # The viewer: sdfc_viewer_demo in a window under Xvfb (xvfb-run), its screenshots read back with
 # stb_image; and the viewer library's GL-free scene state.
@@ -56,7 +60,7 @@ add_executable(test_viewer viewer_test.cpp)
 target_link_libraries(test_viewer PRIVATE sdfc_test_support sdfc_viewer PkgConfig::VIEWER_TEST_STB)
 add_dependencies(test_viewer sdfc_viewer_demo)
 target_compile_definitions(test_viewer PRIVATE SDFC_VIEWER_BINARY="$<TARGET_FILE:sdfc_viewer_demo>")
-catch_discover_tests(test_viewer TEST_PREFIX "viewer." EXTRA_ARGS --warn=NoTests)
+catch_discover_tests(test_viewer TEST_PREFIX "viewer." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 
 # The fuzz targets' entry functions (tests/fuzz/) without libFuzzer: every saved regression input and
 # the seed corpus replayed in every build (docs/fuzzing.md).
@@ -65,7 +69,7 @@ target_link_libraries(test_fuzz_regressions PRIVATE sdfc_test_support)
 target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 target_compile_options(test_fuzz_regressions PRIVATE -ffp-contract=off)
 add_dependencies(test_fuzz_regressions sdfc)
-catch_discover_tests(test_fuzz_regressions TEST_PREFIX "fuzz_regressions." EXTRA_ARGS --warn=NoTests)
+catch_discover_tests(test_fuzz_regressions TEST_PREFIX "fuzz_regressions." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 
 # The compiler as an installed library: a compiler-only build installed into a temporary prefix and
 # used by a project outside the tree through find_package(sdfc) (tests/install/run.sh; minutes).
@@ -90,3 +94,16 @@ set_tests_properties(schema.validator_and_compiler_agree PROPERTIES TIMEOUT 300 
 add_test(NAME web.pages_draw_what_render_draws COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/check_web.py)
 set_tests_properties(web.pages_draw_what_render_draws PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 COST 5000
                      ENVIRONMENT "SDFC_BINARY=$<TARGET_FILE:sdfc>")
+
+# The source tree before and after the suite (tests/source_tree/guard.py): every entry above requires
+# the fixture, so ctest runs the snapshot first and the comparison after the last of them. Keep this
+# block at the end of the file: it gives the fixture to every add_test entry registered before it.
+set(SDFC_TREE_SNAPSHOT ${CMAKE_CURRENT_BINARY_DIR}/source_tree_snapshot.txt)
+get_property(SDFC_SCRIPT_TESTS DIRECTORY PROPERTY TESTS)
+set_tests_properties(${SDFC_SCRIPT_TESTS} PROPERTIES FIXTURES_REQUIRED source_tree)
+add_test(NAME source_tree.snapshot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/source_tree/guard.py)
+add_test(NAME source_tree.unchanged_by_the_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/source_tree/guard.py)
+set_tests_properties(source_tree.snapshot PROPERTIES FIXTURES_SETUP source_tree
+  ENVIRONMENT "SDFC_TREE_GUARD=snapshot;SDFC_SOURCE_DIR=${PROJECT_SOURCE_DIR};SDFC_TREE_SNAPSHOT=${SDFC_TREE_SNAPSHOT}")
+set_tests_properties(source_tree.unchanged_by_the_suite PROPERTIES FIXTURES_CLEANUP source_tree
+  ENVIRONMENT "SDFC_TREE_GUARD=compare;SDFC_SOURCE_DIR=${PROJECT_SOURCE_DIR};SDFC_TREE_SNAPSHOT=${SDFC_TREE_SNAPSHOT}")

@@ -1,6 +1,8 @@
 // Bounds honesty and culling: every node's box (passes/bounds.cpp, rules in the catalogue) holds at
 // sampled points outside it, over the catalogue and random graphs, and the culled evaluation gives
 // the unculled value where spec/nodes.md says it does.
+#include <filesystem>
+#include <unistd.h>
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -228,8 +230,10 @@ TEST_CASE("a culled union evaluates its far children's boxes and not the childre
 }
 
 TEST_CASE("compile --stats prints the box and the uniforms JSON carries it") {
-  std::string dir = "bounds_cli_test";
-  std::system(("mkdir -p " + dir).c_str());
+  // Under the system's temporary folder, not the working directory (a run from the source tree left
+  // bounds_cli_test/ there, and it was committed: issue 26).
+  const std::string dir = (std::filesystem::temp_directory_path() / ("sdfc-bounds-cli-" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
   {
     std::FILE* f = std::fopen((dir + "/s.json").c_str(), "w");
     REQUIRE(f);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
 
 #include "support/test_util.h"
 
@@ -181,7 +182,7 @@ TEST_CASE("compile writes the web page and the ES module with the WebGL2 shaders
   fs::remove_all(dir);
 }
 
-TEST_CASE("'-' as an output is standard output and a failed write is an error") {
+TEST_CASE("'-' as an output is standard output") {
   auto glsl = run_sdfc("compile " + example("primitives.json") + " -o -");
   REQUIRE(glsl.exit_code == 0);
   CHECK(glsl.out.find("float sceneSDF(vec3 p)") != std::string::npos);
@@ -192,14 +193,121 @@ TEST_CASE("'-' as an output is standard output and a failed write is an error") 
   auto png = run_sdfc("render " + example("primitives.json") + " --cpu --width 8 --height 8 -o -");
   REQUIRE(png.exit_code == 0);
   CHECK(png.out.substr(1, 3) == "PNG");
+}
+
+// Issue 26: every write failure is exit 1 naming the file and the system's reason (not a usage error),
+// standard output included (`sdfc compile F > /dev/full` once exited 0).
+TEST_CASE("a failed write names the file and the reason and exits 1") {
   const std::string ex = example("primitives.json");
   for (const std::string& c : {"compile " + ex + " -o /dev/full", "compile " + ex + " -o " + temp_file("y.glsl") + " --uniforms /dev/full",
-                               "render " + ex + " --cpu --width 8 --height 8 -o /dev/full"}) {
+                               "render " + ex + " --cpu --width 8 --height 8 -o /dev/full", "compile " + ex + " -o /nonexistent-dir/x.glsl"}) {
     INFO(c);
     auto r = run_sdfc(c);
-    CHECK(r.exit_code != 0);
-    CHECK(r.err.find("cannot write /dev/full") != std::string::npos);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("sdfc: error: cannot write /") != std::string::npos);
+    CHECK(r.err.find("Run 'sdfc --help'") == std::string::npos);
   }
+  CHECK(run_sdfc("compile " + ex + " -o /dev/full").err.find(": No space left on device") != std::string::npos);
+  CHECK(run_sdfc("compile " + ex + " -o /nonexistent-dir/x.glsl").err.find(": No such file or directory") != std::string::npos);
+  // Standard output through stdio's buffer: the GLSL, the catalogue, an eval, simulate's JSON.
+  for (const std::string& c : {"compile " + ex, "catalogue", "eval " + ex + " 0 0 0", "compile " + ex + " --dump-ir",
+                               "simulate " + example("bouncy_balls.json") + " --steps 2"}) {
+    INFO(c);
+    const std::string err = temp_file("full.err");
+    const int status = std::system((std::string(SDFC_BINARY) + " " + c + " >/dev/full 2>" + err + " </dev/null").c_str());
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    CHECK(read_text(err).find("sdfc: error: cannot write standard output: No space left on device") != std::string::npos);
+  }
+}
+
+TEST_CASE("two outputs of one compile to one file are refused before anything is written") {
+  const std::string ex = example("primitives.json"), same = temp_file("same.out");
+  fs::remove(same);
+  for (const std::string& c : {" -o " + same + " --html " + same, " -o " + same + " --uniforms " + same, " --html -",
+                               " --dump-ir --module -", " --uniforms " + same + " --module " + fs::path(same).parent_path().string() + "/./same.out"}) {
+    INFO(c);
+    auto r = run_sdfc("compile " + ex + c);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("both write to") != std::string::npos);
+    CHECK_FALSE(fs::exists(same));
+  }
+  // Outputs of their own are fine, and --dump-ir with the GLSL in a file.
+  CHECK(run_sdfc("compile " + ex + " --dump-ir -o " + same).exit_code == 0);
+  CHECK(run_sdfc("compile " + ex + " --dump-ir").exit_code == 0);
+  CHECK(run_sdfc("compile " + ex + " -o " + same + " --uniforms -").exit_code == 0);
+}
+
+// glslang's limits (set 0 to 62, binding 0 to 65534), the tables' texture on the binding after the
+// block, and Vulkan's 4 guaranteed sets (issue 26: --set 63 and --binding 65534 with tables exited 3).
+TEST_CASE("vulkan450 sets and bindings are refused past glslang's limits and warned past 4 sets") {
+  const std::string ex = example("primitives.json"), vk = " --target vulkan450 --full-shader -o /dev/null";
+  auto r63 = run_sdfc("compile " + ex + vk + " --set 63");
+  CHECK(r63.exit_code == 2);
+  CHECK(r63.err.find("--set takes a whole number from 0 to 62") != std::string::npos);
+  auto r62 = run_sdfc("compile " + ex + vk + " --set 62");
+  CHECK(r62.exit_code == 0);
+  CHECK(r62.err.find("warning: --set 62: Vulkan guarantees only 4 descriptor sets") != std::string::npos);
+  auto r3 = run_sdfc("compile " + ex + vk + " --set 3");
+  CHECK(r3.exit_code == 0);
+  CHECK(r3.err.empty());
+  CHECK(run_sdfc("compile " + ex + vk + " --binding 65534").exit_code == 0);  // no tables: the block takes the last
+  // A union of 40 spheres keeps them in a table: its texture needs the binding after the block.
+  std::string children;
+  for (int i = 0; i < 40; ++i)
+    children += std::string(i ? ", " : "") + R"({"op": "translate", "offset": [)" + std::to_string(i * 3) +
+                R"(, 0, 0], "child": {"op": "sphere", "radius": 1}})";
+  const std::string tables = temp_file("tables-binding.json", R"({"version": 1, "root": {"op": "union", "children": [)" + children + "]}}");
+  auto last = run_sdfc("compile " + tables + vk + " --binding 65534");
+  CHECK(last.exit_code == 2);
+  CHECK(last.err.find("union tables texture takes the binding after the params block, 65535") != std::string::npos);
+  CHECK(last.err.find("internal error") == std::string::npos);
+  CHECK(run_sdfc("compile " + tables + vk + " --binding 65533").exit_code == 0);
+  CHECK(run_sdfc("compile " + tables + vk + " --binding 65534 --table-data const").exit_code == 0);
+  CHECK(run_sdfc("compile --help").out.find("0 to 62") != std::string::npos);
+}
+
+// Issue 26: a range of +-2e38 made max - min overflow in Shadertoy's #define (exit 3).
+TEST_CASE("an animated param over the whole float range compiles for every target") {
+  const std::string scene = temp_file("wide-animate.json", R"({"version": 1, "params": {"y": {"type": "float", "default": 0, "min": -2e38,
+      "max": 2e38, "animate": {"rate": 1e37, "mode": "bounce"}}, "x": {"type": "float", "default": 0.5, "min": 0, "max": 1,
+      "animate": {"rate": 0.25}}},
+      "root": {"op": "translate", "offset": [{"param": "x"}, {"param": "y"}, 0], "child": {"op": "sphere", "radius": 1}}})");
+  for (const char* target : {"glsl410", "glsl300es", "vulkan450", "shadertoy"}) {
+    INFO(target);
+    auto r = run_sdfc("compile " + scene + " --full-shader --target " + std::string(target));
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.empty());
+  }
+  const std::string toy = run_sdfc("compile " + scene + " --target shadertoy").out;
+  CHECK(toy.find("#define u_y sdfc_animated(-2e+38, 2e+38, 0.25 + ") != std::string::npos);
+  CHECK(toy.find("inf") == std::string::npos);
+  // Past float: a rate that runs through its range more than 1e30 times a second.
+  const std::string fast = temp_file("fast-animate.json", R"({"version": 1, "params": {"x": {"type": "float", "default": 0,
+      "min": 0, "max": 1e-20, "animate": {"rate": 1e20}}}, "root": {"op": "sphere", "radius": {"param": "x"}}})");
+  auto f = run_sdfc("compile " + fast);
+  CHECK(f.exit_code == 1);
+  CHECK(f.err.find("/params/x/animate/rate: error: rate 1e20 runs through the range") != std::string::npos);
+}
+
+// Issue 26: a twist of radius 0 over a repeat_finite left every point "not compared" and passed.
+TEST_CASE("sdfc check fails when it could compare fewer than half of its points") {
+  const std::string scene = temp_file("uncomparable.json", R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": 0,
+      "child": {"op": "repeat_finite", "period": [0.5, 0.5, 0.5], "count": [2, 2, 2], "child": {"op": "sphere", "radius": 0.2}}}})");
+  auto r = run_sdfc("check " + scene + " --points 2000");
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 1);
+  CHECK(r.out.find("check FAILED: too few points compared") != std::string::npos);
+  CHECK(r.out.find("worst: none (no point was compared)") != std::string::npos);
+  CHECK(r.out.find("check passed") == std::string::npos);
+  // The same scene with a radius that reaches its child compares its points, and passes.
+  const std::string fine = temp_file("comparable.json", R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": 2,
+      "child": {"op": "repeat_finite", "period": [0.5, 0.5, 0.5], "count": [2, 2, 2], "child": {"op": "sphere", "radius": 0.2}}}})");
+  auto ok = run_sdfc("check " + fine + " --points 2000");
+  INFO(ok.out << ok.err);
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.out.find("check passed") != std::string::npos);
+  CHECK(ok.out.find("FEWER THAN") == std::string::npos);
 }
 
 TEST_CASE("a full shader's uniform list has the camera uniforms with defaults") {

@@ -31,17 +31,17 @@ TEST_CASE("an empty file is rejected") {
 }
 
 TEST_CASE("a scene that is not an object is rejected") {
-  CHECK(has_error(errors_of("[1, 2]"), "/", "the scene is an array"));
-  CHECK(has_error(errors_of("42"), "/", "the scene is a number"));
+  CHECK(has_error(errors_of("[1, 2]"), "", "the scene is an array"));
+  CHECK(has_error(errors_of("42"), "", "the scene is a number"));
 }
 
 TEST_CASE("a missing or wrong version is rejected") {
-  CHECK(has_error(errors_of(R"({"root": {"op": "sphere", "radius": 1}})"), "/", "missing \"version\""));
+  CHECK(has_error(errors_of(R"({"root": {"op": "sphere", "radius": 1}})"), "", "missing \"version\""));
   CHECK(has_error(errors_of(R"({"version": 2, "root": {"op": "sphere", "radius": 1}})"), "/version", "unsupported version 2"));
 }
 
 TEST_CASE("a missing root is rejected") {
-  CHECK(has_error(errors_of(R"({"version": 1})"), "/", "missing \"root\""));
+  CHECK(has_error(errors_of(R"({"version": 1})"), "", "missing \"root\""));
 }
 
 TEST_CASE("wrong types name the field and the expected type") {
@@ -381,16 +381,18 @@ TEST_CASE("an invalid param is reported once and not again where it is used") {
                   "no param named \"nothing\""));
 }
 
+// The whole document's JSON Pointer is "" (RFC 6901; "/" is the member named ""): a whole-file error
+// prints the file alone (issue 26).
 TEST_CASE("whole-file errors carry the document pointer") {
   for (const char* doc : {R"({"root": {"op": "sphere", "radius": 1}})", R"({"version": 1})", "[1]"}) {
     auto e = errors_of(doc);
     REQUIRE(!e.empty());
-    CHECK(e[0].location == "/");
-    CHECK(e[0].format().rfind(e[0].file + ":/: error: ", 0) == 0);
+    CHECK(e[0].location == "");
+    CHECK(e[0].format().rfind(e[0].file + ": error: ", 0) == 0);
   }
   auto deep = errors_of(std::string(1000, '[') + std::string(1000, ']'));
   REQUIRE(deep.size() == 1);
-  CHECK(deep[0].location == "/");
+  CHECK(deep[0].location == "");
 }
 
 TEST_CASE("animate takes a float param with a range and a rate and a mode") {
@@ -409,4 +411,71 @@ TEST_CASE("animate takes a float param with a range and a rate and a mode") {
   CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"rate": 1, "mode": "loop"}})"), "/params/r/animate/mode", "\"bounce\""));
   CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": {"rate": 1, "speed": 2}})"), "/params/r/animate/speed", ""));
   CHECK(has_error(with(R"({"type": "float", "default": 0.5, "min": 0, "max": 1, "animate": 3})"), "/params/r/animate", "an object"));
+}
+
+// Issue 26's messages, each as a new user met it.
+TEST_CASE("version 1.0 is version 1 and a string version says it is a string") {
+  CHECK(scene_from(R"({"version": 1.0, "root": {"op": "sphere", "radius": 1}})").root >= 0);
+  CHECK(has_error(errors_of(R"({"version": "1", "root": {"op": "sphere", "radius": 1}})"), "/version", "\"version\" is a string"));
+  CHECK(has_error(errors_of(R"({"version": 1.5, "root": {"op": "sphere", "radius": 1}})"), "/version", "unsupported version 1.5"));
+}
+
+TEST_CASE("a misspelt field that begins an allowed one is suggested as that one") {
+  // "pos" is nearer "fov" by edits, but it is "position" cut short.
+  CHECK(did_you_mean("pos", {"position", "target", "fov"}) == "position");
+  CHECK(did_you_mean("targ", {"position", "target", "fov"}) == "target");
+  CHECK(did_you_mean("fob", {"position", "target", "fov"}) == "fov");  // no prefix: the nearest by edits
+  CHECK(has_error(errors_of(R"({"version": 1, "root": {"op": "sphere", "radius": 1}, "render": {"camera": {"pos": [0, 0, 5]}}})"),
+                  "/render/camera/pos", "did you mean \"position\"?"));
+}
+
+TEST_CASE("an unknown op's children are checked and names from other tools get sdfc's") {
+  auto e = errors_of(scene_with_root(R"({"op": "smoth_union", "children": [{"op": "sphere", "radius": 1}, {"op": "cube"}]})"));
+  CHECK(has_error(e, "/root/op", "unknown op \"smoth_union\"; did you mean \"smooth_union\"?"));
+  CHECK(has_error(e, "/root/children/1/op", "unknown op \"cube\"; did you mean \"box\"?"));
+  auto child = errors_of(scene_with_root(R"({"op": "twisty", "child": {"op": "sphere", "radius": -1}})"));
+  CHECK(has_error(child, "/root/child/radius", "out of range"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "cylinder"})")), "/root/op", "did you mean \"capped_cylinder\"?"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "colour", "child": {"op": "sphere", "radius": 1}})")), "/root/op",
+                  "did you mean \"color\"?"));
+  CHECK(has_error(errors_of(scene_with_root(R"({"op": "difference", "children": []})")), "/root/op", "did you mean \"subtraction\"?"));
+}
+
+TEST_CASE("a count takes a static whole param for all three components") {
+  const std::string params = R"("params": {"n": {"type": "float", "default": 3, "static": true}, "m": {"type": "float", "default": 3,
+      "min": 1, "max": 4}, "v": {"type": "vec3", "default": [2, 2, 2], "static": true}})";
+  auto scene = [&](const std::string& count) {
+    return R"({"version": 1, )" + params + R"(, "root": {"op": "repeat_finite", "period": 2, "count": )" + count +
+           R"(, "child": {"op": "sphere", "radius": 0.5}}})";
+  };
+  Scene whole = scene_from(scene(R"({"param": "n"})"));
+  Scene listed = scene_from(scene(R"([{"param": "n"}, {"param": "n"}, {"param": "n"}])"));
+  // The same field either way: three copies per axis.
+  CHECK(print_module(lower_scene(whole), false) == print_module(lower_scene(listed), false));
+  CHECK(has_error(errors_of(scene(R"({"param": "m"})")), "/root/count", "not a static whole number"));
+  CHECK(has_error(errors_of(scene(R"({"param": "v"})")), "/root/count", "takes whole numbers fixed at compile time"));
+}
+
+TEST_CASE("a twist or bend whose radius is smaller than its child's reach warns naming both") {
+  auto warnings = [](const std::string& text) {
+    DiagnosticSink sink("turn.json");
+    Scene s;
+    REQUIRE(load_scene_text(text, sink, s));
+    std::vector<Diagnostic> w;
+    for (const auto& d : sink.all())
+      if (d.severity == Severity::Warning) w.push_back(d);
+    return w;
+  };
+  // A box reaching sqrt(1 + 0.25) = 1.118 from the y axis in xz, twisted within 0.5.
+  auto short_twist = warnings(scene_with_root(R"({"op": "twist", "rate": 45, "radius": 0.5, "child": {"op": "box", "half_size": [1, 2, 0.5]}})"));
+  REQUIRE(short_twist.size() == 1);
+  CHECK(short_twist[0].location == "/root");
+  CHECK(short_twist[0].message.find("twist radius 0.5 is smaller than its child's reach from the y axis, 1.118") != std::string::npos);
+  auto short_bend = warnings(scene_with_root(R"({"op": "bend", "rate": 45, "radius": 1, "child": {"op": "sphere", "radius": 2}})"));
+  REQUIRE(short_bend.size() == 1);
+  CHECK(short_bend[0].message.find("bend radius 1 is smaller than its child's reach from the z axis") != std::string::npos);
+  // Radii that reach: no warning (a param's largest value counts).
+  CHECK(warnings(scene_with_root(R"({"op": "twist", "rate": 45, "radius": 1.2, "child": {"op": "box", "half_size": [1, 2, 0.5]}})")).empty());
+  CHECK(warnings(R"({"version": 1, "params": {"r": {"type": "float", "default": 0.5, "min": 0, "max": 3}},
+      "root": {"op": "bend", "rate": 45, "radius": {"param": "r"}, "child": {"op": "sphere", "radius": 2}}})").empty());
 }

@@ -192,6 +192,57 @@ TEST_CASE("a scene with union tables looks the same in the viewer as in sdfc ren
   CHECK(a.varied(a.width / 2));
 }
 
+// Issue 26: a key hides the panel for screenshots (--no-panel starts so), and the panel keeps to at
+// most 40% of a small window's width.
+TEST_CASE("the panel hides for screenshots and keeps to 40 percent of a small window") {
+  fs::path dir = temp_dir(), scene = dir / "panel.json";
+  write_file(scene, R"({"version": 1, "root": {"op": "union", "children": [{"op": "sphere", "radius": 1},
+      {"op": "translate", "offset": [0, -1, 0], "child": {"op": "box", "half_size": [3, 0.1, 3]}}]},
+      "render": {"camera": {"position": [0, 2, 6], "target": [0, 0, 0], "fov": 50}}})");
+  const int w = 200, h = 150;  // below 800 x 600: the panel's text is scaled down
+  auto shoot = [&](const std::string& name, const std::string& flags) {
+    fs::path png = dir / (name + ".png");
+    fs::remove(png);
+    Run r = run_shell(viewer_command(shell_quote(scene.string()) + " --frames 3 --width " + std::to_string(w) + " --height " +
+                                     std::to_string(h) + " --screenshot " + shell_quote(png.string()) + flags),
+                      name);
+    INFO(name << " stderr:\n" << r.err);
+    REQUIRE(r.exit_code == 0);
+    return read_png(png.string());
+  };
+  Image with = shoot("with-panel", ""), without = shoot("without-panel", " --no-panel");
+  fs::path rendered = dir / "panel-render.png";
+  RunResult r = run_sdfc("render " + shell_quote(scene.string()) + " -o " + shell_quote(rendered.string()) + " --width " +
+                         std::to_string(w) + " --height " + std::to_string(h));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  Image render = read_png(rendered.string());
+  REQUIRE(with.width == w);
+  REQUIRE(without.width == w);
+  REQUIRE(render.width == w);
+  // Without the panel the whole frame is the scene: sdfc render's image but for the orbit camera's
+  // rounding (as the tables test: at most 2% of pixels more than 8 levels apart).
+  std::size_t far_from_render = 0, panel_pixels = 0, panel_right = 0;
+  const int panel_edge = static_cast<int>(0.4 * w) + 8 + 1;  // the panel's margin (8) and a pixel of rounding
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int to_render = 0, to_panel = 0;
+      for (int c = 0; c < 3; ++c) {
+        std::size_t i = (static_cast<std::size_t>(y) * w + x) * 3 + c;
+        to_render = std::max(to_render, std::abs(int(without.rgb[i]) - int(render.rgb[i])));
+        to_panel = std::max(to_panel, std::abs(int(without.rgb[i]) - int(with.rgb[i])));
+      }
+      far_from_render += to_render > 8;
+      if (to_panel > 8) {
+        ++panel_pixels;
+        panel_right += x >= panel_edge;
+      }
+    }
+  CHECK(far_from_render <= static_cast<std::size_t>(w * h) / 50);
+  CHECK(panel_pixels > static_cast<std::size_t>(w * h) / 20);  // the panel is drawn when not hidden
+  CHECK(panel_right == 0);                                     // and only in the left 40%
+}
+
 TEST_CASE("hot reload: an edit is picked up and an invalid edit keeps the last good scene") {
   fs::path dir = temp_dir();
   fs::path scene = dir / "reload.json", out = dir / "reload.out", err = dir / "reload.err", rc = dir / "reload.rc";

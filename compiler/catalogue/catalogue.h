@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "catalogue/bounds.h"
@@ -110,6 +111,14 @@ enum class Exactness { Exact, Bound, ExactIfChildrenExact, Scaled };
 const char* exactness_name(Exactness e);
 
 struct NodeKind {
+  // The members every kind states, in order (catalogue.cpp's entries); the rest are set after. A
+  // constructor rather than aggregate initialization, so that an entry that names these alone does
+  // not leave -Wmissing-field-initializers on the others.
+  NodeKind(KindId kind_id, std::string op_name, Category kind_category, std::string kind_summary, std::string kind_formula,
+           Exactness kind_exactness, std::string note, std::vector<FieldSpec> kind_fields)
+      : id(kind_id), op(std::move(op_name)), category(kind_category), summary(std::move(kind_summary)),
+        formula(std::move(kind_formula)), exactness(kind_exactness), exactness_note(std::move(note)),
+        fields(std::move(kind_fields)) {}
   KindId id;
   std::string op;
   Category category;

@@ -38,6 +38,12 @@ bool matches_at_a_neighbour(const TolerancePolicy& policy, const glm::dvec3& p, 
   }
   return false;
 }
+
+std::string percent(std::size_t part, std::size_t whole) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", whole ? 100.0 * double(part) / double(whole) : 0.0);
+  return buf;
+}
 }  // namespace
 
 std::string DifferentialReport::summary() const {
@@ -49,9 +55,16 @@ std::string DifferentialReport::summary() const {
     s += ", " + std::to_string(unresolvable) +
          " not compared (float cannot place the point in a repetition's cell there: the period is below twice its error, or "
          "branches that see it mirrored or turned meet cell borders: spec/tolerance.md)";
-  s += "\n  worst: error " + fmt(worst.error) + " at (" + fmt(worst.point.x) + ", " + fmt(worst.point.y) + ", " +
-       fmt(worst.point.z) + "), reference " + fmt(worst.reference) + ", tested " + fmt(worst.tested) + ", budget " +
-       fmt(worst.budget) + " (" + fmt(worst.budget > 0 ? 100.0 * worst.error / worst.budget : 0.0) + "% of budget)";
+  s += "\n  compared " + std::to_string(compared()) + " of " + std::to_string(points) + " points (" + percent(compared(), points) +
+       ")";
+  if (!enough_compared())
+    s += ": FEWER THAN " + fmt(100 * kMinComparedShare) + "%, so the check has not held this evaluation to the reference";
+  if (compared())
+    s += "\n  worst: error " + fmt(worst.error) + " at (" + fmt(worst.point.x) + ", " + fmt(worst.point.y) + ", " +
+         fmt(worst.point.z) + "), reference " + fmt(worst.reference) + ", tested " + fmt(worst.tested) + ", budget " +
+         fmt(worst.budget) + " (" + fmt(worst.budget > 0 ? 100.0 * worst.error / worst.budget : 0.0) + "% of budget)";
+  else
+    s += "\n  worst: none (no point was compared)";
   s += "\n  policy: budget(p) = 32 ulp(1 + |reference|) + along the worst path of the evaluated IR (longest " +
        std::to_string(policy.path_length) + " nodes) 8 ulp of each node's magnitude 1 + |its point| + its values, times its Lipschitz bound where above 1";
   if (policy.uniform_rotations) s += " + " + std::to_string(policy.uniform_rotations) + " rotations * 2^-11 * (1 + |point|)";
@@ -115,6 +128,10 @@ std::string ColourReport::summary() const {
   std::string s = tested_name + " colours vs double reference: " + std::to_string(points) + " points, " + std::to_string(outside) +
                   " outside the tolerance, " + std::to_string(undecided) +
                   " undecided (surfaces of other colours within twice the distance budget: not compared)";
+  s += "\n  compared " + std::to_string(compared()) + " of " + std::to_string(points) + " points (" + percent(compared(), points) +
+       ", " + percent(undecided, points) + " undecided)";
+  if (!enough_compared())
+    s += ": FEWER THAN " + fmt(100 * kMinComparedShare) + "%, so the check has not held these colours to the reference";
   auto v = [](const glm::dvec3& c) { return "(" + fmt(c.x) + ", " + fmt(c.y) + ", " + fmt(c.z) + ")"; };
   if (points > undecided)
     s += "\n  worst: error " + fmt(worst_error) + " at " + v(worst_point) + ", reference " + v(worst_reference) + ", tested " +

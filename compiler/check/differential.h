@@ -9,6 +9,15 @@
 
 namespace sdfc {
 
+// A check that compared few of its points has shown little: a report passes only when at least this
+// share of its points was compared (not "not compared" / "undecided"). The point set
+// (check/sample_points.h) puts about a tenth of its points on fold planes and cell borders on purpose,
+// where float may rightly be unable to decide, and the rest where it can; a scene that leaves more
+// than half undecided has a field that float cannot resolve almost anywhere, and a pass would say
+// nothing about it (issue 26: a twist of radius 0 over a repeat_finite, 2000 of 2000 not compared,
+// "check passed"). Every example compares all of its distance points and most of its colours.
+inline constexpr double kMinComparedShare = 0.5;
+
 struct PointResult {
   glm::dvec3 point{0.0};
   double reference = 0, tested = 0, error = 0, budget = 0;
@@ -22,8 +31,11 @@ struct DifferentialReport {
   std::size_t non_finite = 0;       // NaN or Inf on either side
   std::size_t rescued_by_neighbour = 0;  // within budget only at a neighbour (the field jumps there)
   std::size_t unresolvable = 0;     // finite, but beyond float's resolution of a repetition cell (not compared)
-  PointResult worst;                // the point with the largest error / budget
-  bool ok() const { return outside == 0; }
+  PointResult worst;                // the point with the largest error / budget (meaningless when none was compared)
+  std::size_t compared() const { return points - unresolvable; }
+  // At least kMinComparedShare of the points compared (and at least one point).
+  bool enough_compared() const { return points > 0 && double(compared()) >= kMinComparedShare * double(points); }
+  bool ok() const { return outside == 0 && enough_compared(); }
   std::string summary() const;
 };
 
@@ -38,7 +50,11 @@ struct ColourReport {
   std::size_t points = 0, outside = 0, undecided = 0;
   glm::dvec3 worst_point{0.0}, worst_reference{0.0}, worst_tested{0.0};
   double worst_error = 0, worst_allowed = 0;
-  bool ok() const { return outside == 0; }
+  std::size_t compared() const { return points - undecided; }
+  // As DifferentialReport: a report of no points (a scene without colour) has nothing to hold, and
+  // is not a failure; a report of points must have compared at least kMinComparedShare of them.
+  bool enough_compared() const { return points == 0 || double(compared()) >= kMinComparedShare * double(points); }
+  bool ok() const { return outside == 0 && enough_compared(); }
   std::string summary() const;
 };
 ColourReport compare_colours(const Module& m, const std::vector<glm::dvec3>& points, const std::vector<glm::dvec3>& tested,

@@ -60,14 +60,20 @@ struct Survey {
   std::set<std::string> params_used;
 };
 
-void survey_slot(const json& v, const Ptr& ptr, bool named_body, Survey& s);
-
 void survey_scalar(const json& v, const Ptr& ptr, Survey& s) {
   s.scalars.push_back(ptr);
   if (v.is_object() && v.contains("param") && v["param"].is_string()) s.params_used.insert(v["param"].get<std::string>());
 }
 
-void survey_node(const json& node, const Ptr& ptr, bool named_body, Survey& s) {
+// A slot still to survey: the value there, where it is, and whether it is a named node's body.
+struct PendingSlot {
+  const json* value;
+  Ptr ptr;
+  bool named_body;
+};
+
+// The node's own sites; its child slots go to `children`, in field order.
+void survey_node(const json& node, const Ptr& ptr, bool named_body, Survey& s, std::vector<PendingSlot>& children) {
   if (!node.is_object() || !node.contains("op") || !node["op"].is_string()) return;
   const NodeKind* k = find_kind(node["op"].get<std::string>());
   if (!k) return;
@@ -87,11 +93,11 @@ void survey_node(const json& node, const Ptr& ptr, bool named_body, Survey& s) {
     Ptr fp = ptr / f.name;
     if (!f.required) s.optionals.push_back({ptr, f.name});
     switch (f.type) {
-      case FieldType::Node: survey_slot(v, fp, false, s); break;
+      case FieldType::Node: children.push_back({&v, fp, false}); break;
       case FieldType::NodeList:
         if (!v.is_array()) break;
         s.lists.push_back({fp, f.min_children, v.size()});
-        for (std::size_t i = 0; i < v.size(); ++i) survey_slot(v[i], fp / i, false, s);
+        for (std::size_t i = 0; i < v.size(); ++i) children.push_back({&v[i], fp / i, false});
         break;
       case FieldType::Float:
       case FieldType::Count: survey_scalar(v, fp, s); break;
@@ -111,10 +117,23 @@ void survey_node(const json& node, const Ptr& ptr, bool named_body, Survey& s) {
   }
 }
 
+// Pre-order from the slot, with a stack of its own rather than the native one: a scene nests as deep
+// as its JSON (512 levels), and the shrinker surveys every candidate.
 void survey_slot(const json& v, const Ptr& ptr, bool named_body, Survey& s) {
-  s.slots.push_back({ptr, named_body});
-  if (v.is_string()) ++s.name_uses[v.get<std::string>()];
-  else survey_node(v, ptr, named_body, s);
+  std::vector<PendingSlot> stack = {{&v, ptr, named_body}}, children;
+  while (!stack.empty()) {
+    PendingSlot slot = std::move(stack.back());
+    stack.pop_back();
+    s.slots.push_back({slot.ptr, slot.named_body});
+    if (slot.value->is_string()) {
+      ++s.name_uses[slot.value->get<std::string>()];
+      continue;
+    }
+    children.clear();
+    survey_node(*slot.value, slot.ptr, slot.named_body, s, children);
+    // Reversed onto the stack, so that the first child is surveyed next (pre-order as before).
+    for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(std::move(*it));
+  }
 }
 
 Survey survey(const json& scene) {

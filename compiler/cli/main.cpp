@@ -1,10 +1,12 @@
 // sdfc: the command-line front end. Parses arguments, runs the driver, maps outcomes to exit codes.
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string_view>
@@ -35,17 +37,31 @@ int usage_error(const std::string& msg) {
   return kExitBadUsage;
 }
 
+// A file (or standard output) that could not be written: exit 1 with the path and the system's
+// reason, as for a scene that cannot be read (not exit 2: the command line was fine).
+struct WriteError {
+  std::string path, reason;
+};
+
+std::string system_reason(int error) { return error ? std::strerror(error) : "write error"; }
+
+std::string shown_path(const std::string& path) { return path == "-" ? "standard output" : path; }
+
 // "-" is standard output. A write that fails, at once or when the buffer is flushed (a full disk,
-// /dev/full), returns false: the caller reports it and exits non-zero.
-bool write_file(const std::string& path, const void* data, std::size_t size) {
+// /dev/full), throws WriteError naming the path and the system's reason.
+void write_file(const std::string& path, const void* data, std::size_t size) {
+  errno = 0;
   if (path == "-") {
     std::fwrite(data, 1, size, stdout);
-    return std::fflush(stdout) == 0 && !std::ferror(stdout);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw WriteError{shown_path(path), system_reason(errno)};
+    return;
   }
-  std::ofstream out(path, std::ios::binary);
-  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  return !out.fail();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw WriteError{path, system_reason(errno)};
+  const bool written = std::fwrite(data, 1, size, f) == size && std::fflush(f) == 0;
+  const int error = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed) throw WriteError{path, system_reason(written ? errno : error)};
 }
 
 struct Args {
@@ -90,6 +106,28 @@ Args parse_args(int argc, char** argv, int first, const std::vector<std::string>
     }
   }
   return a;
+}
+
+// Two outputs of one command to one file would leave only the one written last (and two to standard
+// output would interleave): refused before anything is written. The main output (the first option)
+// goes to standard output when not given.
+void refuse_shared_outputs(const Args& a, const std::vector<std::string>& options) {
+  std::vector<std::pair<std::string, std::string>> seen;  // option, file (canonical where it can be)
+  if (a.has("--dump-ir")) seen.push_back({"--dump-ir", "-"});  // the IR goes to standard output
+  for (const auto& option : options) {
+    // The main output goes to standard output by default, unless --dump-ir takes its place there.
+    if (!a.has(option) && (option != options.front() || a.has("--dump-ir"))) continue;
+    const std::string given = a.has(option) ? a.get(option) : "-";
+    std::error_code ec;
+    std::string file = given == "-" ? given : std::filesystem::weakly_canonical(given, ec).string();
+    if (ec || file.empty()) file = given;
+    for (const auto& [other, other_file] : seen)
+      if (other_file == file)
+        throw UsageError{(a.has(other) || other == "--dump-ir" ? other : other + " (standard output, when not given)") + " and " + option +
+                         " both write to " + (given == "-" ? "standard output" : "'" + given + "'") +
+                         ": give each output a file of its own"};
+    seen.push_back({option, file});
+  }
 }
 
 std::string describe_bounds(const Bounds& b) {
@@ -138,8 +176,13 @@ int cmd_compile(int argc, char** argv) {
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
   if ((a.has("--set") || a.has("--binding") || a.has("--block")) && opt.target != Target::Vulkan450)
     throw UsageError{"--set, --binding and --block place the vulkan450 uniform block: they need --target vulkan450"};
-  opt.vulkan.set = static_cast<int>(count_arg(a, "--set", 0, 0, 255));
-  opt.vulkan.binding = static_cast<int>(count_arg(a, "--binding", 0, 0, 65534));  // the tables' texture takes the next
+  opt.vulkan.set = static_cast<int>(count_arg(a, "--set", 0, 0, kMaxVulkanSet));
+  // The tables' texture takes the next binding: compile_scene refuses a scene with tables at the last.
+  opt.vulkan.binding = static_cast<int>(count_arg(a, "--binding", 0, 0, kMaxVulkanBinding));
+  if (opt.vulkan.set >= kVulkanGuaranteedSets)
+    std::fprintf(stderr, "sdfc: warning: --set %d: Vulkan guarantees only %d descriptor sets (0 to %d; maxBoundDescriptorSets), "
+                         "so many devices cannot bind this one\n",
+                 opt.vulkan.set, kVulkanGuaranteedSets, kVulkanGuaranteedSets - 1);
   if (a.has("--block")) {
     // Upper-case first, letters and digits only: no GLSL keyword or built-in starts that way, and
     // every name sdfc generates has an underscore or starts in lower case, so none can collide.
@@ -155,6 +198,8 @@ int cmd_compile(int argc, char** argv) {
   opt.vertex_shader = a.has("--vertex-shader");
   if (opt.vertex_shader && opt.target == Target::Shadertoy)
     throw UsageError{"--vertex-shader: Shadertoy draws its own full-screen quad, so there is none to write"};
+
+  refuse_shared_outputs(a, {"--output", "--uniforms", "--spirv", "--vertex-shader", "--html", "--module"});
 
   const std::string path = a.positional[0];
   DiagnosticSink sink(path);
@@ -194,13 +239,10 @@ int cmd_compile(int argc, char** argv) {
   if (a.has("--uniforms")) {
     std::string text =
         uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module), scene_bounds(out.module), opt.vulkan).dump(2) + "\n";
-    if (!write_file(a.get("--uniforms"), text.data(), text.size()))
-      throw UsageError{"cannot write " + a.get("--uniforms")};
+    write_file(a.get("--uniforms"), text.data(), text.size());
   }
-  if (opt.vertex_shader && !write_file(a.get("--vertex-shader"), out.vertex_glsl.data(), out.vertex_glsl.size()))
-    throw UsageError{"cannot write " + a.get("--vertex-shader")};
-  if (opt.spirv && !write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t)))
-    throw UsageError{"cannot write " + a.get("--spirv")};
+  if (opt.vertex_shader) write_file(a.get("--vertex-shader"), out.vertex_glsl.data(), out.vertex_glsl.size());
+  if (opt.spirv) write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t));
   if (a.has("--html") || a.has("--module")) {
     // The web outputs are the WebGL2 full shader, whatever --target says, with the same culling
     // and table choices.
@@ -218,11 +260,11 @@ int cmd_compile(int argc, char** argv) {
     for (const char* option : {"--html", "--module"}) {
       if (!a.has(option)) continue;
       std::string text = std::string(option) == "--html" ? html_page(shaders) : es_module(shaders);
-      if (!write_file(a.get(option), text.data(), text.size())) throw UsageError{"cannot write " + a.get(option)};
+      write_file(a.get(option), text.data(), text.size());
     }
   }
   if (a.has("--output")) {
-    if (!write_file(a.get("--output"), out.glsl.data(), out.glsl.size())) throw UsageError{"cannot write " + a.get("--output")};
+    write_file(a.get("--output"), out.glsl.data(), out.glsl.size());
   }
   if (a.has("--dump-ir")) std::fputs(print_module(out.module).c_str(), stdout);
   else if (!a.has("--output")) std::fputs(out.glsl.c_str(), stdout);
@@ -313,6 +355,7 @@ int cmd_check(int argc, char** argv) {
   DiagnosticSink sink(a.positional[0]);
   Scene scene;
   if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
+  std::fputs(sink.format_all().c_str(), stderr);  // warnings
   auto ctx = open_gl();
   if (!ctx) return 4;
   // Progress on standard error, so that the report on standard output stays the same.
@@ -331,9 +374,14 @@ int cmd_check(int argc, char** argv) {
   gl::ShaderCheck r = gl::check_compiled(*ctx, compiled, pts.points);
   std::fprintf(stderr, "check: done in %.1f s\n", elapsed());
   std::printf("%s", r.text().c_str());
-  std::printf("%s\n", r.ok()                      ? "check passed"
-                       : !r.shader_not_run.empty() ? "check FAILED: the shader could not be run on this renderer"
-                                                   : "check FAILED: differences outside the tolerance policy");
+  const std::string few = r.too_few_compared();
+  if (r.ok()) std::printf("check passed\n");
+  else if (r.any_outside()) std::printf("check FAILED: differences outside the tolerance policy\n");
+  else if (!r.shader_not_run.empty()) std::printf("check FAILED: the shader could not be run on this renderer\n");
+  else
+    std::printf("check FAILED: too few points compared (%s): fewer than %g%% of the points could be compared, so the check "
+                "has not held the scene's code to the reference (spec/tolerance.md, \"A check compares\")\n",
+                few.c_str(), 100 * kMinComparedShare);
   return r.ok() ? kExitOk : kExitBadInput;
 }
 
@@ -391,6 +439,7 @@ int cmd_render(int argc, char** argv) {
   DiagnosticSink sink(a.positional[0]);
   Scene scene;
   if (!load_scene_file(a.positional[0], sink, scene)) return report(sink);
+  std::fputs(sink.format_all().c_str(), stderr);  // warnings
   CompileOptions o;
   o.full_shader = true;
   o.mode = a.has("--heatmap") ? RenderMode::Heatmap : RenderMode::Shaded;
@@ -485,7 +534,8 @@ int cmd_render(int argc, char** argv) {
     image = gpu.render(width, height);
     renderer = ctx->renderer();
   }
-  if (!render::write_png(a.get("--output"), image, width, height)) throw UsageError{"cannot write " + a.get("--output")};
+  errno = 0;
+  if (!render::write_png(a.get("--output"), image, width, height)) throw WriteError{shown_path(a.get("--output")), system_reason(errno)};
   if (a.has("--stats")) std::fprintf(stderr, "rendered %dx%d with %s\n", width, height, renderer.c_str());
   return kExitOk;
 }
@@ -513,7 +563,7 @@ int cmd_simulate(int argc, char** argv) {
 }
 
 int cmd_view(int argc, char** argv) {
-  Args a = parse_args(argc, argv, 2, {"--stats"}, {"--frames", "--screenshot", "--width", "--height"});
+  Args a = parse_args(argc, argv, 2, {"--stats", "--no-panel"}, {"--frames", "--screenshot", "--width", "--height"});
   if (a.positional.size() != 1) throw UsageError{"view takes one scene file"};
   viewer::ViewerOptions o;
   o.scene_path = a.positional[0];
@@ -522,6 +572,7 @@ int cmd_view(int argc, char** argv) {
   o.frames = static_cast<int>(count_arg(a, "--frames", 0, 0, 100000000));
   o.screenshot_path = a.get("--screenshot");
   o.stats = a.has("--stats");
+  o.hide_panels = a.has("--no-panel");
   return viewer::run_viewer(o);
 }
 
@@ -602,11 +653,12 @@ const Command kCommands[] = {
      "  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON\n"
      "  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)\n"
      "  --set N, --binding N, --block NAME\n"
-     "                     vulkan450: put the params' std140 block at descriptor set N (0 to 255, default\n"
-     "                     0), binding N (0 to 65534, default 0; the union tables' texture takes the next\n"
-     "                     binding) and call it NAME (an upper-case letter, then letters and digits;\n"
-     "                     default SdfcParams); --uniforms then gives each member's std140 offset, size\n"
-     "                     and array stride and the block's size\n"
+     "                     vulkan450: put the params' std140 block at descriptor set N (0 to 62, default\n"
+     "                     0; a warning above 3, since Vulkan guarantees only 4 sets), binding N (0 to\n"
+     "                     65534, default 0; the union tables' texture takes the next binding, so 65533\n"
+     "                     at most for a scene with tables) and call it NAME (an upper-case letter, then\n"
+     "                     letters and digits; default SdfcParams); --uniforms then gives each member's\n"
+     "                     std140 offset, size and array stride and the block's size\n"
      "  --vertex-shader FILE\n"
      "                     also write the full-screen vertex shader for the target (one triangle from\n"
      "                     gl_VertexID: draw 3 vertices with no vertex buffer); not for shadertoy\n"
@@ -673,8 +725,9 @@ const Command kCommands[] = {
      "render the scene's full shader headless (EGL; default 640x480) with its\n"
      "render block's camera, shading and effects; --heatmap draws march steps\n"
      "per pixel; --cpu renders the same image with the float interpreter;\n"
-     "--time simulates the scene's physics block up to T seconds (seed S,\n"
-     "default 1) and draws the bodies where they are then; --stats also\n"
+     "--time T draws the scene at T seconds (0 to 3600; default 0): params\n"
+     "with \"animate\" at their values then, and the physics block's bodies\n"
+     "simulated up to T (seed S, default 1) where they are then; --stats also\n"
      "prints \"physics: none\" or the bodies, steps, contacts and scene\n"
      "queries; --no-cull draws without bounds culling and ray clipping",
      "",
@@ -690,11 +743,14 @@ const Command kCommands[] = {
      "",
      cmd_simulate},
     {"view",
-     "SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]",
+     "SCENE [--width W] [--height H] [--frames N] [--screenshot FILE] [--stats]\n"
+     "                    [--no-panel]",
      "open the scene in a window (GLFW, OpenGL 4.1): orbit with the left mouse\n"
      "button, zoom with the wheel, fly with WASD (Q/E down/up, shift faster),\n"
-     "R resets the camera, Esc quits; a panel with every param, the march\n"
-     "settings, shaded or heat-map mode, the scene's effects, and frame times.\n"
+     "R resets the camera, H hides and shows the panels (--no-panel starts\n"
+     "them hidden), Esc quits; a panel with every param, the march\n"
+     "settings, shaded or heat-map mode, the scene's effects, and frame times\n"
+     "(at most 40% of the window's width; its text shrinks in a small window).\n"
      "The scene reloads when its file changes (an invalid edit shows its\n"
      "errors and keeps the last good scene). --frames N exits after N frames,\n"
      "--screenshot saves the last one, --stats prints frame work each second",
@@ -815,9 +871,19 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return run(argc, argv);
+    const int code = run(argc, argv);
+    // What went to standard output through stdio's buffer (the GLSL, a report): a write that failed
+    // there (`sdfc compile F > /dev/full`) loses data, and says so.
+    errno = 0;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw WriteError{"standard output", system_reason(errno)};
+    return code;
+  } catch (const WriteError& e) {
+    std::fprintf(stderr, "sdfc: error: cannot write %s: %s\n", e.path.c_str(), e.reason.c_str());
+    return kExitBadInput;
   } catch (const UsageError& e) {
     return usage_error(e.message);
+  } catch (const OptionError& e) {
+    return usage_error(e.what());
   } catch (const InternalError& e) {
     std::fprintf(stderr, "sdfc: %s\n", e.what());
     return kExitInternal;

@@ -431,18 +431,30 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
   if (target == Target::Shadertoy) {
     // Shadertoy has no custom uniforms: each param is a constant with its default (edit the value
     // there), and the viewport is Shadertoy's own iResolution.
+    if (std::any_of(uniforms.begin(), uniforms.end(), [](const UniformInfo& u) { return u.animate_rate != 0; })) {
+      // Param::value_at in float without forming max - min, 2 (max - min) or default - min, which
+      // overflow for a range of +-2e38 (issue 26): the cycle's phase is computed from constants in
+      // [0, 1] and the rate per cycle, and the ends are mixed by it term by term (finite for any
+      // float ends; GLSL's mix() may be lowered as lo + f (hi - lo), which is not).
+      c.add("// An animated param's value: its cycle's phase (wrap: min to max; bounce: min, max, min) mixes its ends.");
+      c.add("float sdfc_animated(float lo, float hi, float phase, bool bounce) {");
+      c.add("  float f = fract(phase);");
+      c.add("  if (bounce) f = 1.0 - abs(2.0 * f - 1.0);");
+      c.add("  return lo * (1.0 - f) + hi * f;");
+      c.add("}");
+    }
     for (const auto& u : uniforms) {
       if (u.role == "viewport") {
         c.add("#define " + u.name + " iResolution.xy");
       } else if (u.animate_rate != 0) {
-        // Param::value_at with Shadertoy's iTime for t.
+        // Param::value_at with Shadertoy's iTime for t: x / period = (default - min) / period +
+        // (rate / period) t, the period max - min (wrap) or twice it (bounce), both in double here.
         auto f = [](double v) { return glsl_float(static_cast<float>(v)); };
-        const double lo = u.min[0], span = u.max[0] - u.min[0];
-        const std::string x = "(" + f(u.default_value[0] - lo) + " + " + f(u.animate_rate) + " * iTime)";
-        c.add("#define " + u.name + " " +
-              (u.animate_bounce ? "(" + f(lo + span) + " - abs(mod(" + x + ", " + f(2 * span) + ") - " + f(span) + "))"
-                                : "(" + f(lo) + " + mod(" + x + ", " + f(span) + "))") +
-              "  // animated: " + (u.animate_bounce ? "bounces" : "wraps") + " through [" + f(lo) + ", " + f(u.max[0]) + "]");
+        const double lo = u.min[0], hi = u.max[0], period = (u.animate_bounce ? 2.0 : 1.0) * (hi - lo);
+        const double start = (u.default_value[0] - lo) / period, per_second = u.animate_rate / period;
+        c.add("#define " + u.name + " sdfc_animated(" + f(lo) + ", " + f(hi) + ", " + f(start) + " + " + f(per_second) + " * iTime, " +
+              (u.animate_bounce ? "true" : "false") + ")  // animated: " + (u.animate_bounce ? "bounces" : "wraps") + " through [" +
+              f(lo) + ", " + f(hi) + "]");
       } else if (u.array_size) {
         std::string list;
         for (std::size_t i = 0; i < u.array_size; ++i) {

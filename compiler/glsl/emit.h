@@ -58,6 +58,13 @@ inline constexpr int kTableTextureBinding = 1;
 
 // Where vulkan450's uniforms live (--set, --binding, --block): one std140 block; the tables'
 // texture takes the binding after it, in the same set.
+// glslang's limits, which the SPIR-V it writes keeps (TQualifier's layoutSetEnd 63 and
+// layoutBindingEnd 65535 are "too large"): a set from 0 to 62, a binding from 0 to 65534. Vulkan
+// itself guarantees only 4 sets (maxBoundDescriptorSets), so `--set` above 3 is valid code that many
+// devices cannot bind: the CLI warns.
+inline constexpr int kMaxVulkanSet = 62;
+inline constexpr int kMaxVulkanBinding = 65534;
+inline constexpr int kVulkanGuaranteedSets = 4;
 struct VulkanBlock {
   int set = 0;
   int binding = 0;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ir/ir.h"
+#include "support/diagnostics.h"
 
 namespace sdfc {
 
@@ -41,6 +42,11 @@ Module without_params(const Module& m, const std::vector<int>& params);
 // The field without its colours (color nodes become their children, instances lose their
 // colours): what the distance function is written from.
 Module without_colour(const Module& m);
+
+// Warns (into `sink`, at the node's pointer) for each twist or bend whose largest radius is smaller
+// than its child's box's reach from the axis: past the radius the child is not turned but continued
+// straight out, so it silently becomes another shape.
+void warn_turns_beyond_radius(const Scene& scene, DiagnosticSink& sink);
 
 struct PassStats {
   std::string pass;

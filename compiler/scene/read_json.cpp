@@ -240,16 +240,16 @@ bool read_scene_json(const std::string& bytes, DiagnosticSink& sink, nlohmann::j
   switch (sax.stop) {
     case SceneSax::Stop::None: return true;
     case SceneSax::Stop::NumberOverflow:
-      sink.error(sax.overflow_at.empty() ? "/" : sax.overflow_at, "number " + sax.overflow_token + " is not a finite float",
+      sink.error(sax.overflow_at.empty() ? "" : sax.overflow_at, "number " + sax.overflow_token + " is not a finite float",
                  "magnitudes up to 3.4028235e38");
       return false;
     case SceneSax::Stop::NumberUnderflow:
-      sink.error(sax.overflow_at.empty() ? "/" : sax.overflow_at,
+      sink.error(sax.overflow_at.empty() ? "" : sax.overflow_at,
                  "number " + sax.overflow_token + " underflows a float (it is not 0, but below every double)",
                  "0, or a magnitude of at least 1.17549435e-38");
       return false;
     case SceneSax::Stop::TooDeep:
-      sink.error("/", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
+      sink.error("", "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
                  "nesting is limited to " + std::to_string(kMaxJsonDepth) + " levels; use named nodes to share structure");
       return false;
     case SceneSax::Stop::Duplicate:

@@ -66,22 +66,41 @@ bool is_identifier(const std::string& s) {
   return s.find("__") == std::string::npos;  // GLSL reserves identifiers with "__"
 }
 
+// Names users bring from other SDF tools (Inigo Quilez's articles, Shadertoy, libfive, hg_sdf) for
+// kinds sdfc spells otherwise: an unknown op that is one of them is answered with sdfc's name.
+std::string op_synonym(const std::string& op) {
+  static const std::pair<const char*, const char*> synonyms[] = {
+      {"cube", "box"}, {"cuboid", "box"}, {"ball", "sphere"}, {"cylinder", "capped_cylinder"},
+      {"cone", "capped_cone"}, {"colour", "color"}, {"difference", "subtraction"}, {"subtract", "subtraction"},
+      {"intersect", "intersection"}, {"smooth_min", "smooth_union"}, {"smin", "smooth_union"},
+      {"smooth_difference", "smooth_subtraction"}, {"blend", "smooth_union"}, {"move", "translate"},
+      {"translation", "translate"}, {"rotation", "rotate"}, {"symmetry", "mirror"}, {"repetition", "repeat"},
+      {"array", "instances"}, {"capped_torus_arc", "capped_torus"}, {"hexagonal_prism", "hex_prism"},
+      {"triangular_prism", "tri_prism"}, {"octagonal_prism", "octagon_prism"}, {"chain_link", "link"}};
+  for (const auto& [from, to] : synonyms)
+    if (op == from && find_kind(to)) return to;
+  return "";
+}
+
 class Validator {
  public:
   Validator(const json& doc, DiagnosticSink& sink, Scene& scene) : doc_(doc), sink_(sink), scene_(scene) {}
 
   void run() {
     if (!doc_.is_object()) {
-      sink_.error("/", "the scene is " + json_kind(doc_), "a scene is a JSON object with \"version\" and \"root\"");
+      sink_.error("", "the scene is " + json_kind(doc_), "a scene is a JSON object with \"version\" and \"root\"");
       return;
     }
     static const std::vector<std::string> top = {"version", "root", "nodes", "params", "render",
                                                  "physics", "description", "$schema"};
     check_keys(doc_, "", top, "scene");
     if (!doc_.contains("version")) {
-      sink_.error("/", "missing \"version\"", "add \"version\": 1");
-    } else if (!doc_["version"].is_number_integer() || doc_["version"].get<long long>() != 1) {
-      sink_.error("/version", "unsupported version " + value_text(doc_["version"]), "this sdfc reads version 1");
+      sink_.error("", "missing \"version\"", "add \"version\": 1");
+    } else if (const json& v = doc_["version"]; !v.is_number()) {
+      sink_.error("/version", "\"version\" is " + json_kind(v), "the number 1 (this sdfc reads version 1)");
+    } else if (v.get<double>() != 1) {
+      // 1.0 is 1, as counts take 2.0 (JSON has one kind of number).
+      sink_.error("/version", "unsupported version " + value_text(v), "this sdfc reads version 1");
     }
     if (doc_.contains("render")) read_render_settings(doc_["render"], sink_, scene_.render_settings);
     if (doc_.contains("render")) scene_.render = doc_["render"];
@@ -94,7 +113,7 @@ class Validator {
       read_physics_settings(doc_["physics"], scene_.params, sink_, scene_.physics_settings, invalid_params_);
     if (doc_.contains("nodes")) read_named_nodes(doc_["nodes"]);
     if (!doc_.contains("root")) {
-      sink_.error("/", "missing \"root\"", "\"root\" is the scene's top node: an inline node or a node name");
+      sink_.error("", "missing \"root\"", "\"root\" is the scene's top node: an inline node or a node name");
     } else {
       scene_.root = run_task(node_ref(doc_["root"], "/root"));
     }
@@ -306,6 +325,14 @@ class Validator {
       sink_.error(pointer_join(ptr, "rate"), "rate 0 animates nothing", "units per second, not 0 (remove animate instead)");
       return false;
     }
+    // Shadertoy's code runs the cycle in float from the cycles per second (glsl/emit.cpp): a rate
+    // that many times the range is past float (a range of 1e-38 at rate 1e3), and past any display.
+    if (!(std::fabs(rate) / (p.max[0] - p.min[0]) <= 1e30)) {
+      sink_.error(pointer_join(ptr, "rate"),
+                  "rate " + value_text(a["rate"]) + " runs through the range [min, max] more than 1e30 times a second",
+                  "a rate of at most 1e30 x (max - min) units per second");
+      return false;
+    }
     if (a.contains("mode")) {
       const json& m = a["mode"];
       if (!m.is_string() || (m.get<std::string>() != "wrap" && m.get<std::string>() != "bounce")) {
@@ -400,11 +427,22 @@ class Validator {
     std::string op = j["op"].get<std::string>();
     const NodeKind* kind = find_kind(op);
     if (!kind) {
-      std::string hint = did_you_mean(op, kind_names());
+      std::string hint = op_synonym(op);
+      if (hint.empty()) hint = did_you_mean(op, kind_names());
       sink_.error(pointer_join(ptr, "op"),
                   "unknown op " + in_quotes(op) + (hint.empty() ? "" : "; did you mean " + in_quotes(hint) + "?"),
                   "see spec/nodes.md for the node kinds");
       scene_.nodes[index] = std::move(node);
+      // Its children are still read, so that one pass reports their errors too (a misspelt union
+      // over a misspelt primitive); the node itself stays invalid.
+      for (const char* field : {"child", "children"}) {
+        if (!j.contains(field)) continue;
+        const json& c = j[field];
+        if (c.is_array())
+          for (std::size_t i = 0; i < c.size(); ++i) co_await node_ref(c[i], pointer_join(pointer_join(ptr, field), i));
+        else if (c.is_object() || c.is_string())
+          co_await node_ref(c, pointer_join(ptr, field));
+      }
       co_return index;
     }
     node.kind = kind;
@@ -567,13 +605,13 @@ class Validator {
           if (ok) fv.scalars = s;
           return;
         }
-        if (!j.is_number() && !(j.is_object() && spec.type == FieldType::Vec3)) {
+        if (!j.is_number() && !j.is_object()) {
           sink_.error(ptr, spec.name + " is " + json_kind(j),
                       spec.type == FieldType::Vec3 ? "[x, y, z], one number for all three, or {\"param\": NAME}"
-                                                   : "[x, y, z] of whole numbers, or one for all three");
+                                                   : "[x, y, z] of whole numbers or static whole float params, or one for all three");
           return;
         }
-        if (j.is_object() && spec.type == FieldType::Vec3) {
+        if (j.is_object()) {
           int idx = param_ref(j, ptr);
           if (idx < 0) return;
           const Param& p = scene_.params[idx];
@@ -581,6 +619,13 @@ class Validator {
             // A float param for a vec3 field applies to all three components.
             Scalar s;
             if (scalar(j, ptr, spec, s, true)) fv.scalars = {s, s, s};
+            return;
+          }
+          if (spec.type == FieldType::CountVec3) {
+            // Counts are fixed at compile time, component by component (scalar() checks each).
+            sink_.error(ptr, "param " + in_quotes(p.name) + " is a " + param_type_name(p.type) + "; " + spec.name +
+                                 " takes whole numbers fixed at compile time",
+                        "a static float param with a whole default (for all three), or [x, y, z] of them or of numbers");
             return;
           }
           if (p.type != ParamType::Vec3) {

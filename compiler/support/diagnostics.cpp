@@ -69,6 +69,14 @@ static std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
+  // A word that begins a candidate is most likely that candidate cut short ("pos" for "position",
+  // nearer "fov" by edits): the shortest such candidate wins, from two letters on.
+  std::string prefix_of;
+  if (word.size() >= 2)
+    for (const auto& c : candidates)
+      if (c.size() > word.size() && c.compare(0, word.size(), word) == 0 && (prefix_of.empty() || c.size() < prefix_of.size()))
+        prefix_of = c;
+  if (!prefix_of.empty()) return prefix_of;
   std::string best;
   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (const auto& c : candidates) {

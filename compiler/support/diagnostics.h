@@ -58,7 +58,8 @@ struct InputRejected {};
 std::string pointer_join(std::string_view base, std::string_view token);
 std::string pointer_join(std::string_view base, std::size_t index);
 
-// The candidate closest to `word` by edit distance, or "" when none is close enough to suggest.
+// The shortest candidate that `word` begins (from two letters on: "pos" for "position"), else the
+// candidate closest to `word` by edit distance, or "" when none is close enough to suggest.
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace sdfc

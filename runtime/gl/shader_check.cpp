@@ -88,6 +88,21 @@ std::string ShaderCheck::text() const {
   return s;
 }
 
+bool ShaderCheck::any_outside() const {
+  return shader.outside || float_interpreter.outside || unoptimized.outside || shader_colours.outside || float_colours.outside;
+}
+
+std::string ShaderCheck::too_few_compared() const {
+  std::string names;
+  auto add = [&](bool few, const std::string& name) {
+    if (few) names += (names.empty() ? "" : ", ") + name;
+  };
+  for (const DifferentialReport* d : {&shader, &float_interpreter, &unoptimized})
+    if (d != &shader || shader_not_run.empty()) add(!d->enough_compared(), d->tested_name);
+  for (const ColourReport* c : {&shader_colours, &float_colours}) add(!c->enough_compared(), c->tested_name + " colours");
+  return names;
+}
+
 namespace {
 
 // The scene compiled for the check, or null (with why in *failure) when the compiler throws; null
@@ -108,16 +123,21 @@ std::optional<CompileOutput> compiled_for_check(const nlohmann::json& scene_json
   }
 }
 
+// The failure of a check that compared too few points starts so (fuzz_graph draws such a graph again).
+constexpr const char* kTooFewCompared = "too few points compared: ";
+
 // "" when the compiled scene passes; otherwise what failed.
 std::string failure_of(HeadlessContext& ctx, const CompileOutput& compiled, std::size_t points, std::uint64_t seed) {
   try {
     PointSet pts = check_points(compiled.module, points, seed);
     ShaderCheck r = check_compiled(ctx, compiled, pts.points);
     for (const DifferentialReport* d : {&r.shader, &r.float_interpreter, &r.unoptimized})
-      if (!d->ok()) return d->tested_name + " outside the budget\n" + d->summary();
+      if (d->outside) return d->tested_name + " outside the budget\n" + d->summary();
     for (const ColourReport* c : {&r.shader_colours, &r.float_colours})
-      if (!c->ok()) return c->tested_name + " colours outside the tolerance\n" + c->summary();
+      if (c->outside) return c->tested_name + " colours outside the tolerance\n" + c->summary();
     if (!r.shader_not_run.empty()) return "not run: " + r.shader_not_run;
+    if (const std::string few = r.too_few_compared(); !few.empty())
+      return std::string(kTooFewCompared) + few + "\n" + r.text();
   } catch (const std::exception& e) {
     return std::string("exception: ") + e.what();
   }
@@ -147,24 +167,28 @@ FuzzOutcome fuzz_graph(HeadlessContext& ctx, std::uint64_t seed, std::size_t poi
   // of long arrays: 29 x 34 x 56 copies at seed 40811) cannot be checked on it: draw again, from
   // seeds derived from this one, so that every graph reported was checked.
   // Each graph is compiled once: the draw reads its loop bound, the check runs it.
-  std::optional<CompileOutput> compiled;
+  // Likewise a graph whose field float cannot resolve at most of its points (a check that compared
+  // fewer than kMinComparedShare of them has held nothing): drawn again, and past 16 draws a failure.
   for (std::uint64_t attempt = 0;; ++attempt) {
     out.scene = random_scene(seed + attempt * 0x9e3779b97f4a7c15ull, options);
     std::string failure, rejected;
-    compiled = compiled_for_check(out.scene, &failure, &rejected);
+    std::optional<CompileOutput> compiled = compiled_for_check(out.scene, &failure, &rejected);
     if (!compiled) {
       // The generator draws valid scenes only: one that validation rejects is a defect of ours.
       out.failure = failure.empty() ? "generator: internal error: random_scene made an invalid scene:\n" + rejected : failure;
       break;
     }
-    // Past 16 draws the check below says why it could not run the shader.
-    if (attempt == 15 || renderer_runs_loops(ctx, compiled->loop_iterations)) break;
+    // Past 16 draws the check says why it could not run the shader or compared too little.
+    const bool last = attempt == 15;
+    if (!last && !renderer_runs_loops(ctx, compiled->loop_iterations)) continue;
+    out.failure = failure_of(ctx, *compiled, points, seed);
+    if (last || out.failure.rfind(kTooFewCompared, 0) != 0) break;
   }
-  if (compiled) out.failure = failure_of(ctx, *compiled, points, seed);
   out.ok = out.failure.empty();
   // A shader the renderer cannot run is not a defect to shrink (and a smaller graph runs), nor is an
-  // invalid scene (the shrinker takes valid scenes only).
-  if (!out.ok && shrink && out.failure.rfind("not run: ", 0) != 0 && out.failure.rfind("generator: ", 0) != 0) {
+  // invalid scene (the shrinker takes valid scenes only), nor a graph that compared too little.
+  if (!out.ok && shrink && out.failure.rfind("not run: ", 0) != 0 && out.failure.rfind("generator: ", 0) != 0 &&
+      out.failure.rfind(kTooFewCompared, 0) != 0) {
     std::string kind = failure_kind(out.failure);
     out.minimal = shrink_scene(out.scene, [&](const nlohmann::json& candidate) {
       std::string f = failure_of(ctx, candidate, points, seed);

@@ -23,6 +23,12 @@ struct ShaderCheck {
   // since nothing has held the shader to the reference.
   std::string shader_not_run;
   bool ok() const { return shader_not_run.empty() && shader.ok() && float_interpreter.ok() && unoptimized.ok() && shader_colours.ok() && float_colours.ok(); }
+  // Whether a comparison found a point outside its budget or tolerance (as opposed to a check that
+  // failed only for comparing too few points, or for not running the shader).
+  bool any_outside() const;
+  // The comparisons that compared fewer than kMinComparedShare of their points, by name ("" if none):
+  // such a check fails, since it has not held those evaluations to the reference.
+  std::string too_few_compared() const;
   // Every report's summary and verdict, one after another (what `sdfc check` prints).
   std::string text() const;
 };

@@ -12,7 +12,7 @@ namespace {
 int usage(const char* why) {
   std::fprintf(stderr,
                "sdfc_viewer_demo: %s\n"
-               "usage: sdfc_viewer_demo SCENE [--frames N] [--screenshot FILE] [--width W] [--height H] [--stats]\n",
+               "usage: sdfc_viewer_demo SCENE [--frames N] [--screenshot FILE] [--width W] [--height H] [--stats] [--no-panel]\n",
                why);
   return 2;
 }
@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
     bool has_value = i + 1 < argc;
     if (a == "--stats") {
       o.stats = true;
+    } else if (a == "--no-panel") {
+      o.hide_panels = true;
     } else if (a == "--frames" || a == "--width" || a == "--height") {
       bool frames = a == "--frames";
       int lo = frames ? 0 : 1, hi = frames ? std::numeric_limits<int>::max() : 16384;

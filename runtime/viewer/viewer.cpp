@@ -56,6 +56,8 @@ struct Window {
 struct InputState {
   bool orbiting = false;  // a left drag that began over the scene, not over the panel
   bool reset_down = false;
+  bool hide_down = false;
+  bool panels_hidden = false;  // H: the panels out of the way (a clean screenshot); the errors stay
 };
 
 void handle_input(GLFWwindow* window, InputState& in, OrbitCamera& camera, const OrbitCamera& home, double dt) {
@@ -77,6 +79,9 @@ void handle_input(GLFWwindow* window, InputState& in, OrbitCamera& camera, const
                (down(GLFW_KEY_W) - down(GLFW_KEY_S)) * speed);
     reset = down(GLFW_KEY_R) > 0;
     if (reset && !in.reset_down) camera = home;
+    const bool hide = down(GLFW_KEY_H) > 0;
+    if (hide && !in.hide_down) in.panels_hidden = !in.panels_hidden;
+    in.hide_down = hide;
     if (down(GLFW_KEY_ESCAPE) > 0) glfwSetWindowShouldClose(window, GLFW_TRUE);
   }
   in.reset_down = reset;
@@ -173,6 +178,9 @@ PanelResult draw_panel(SceneState& state, OrbitCamera& camera, const OrbitCamera
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(std::min(360.0f, 0.4f * io.DisplaySize.x), std::min(600.0f, io.DisplaySize.y - 16)),
                            ImGuiCond_FirstUseEver);
+  // Every frame, so that a window made smaller later still shows most of the scene: the panel at
+  // most 40% of the width and the height less its margins (it scrolls).
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(std::max(1.0f, 0.4f * io.DisplaySize.x), std::max(1.0f, io.DisplaySize.y - 16)));
   ImGui::Begin(title.c_str());
 
   ImGui::Text("%.1f fps, %.2f ms/frame", static_cast<double>(io.Framerate), 1000.0 / static_cast<double>(io.Framerate));
@@ -425,6 +433,7 @@ int run(const ViewerOptions& options) {
   std::unique_ptr<physics::World> world = physics::World::create(state.scene(), 1);
   OrbitCamera home(state.file_render()), camera = home;
   InputState input;
+  input.panels_hidden = options.hide_panels;
   FrameTimes times;
   StatsWindow stats;
   std::string file_error, compile_error;
@@ -478,8 +487,12 @@ int run(const ViewerOptions& options) {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     handle_input(w.handle, input, camera, home, dt);
-    PanelResult panel = draw_panel(state, camera, home, times, title);
-    if (world) physics_panel(*world, w.handle);
+    // Text shrinks with a small window (down to 60% below 800 x 600), so the panel stays legible
+    // inside its 40% of the width rather than cut off.
+    ImGui::GetIO().FontGlobalScale =
+        std::clamp(std::min(ImGui::GetIO().DisplaySize.x / 800.0f, ImGui::GetIO().DisplaySize.y / 600.0f), 0.6f, 1.0f);
+    PanelResult panel = input.panels_hidden ? PanelResult{} : draw_panel(state, camera, home, times, title);
+    if (world && !input.panels_hidden) physics_panel(*world, w.handle);
     draw_errors(file_error, compile_error, path);
     stats.uniforms_changed |= panel.uniforms_changed;
     // However many widgets changed this frame, the shader is rebuilt once.

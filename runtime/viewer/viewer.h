@@ -12,6 +12,7 @@ struct ViewerOptions {
   int frames = 0;               // > 0: exit after this many frames (for tests); 0: run until closed
   std::string screenshot_path;  // non-empty: save the last frame as PNG here
   bool stats = false;           // print frame times and scene changes to stdout once per second
+  bool hide_panels = false;     // start with the panels hidden (the H key shows and hides them)
 };
 
 // Opens the window and runs until it is closed (or `frames` frames). Returns a process exit code:
