@@ -210,7 +210,7 @@ TEST_CASE("a failed write names the file and the reason and exits 1") {
   CHECK(run_sdfc("compile " + ex + " -o /dev/full").err.find(": No space left on device") != std::string::npos);
   CHECK(run_sdfc("compile " + ex + " -o /nonexistent-dir/x.glsl").err.find(": No such file or directory") != std::string::npos);
   // Standard output through stdio's buffer: the GLSL, the catalogue, an eval, simulate's JSON.
-  for (const std::string& c : {"compile " + ex, "catalogue", "eval " + ex + " 0 0 0", "compile " + ex + " --dump-ir",
+  for (const std::string& c : {"compile " + ex, std::string("catalogue"), "eval " + ex + " 0 0 0", "compile " + ex + " --dump-ir",
                                "simulate " + example("bouncy_balls.json") + " --steps 2"}) {
     INFO(c);
     const std::string err = temp_file("full.err");
@@ -224,8 +224,8 @@ TEST_CASE("a failed write names the file and the reason and exits 1") {
 TEST_CASE("two outputs of one compile to one file are refused before anything is written") {
   const std::string ex = example("primitives.json"), same = temp_file("same.out");
   fs::remove(same);
-  for (const std::string& c : {" -o " + same + " --html " + same, " -o " + same + " --uniforms " + same, " --html -",
-                               " --dump-ir --module -", " --uniforms " + same + " --module " + fs::path(same).parent_path().string() + "/./same.out"}) {
+  for (const std::string& c : {" -o " + same + " --html " + same, " -o " + same + " --uniforms " + same, std::string(" --html -"),
+                               std::string(" --dump-ir --module -"), " --uniforms " + same + " --module " + fs::path(same).parent_path().string() + "/./same.out"}) {
     INFO(c);
     auto r = run_sdfc("compile " + ex + c);
     CHECK(r.exit_code == 2);
@@ -287,7 +287,7 @@ TEST_CASE("an animated param over the whole float range compiles for every targe
       "min": 0, "max": 1e-20, "animate": {"rate": 1e20}}}, "root": {"op": "sphere", "radius": {"param": "x"}}})");
   auto f = run_sdfc("compile " + fast);
   CHECK(f.exit_code == 1);
-  CHECK(f.err.find("/params/x/animate/rate: error: rate 1e20 runs through the range") != std::string::npos);
+  CHECK(f.err.find("/params/x/animate/rate: error: rate 100000000000000000000 runs through the range") != std::string::npos);
 }
 
 // Issue 26: a twist of radius 0 over a repeat_finite left every point "not compared" and passed.

@@ -64,6 +64,10 @@ void write_file(const std::string& path, const void* data, std::size_t size) {
   if (!written || !closed) throw WriteError{path, system_reason(written ? errno : error)};
 }
 
+// Standard output for what may pass stdio's buffer (the GLSL, the IR, a report): written and flushed
+// at once, so that a failed write is caught with its own reason (main() flushes the rest at the end).
+void print_out(const std::string& text) { write_file("-", text.data(), text.size()); }
+
 struct Args {
   std::vector<std::string> positional;
   std::vector<std::pair<std::string, std::string>> options;  // name, value ("" for flags)
@@ -266,8 +270,8 @@ int cmd_compile(int argc, char** argv) {
   if (a.has("--output")) {
     write_file(a.get("--output"), out.glsl.data(), out.glsl.size());
   }
-  if (a.has("--dump-ir")) std::fputs(print_module(out.module).c_str(), stdout);
-  else if (!a.has("--output")) std::fputs(out.glsl.c_str(), stdout);
+  if (a.has("--dump-ir")) print_out(print_module(out.module));
+  else if (!a.has("--output")) print_out(out.glsl);
   return kExitOk;
 }
 
@@ -373,7 +377,7 @@ int cmd_check(int argc, char** argv) {
               pts.random, pts.planes, pts.cell_borders, pts.near_surface, pts.far);
   gl::ShaderCheck r = gl::check_compiled(*ctx, compiled, pts.points);
   std::fprintf(stderr, "check: done in %.1f s\n", elapsed());
-  std::printf("%s", r.text().c_str());
+  print_out(r.text());
   const std::string few = r.too_few_compared();
   if (r.ok()) std::printf("check passed\n");
   else if (r.any_outside()) std::printf("check FAILED: differences outside the tolerance policy\n");
@@ -401,8 +405,8 @@ int cmd_fuzz(int argc, char** argv) {
     gl::FuzzOutcome r = gl::fuzz_graph(*ctx, seed + i, points, !a.has("--no-shrink"));
     if (!r.ok) {
       std::printf("graph %zu (seed %llu) FAILED: %s\n", i, static_cast<unsigned long long>(r.seed), r.failure.c_str());
-      std::printf("scene:\n%s\n", r.scene.dump(2).c_str());
-      if (!r.minimal.is_null()) std::printf("minimal failing scene:\n%s\n", r.minimal.dump(2).c_str());
+      print_out("scene:\n" + r.scene.dump(2) + "\n");
+      if (!r.minimal.is_null()) print_out("minimal failing scene:\n" + r.minimal.dump(2) + "\n");
       return kExitBadInput;
     }
     if ((i + 1) % 25 == 0 || i + 1 == graphs) {
@@ -558,7 +562,7 @@ int cmd_simulate(int argc, char** argv) {
   world->run_steps(steps, every);
   for (const auto& r : world->reports()) std::fprintf(stderr, "physics: %s\n", r.c_str());
   if (a.has("--stats")) print_physics_stats(*world);
-  std::fputs(world->state_json().c_str(), stdout);
+  print_out(world->state_json());
   return kExitOk;
 }
 
@@ -614,14 +618,14 @@ int cmd_bench(int argc, char** argv) {
 int cmd_catalogue(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--markdown"}, {});
   if (!a.positional.empty()) throw UsageError{"catalogue takes no arguments"};
-  std::fputs(a.has("--markdown") ? catalogue_markdown().c_str() : catalogue_text().c_str(), stdout);
+  print_out(a.has("--markdown") ? catalogue_markdown() : catalogue_text());
   return kExitOk;
 }
 
 int cmd_schema(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {}, {});
   if (!a.positional.empty()) throw UsageError{"schema takes no arguments"};
-  std::fputs((scene_json_schema().dump(2) + "\n").c_str(), stdout);
+  print_out(scene_json_schema().dump(2) + "\n");
   return kExitOk;
 }
 
@@ -853,7 +857,7 @@ int run(int argc, char** argv) {
     for (int i = 2; i < argc; ++i) help |= std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0;
   const Command* command = find_command(cmd);
   if (help && (command || cmd == "help" || cmd == "--help" || cmd == "-h")) {
-    std::fputs(help_text(command).c_str(), stdout);
+    print_out(help_text(command));
     return kExitOk;
   }
   if (cmd == "--version") {
