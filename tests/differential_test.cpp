@@ -23,6 +23,7 @@ Module optimized(const Scene& s) { return optimize(lower_scene(s)); }
 void require_within_policy(const DifferentialReport& r) {
   INFO(r.summary());
   CHECK(r.points > 0);  // a shader the renderer could not run compared nothing (ShaderCheck::shader_not_run)
+  CHECK(r.enough_compared());  // a check that compared fewer than half of its points has held little
   CHECK(r.outside == 0);
   CHECK(r.non_finite == 0);
 }
@@ -32,7 +33,7 @@ void require_within_policy(const DifferentialReport& r) {
 void require_colours_within_policy(const gl::ShaderCheck& r) {
   for (const ColourReport* c : {&r.shader_colours, &r.float_colours}) {
     INFO(c->summary());
-    CHECK(c->outside == 0);
+    CHECK(c->ok());
     CHECK(c->undecided <= c->points / 4);
   }
 }
@@ -425,6 +426,16 @@ TEST_CASE("points float cannot place in a repetition cell are reported apart") {
   CHECK(r.ok());
   CHECK(r.unresolvable == 2);
   CHECK(r.summary().find("2 not compared") != std::string::npos);
+  CHECK(r.summary().find("compared 2 of 4 points (50.0%)") != std::string::npos);  // half: the floor, still enough
+  // Fewer than half compared fails, however right the compared points are (issue 26).
+  const std::vector<glm::dvec3> mostly_far = {far, {0.25, 700.0, 0.5}, near};
+  DifferentialReport few = compare_to_reference(tiny, mostly_far, float_distances(tiny, mostly_far), "float interpreter");
+  INFO(few.summary());
+  CHECK(few.outside == 0);
+  CHECK(few.unresolvable == 2);
+  CHECK_FALSE(few.enough_compared());
+  CHECK_FALSE(few.ok());
+  CHECK(few.summary().find("FEWER THAN 50%") != std::string::npos);
   // Not compared is not "anything goes": a wrong value at a resolvable point still fails, and NaN
   // fails everywhere.
   tested[0] += 0.01;

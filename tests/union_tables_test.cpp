@@ -121,9 +121,8 @@ TEST_CASE("table and written-out shaders pass the differential check and the eva
     gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
     INFO(r.shader.summary());
     CHECK(r.shader_not_run.empty());
-    CHECK(r.shader.outside == 0);
+    CHECK(r.ok());  // within the policy, and enough of the points compared (kMinComparedShare)
     CHECK(r.shader.non_finite == 0);
-    CHECK(r.float_interpreter.outside == 0);
     // The written-out shader too. The two run the same operations on the same float constants,
     // but a driver may compile a literal operand differently from one read from an array (llvmpipe
     // turns a division by a constant into a product with its reciprocal, and fuses products and
@@ -132,7 +131,7 @@ TEST_CASE("table and written-out shaders pass the differential check and the eva
     std::vector<double> without = written_out_values(s, pts.points);
     DifferentialReport written = compare_to_reference(m, pts.points, without, "written-out shader");
     INFO(written.summary());
-    CHECK(written.outside == 0);
+    CHECK(written.ok());
     CHECK(written.non_finite == 0);
     // And the evaluator (one hierarchy, no tables): culled and unculled values are identical.
     Evaluator<double> culled(m, {}, true), plain(m, {}, false);
