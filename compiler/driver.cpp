@@ -78,10 +78,11 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   // Validated with the #version line; without it the same code follows whatever line the host puts
   // first (three.js's RawShaderMaterial with glslVersion GLSL3 writes "#version 300 es").
   if (!options.version_line && out.glsl.rfind("#version", 0) == 0) out.glsl.erase(0, out.glsl.find('\n') + 1);
-  if (options.vertex_shader) {
+  if (options.vertex_shader || options.spirv_vertex) {
     if (options.target == Target::Shadertoy) throw InternalError("Shadertoy draws its own vertices: no vertex shader to write");
     std::string vs = fullscreen_vertex_shader(options.target);
-    GlslangResult r = glslang_check(vs, options.target, nullptr, ShaderStage::Vertex);
+    // The vertex stage's SPIR-V comes from the code validated here, as the fragment stage's does.
+    GlslangResult r = glslang_check(vs, options.target, options.spirv_vertex ? &out.vertex_spirv : nullptr, ShaderStage::Vertex);
     if (!r.ok) throw InternalError("glslang rejected the generated vertex shader: " + r.log);
     out.vertex_glsl = options.version_line ? vs : fullscreen_vertex_shader(options.target, false);
   }

@@ -24,6 +24,7 @@ struct CompileOptions {
   VulkanBlock vulkan;  // vulkan450: the params block's set, binding and name
   bool version_line = true;  // false: leave the #version line out (hosts such as three.js add their own)
   bool vertex_shader = false;  // also write the full-screen vertex shader for the target (not Shadertoy)
+  bool spirv_vertex = false;   // also produce SPIR-V of that vertex shader (vulkan450 only)
 };
 
 struct CompileOutput {
@@ -35,6 +36,7 @@ struct CompileOutput {
   std::vector<UniformInfo> uniforms;
   double loop_iterations = 0;  // at most this many loop passes per call of sceneSDF (glsl/emit.h)
   std::string vertex_glsl;  // with CompileOptions::vertex_shader
+  std::vector<std::uint32_t> vertex_spirv;  // with CompileOptions::spirv_vertex
 };
 
 // The vertex shader the full shader is drawn with on `target`: one triangle that covers the

@@ -15,8 +15,9 @@ build_packages=(
 # libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh; g++'s sanitizers come with build-essential.
 fuzz_packages=(clang-14 libclang-rt-14-dev)
 # python3-jsonschema: the schema test (tests/schema/check_schema.py) validates with it; chromium:
-# the web test (tests/web/check_web.py) draws the --html page and the --module harness with it.
-test_packages=(catch2 xvfb xauth gnuplot-nox python3-jsonschema chromium "${fuzz_packages[@]}")
+# the web test (tests/web/check_web.py) draws the --html page and the --module harness with it;
+# nodejs: test_cli parses and imports the --module and --html scripts with node.
+test_packages=(catch2 xvfb xauth gnuplot-nox python3-jsonschema chromium nodejs "${fuzz_packages[@]}")
 bench_packages=(gnuplot-nox)  # `sdfc bench` draws its plots with gnuplot
 
 want=("${build_packages[@]}")

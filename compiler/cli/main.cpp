@@ -119,7 +119,7 @@ std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallba
 
 int cmd_compile(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir", "--no-version"},
-                      {"--target", "--output", "--uniforms", "--spirv", "--table-data", "--set", "--binding", "--block",
+                      {"--target", "--output", "--uniforms", "--spirv", "--spirv-vertex", "--table-data", "--set", "--binding", "--block",
                        "--vertex-shader", "--html", "--module"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
@@ -136,6 +136,8 @@ int cmd_compile(int argc, char** argv) {
   opt.full_shader = a.has("--full-shader");
   opt.spirv = a.has("--spirv");
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
+  opt.spirv_vertex = a.has("--spirv-vertex");
+  if (opt.spirv_vertex && opt.target != Target::Vulkan450) throw UsageError{"--spirv-vertex needs --target vulkan450"};
   if ((a.has("--set") || a.has("--binding") || a.has("--block")) && opt.target != Target::Vulkan450)
     throw UsageError{"--set, --binding and --block place the vulkan450 uniform block: they need --target vulkan450"};
   opt.vulkan.set = static_cast<int>(count_arg(a, "--set", 0, 0, 255));
@@ -201,13 +203,16 @@ int cmd_compile(int argc, char** argv) {
     throw UsageError{"cannot write " + a.get("--vertex-shader")};
   if (opt.spirv && !write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t)))
     throw UsageError{"cannot write " + a.get("--spirv")};
+  if (opt.spirv_vertex &&
+      !write_file(a.get("--spirv-vertex"), out.vertex_spirv.data(), out.vertex_spirv.size() * sizeof(std::uint32_t)))
+    throw UsageError{"cannot write " + a.get("--spirv-vertex")};
   if (a.has("--html") || a.has("--module")) {
     // The web outputs are the WebGL2 full shader, whatever --target says, with the same culling
     // and table choices.
     CompileOptions web = opt;
     web.target = Target::Glsl300es;
     web.full_shader = true;
-    web.spirv = false;
+    web.spirv = web.spirv_vertex = false;
     web.vertex_shader = true;
     web.version_line = true;
     web.vulkan = {};
@@ -601,6 +606,9 @@ const Command kCommands[] = {
      "                     scene with colour, vec3 sceneColor(vec3 p): spec/nodes.md, \"Colour\")\n"
      "  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON\n"
      "  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)\n"
+     "  --spirv-vertex FILE\n"
+     "                     write SPIR-V of the full-screen vertex shader (needs --target vulkan450;\n"
+     "                     with --spirv, the pipeline's two stages, entry points main)\n"
      "  --set N, --binding N, --block NAME\n"
      "                     vulkan450: put the params' std140 block at descriptor set N (0 to 255, default\n"
      "                     0), binding N (0 to 65534, default 0; the union tables' texture takes the next\n"

@@ -4,15 +4,37 @@ namespace sdfc {
 
 namespace {
 
-// A JavaScript string literal of any text: JSON's escaping, and every "<" written "\u003c", so
-// that nothing inside can end the page's <script> element or open a comment in it.
+// Text as valid UTF-8: a file name may hold any bytes, and nlohmann's strict dump would throw on
+// them; each byte that is not part of a UTF-8 sequence becomes U+FFFD.
+std::string valid_utf8(const std::string& text) {
+  return nlohmann::json::parse(nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+      .get<std::string>();
+}
+
+// A JavaScript string literal of any text: JSON's escaping (every control character escaped, LF
+// and CR as \n and \r), U+2028 and U+2029 written \u2028 and \u2029 (JavaScript line terminators:
+// raw, they end a `//` comment, and a string literal before ES2019), and every "<" written "\u003c",
+// so that nothing inside can end the page's <script> element or open a comment in it. Such a
+// literal holds no character JavaScript treats as a line end, so it may stand in a `//` comment.
 std::string js_string(const std::string& text) {
-  std::string s = nlohmann::json(text).dump(), out;
-  for (char c : s) out += c == '<' ? std::string("\\u003c") : std::string(1, c);
+  const std::string s = nlohmann::json(valid_utf8(text)).dump();
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '<') {
+      out += "\\u003c";
+    } else if (s.compare(i, 3, "\xE2\x80\xA8") == 0 || s.compare(i, 3, "\xE2\x80\xA9") == 0) {
+      out += s[i + 2] == '\xA8' ? "\\u2028" : "\\u2029";
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
   return out;
 }
 
-std::string js_json(const nlohmann::json& j) { return "JSON.parse(" + js_string(j.dump()) + ")"; }
+std::string js_json(const nlohmann::json& j) {
+  return "JSON.parse(" + js_string(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) + ")";
+}
 
 std::string without_version(const std::string& glsl) {
   return glsl.rfind("#version", 0) == 0 ? glsl.substr(glsl.find('\n') + 1) : glsl;
@@ -87,7 +109,8 @@ for (const u of uniformList) {
 }
 // The canvas fills the window (its pixels, at devicePixelRatio); "?bare" in the address hides the
 // panel and the status line (for screenshots).
-if (new URLSearchParams(location.search).has("bare")) panel.style.display = status.style.display = "none";
+const query = new URLSearchParams(location.search);
+if (query.has("bare")) panel.style.display = status.style.display = "none";
 function fit() {
   canvas.width = Math.max(1, Math.round(innerWidth * devicePixelRatio));
   canvas.height = Math.max(1, Math.round(innerHeight * devicePixelRatio));
@@ -119,24 +142,58 @@ canvas.addEventListener("pointermove", e => {
 });
 canvas.addEventListener("wheel", e => { e.preventDefault(); radius *= Math.exp(0.001 * e.deltaY); place(); draw(); }, { passive: false });
 
-// A slider per component of every float and vec3 param with a finite range.
+// A slider per component of every float and vec3 param with a finite range, with the value beside it.
+const sliders = {};  // uniform name -> [{ input, output }] by component
+function show(name, i, value) {
+  const s = sliders[name] && sliders[name][i];
+  if (!s) return;
+  s.input.value = value;
+  s.output.textContent = Number(value.toPrecision(4));
+}
 for (const u of uniformList) {
   if (u.role !== "param" || u.array_size || u.min === undefined || u.max === undefined) continue;
   const lo = flat(u.min), hi = flat(u.max);
+  sliders[u.name] = [];
   values[u.name].forEach((value, i) => {
     if (lo[i] === null || hi[i] === null) return;
     const label = document.createElement("label");
     label.textContent = u.param + (values[u.name].length > 1 ? "." + "xyz"[i] : "") + " ";
-    const input = document.createElement("input");
-    Object.assign(input, { type: "range", min: lo[i], max: hi[i], step: (hi[i] - lo[i]) / 1000, value });
-    input.addEventListener("input", () => { values[u.name][i] = Number(input.value); draw(); });
-    label.appendChild(input);
+    const input = document.createElement("input"), output = document.createElement("output");
+    Object.assign(input, { type: "range", min: lo[i], max: hi[i], step: (hi[i] - lo[i]) / 1000 });
+    input.addEventListener("input", () => {
+      values[u.name][i] = Number(input.value);
+      const a = animated.find(a => a.u === u);
+      if (a) Object.assign(a, { from: values[u.name][i], at: clock() });  // go on from the value chosen
+      show(u.name, i, values[u.name][i]);
+      draw();
+    });
+    label.append(input, " ", output);
     panel.appendChild(label);
+    sliders[u.name][i] = { input, output };
+    show(u.name, i, value);
   });
+}
+
+// Params animated by time (spec/scene-format.md, "animate"): Param::value_at, every frame, their
+// sliders following. The clock starts when the page does; "?time=T" holds it at T seconds (one
+// still frame, as `sdfc render --time T` draws). Moving an animated param's slider makes the
+// animation go on from the value chosen, as from a default.
+const animated = uniformList.filter(u => u.animate).map(u => ({ u, from: u.default, at: 0 }));
+const held = query.has("time") ? Number(query.get("time")) : null;
+if (held !== null && !(held >= 0 && held < Infinity)) fail("?time= takes seconds (a number from 0), not '" + query.get("time") + "'");
+const start = performance.now();
+function clock() { return held !== null ? held : (performance.now() - start) / 1000; }
+function animate() {
+  const t = clock();
+  for (const a of animated) {
+    values[a.u.name] = [animatedValue({ ...a.u, default: a.from }, t - a.at)];
+    show(a.u.name, 0, values[a.u.name][0]);
+  }
 }
 
 let frames = 0;
 function draw() {
+  animate();
   gl.viewport(0, 0, canvas.width, canvas.height);
   for (const u of uniformList) if (u.role !== "tables") upload(u);
   gl.drawArrays(gl.TRIANGLES, 0, 3);
@@ -147,17 +204,8 @@ function draw() {
   status.textContent = "drawn " + frames + (frames === 1 ? " frame" : " frames");
 }
 draw();
-
-// Params animated by time (spec/scene-format.md, "animate"): Param::value_at, every frame.
-const animated = uniformList.filter(u => u.animate);
-if (animated.length) {
-  const start = performance.now();
-  const tick = () => {
-    const t = (performance.now() - start) / 1000;
-    for (const u of animated) values[u.name] = [animatedValue(u, t)];
-    draw();
-    requestAnimationFrame(tick);
-  };
+if (animated.length && held === null) {
+  const tick = () => { draw(); requestAnimationFrame(tick); };
   requestAnimationFrame(tick);
 }
 )JS";
@@ -170,13 +218,50 @@ const char* const kAnimatedValue = R"JS(function animatedValue(u, t) {
 }
 )JS";
 
+// The module's builder of the union tables' texture from uniformList's "tables" entry, as the
+// shader reads it (spec/nodes.md, "Union tables"): RGBA32F, width x height texels row by row from
+// (0, 0), nearest filtering and no mipmaps (texelFetch of a texture with the default mipmap filter
+// and one level reads zeros: an incomplete texture).
+const char* const kTablesTexture = R"JS(// The union tables' texture (uniformList's "tables" entry) as the shader reads it: RGBA32F,
+// width x height texels row by row, nearest filtering, one level; null when the scene has none.
+// three.js: pass the namespace (this module imports nothing): it uses DataTexture, RGBAFormat,
+//   FloatType and NearestFilter, and returns a DataTexture for uniforms.sdfc_tables = { value }.
+// WebGL2: pass the context: it returns a new WebGLTexture, left bound to TEXTURE_2D of the active
+//   texture unit; point the sampler uniform (sdfc_tables) at that unit.
+export function tablesTexture(host) {
+  const entry = uniformList.find(u => u.role === "tables");
+  if (!entry) return null;
+  const data = new Float32Array(entry.texels);
+  if (typeof host.texImage2D === "function") {
+    const gl = host, texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    const flip = gl.getParameter(gl.UNPACK_FLIP_Y_WEBGL);  // rows from (0, 0) up, whatever the host set
+    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, entry.width, entry.height, 0, gl.RGBA, gl.FLOAT, data);
+    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, flip);
+    return texture;
+  }
+  const texture = new host.DataTexture(data, entry.width, entry.height, host.RGBAFormat, host.FloatType);
+  texture.minFilter = texture.magFilter = host.NearestFilter;
+  texture.generateMipmaps = false;
+  texture.flipY = false;
+  texture.internalFormat = "RGBA32F";
+  texture.needsUpdate = true;
+  return texture;
+}
+)JS";
+
 }  // namespace
 
 std::string html_page(const WebShaders& s) {
   std::string page;
   page += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  page += "<title>" + html_escape(s.title) + " (sdfc)</title>\n";
-  page += "<!-- Generated by sdfc " SDFC_VERSION " from " + html_escape(s.title) + ". Self-contained: open it in a browser with WebGL2. -->\n";
+  // html_escape leaves no "<" or ">", so the name can neither open an element nor end the comment.
+  const std::string title = html_escape(valid_utf8(s.title));
+  page += "<title>" + title + " (sdfc)</title>\n";
+  page += "<!-- Generated by sdfc " SDFC_VERSION " from " + title + ". Self-contained: open it in a browser with WebGL2. -->\n";
   page += "<style>\nbody { margin: 0; background: #1e1e1e; color: #ddd; font: 13px sans-serif; }\n"
           "canvas { display: block; touch-action: none; }\n"
           "#sdfc-panel { position: absolute; top: 8px; left: 8px; display: flex; flex-direction: column; gap: 4px;"
@@ -194,11 +279,13 @@ std::string html_page(const WebShaders& s) {
 }
 
 std::string es_module(const WebShaders& s) {
-  std::string m = "// Generated by sdfc " SDFC_VERSION " from " + s.title +
+  // The name as a string literal: raw, a CR, LF, U+2028 or U+2029 in it would end the comment.
+  std::string m = "// Generated by sdfc " SDFC_VERSION " from " + js_string(s.title) +
                   ": the scene's WebGL2 full shader as an ES module.\n"
                   "// three.js: new THREE.RawShaderMaterial({ vertexShader, fragmentShader, uniforms, glslVersion: THREE.GLSL3 })\n"
                   "// on a mesh of 3 vertices (the vertex shader makes a full-screen triangle from gl_VertexID), with\n"
-                  "// uniforms.sdfc_resolution.value set to the drawing buffer's size. Other hosts: compile the two\n"
+                  "// uniforms.sdfc_resolution.value set to the drawing buffer's size (and, for a scene with union\n"
+                  "// tables, uniforms.sdfc_tables = { value: tablesTexture(THREE) }). Other hosts: compile the two\n"
                   "// sources after a \"#version 300 es\" line and set each entry of uniformList.\n";
   m += "export const glslVersion = \"300 es\";\n";
   m += "export const vertexShader = " + js_string(without_version(s.vertex)) + ";\n";
@@ -215,6 +302,7 @@ std::string es_module(const WebShaders& s) {
        "  if (u.array_size) while (v.length < 3 * u.array_size) v.push(0);\n"
        "  return [u.name, { value: v }];\n"
        "}));\n";
+  m += kTablesTexture;
   return m;
 }
 
