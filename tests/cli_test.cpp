@@ -522,6 +522,7 @@ TEST_CASE("compile writes the vertex stage's SPIR-V and spirv-val accepts both s
     INFO(spv << ": " << v.output);
     CHECK(v.exit_code == 0);
   }
+  CHECK(run_sdfc("help compile").out.find("--spirv-vertex FILE") != std::string::npos);
   CHECK(run_sdfc("compile " + example("primitives.json") + " --spirv-vertex " + vert).exit_code == 2);  // needs vulkan450
   auto unwritable = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 -o /dev/null --spirv-vertex /nonexistent/v.spv");
   CHECK(unwritable.exit_code == 2);
