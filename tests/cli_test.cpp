@@ -524,7 +524,8 @@ TEST_CASE("compile writes the vertex stage's SPIR-V and spirv-val accepts both s
   }
   CHECK(run_sdfc("help compile").out.find("--spirv-vertex FILE") != std::string::npos);
   CHECK(run_sdfc("compile " + example("primitives.json") + " --spirv-vertex " + vert).exit_code == 2);  // needs vulkan450
-  auto unwritable = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 -o /dev/null --spirv-vertex /nonexistent/v.spv");
+  auto unwritable =
+      run_sdfc("compile " + example("primitives.json") + " --target vulkan450 -o /dev/null --spirv-vertex /nonexistent/v.spv");
   CHECK(unwritable.exit_code == 2);
   CHECK(unwritable.err.find("cannot write /nonexistent/v.spv") != std::string::npos);
 }

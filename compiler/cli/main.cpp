@@ -119,8 +119,8 @@ std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallba
 
 int cmd_compile(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir", "--no-version"},
-                      {"--target", "--output", "--uniforms", "--spirv", "--spirv-vertex", "--table-data", "--set", "--binding", "--block",
-                       "--vertex-shader", "--html", "--module"});
+                      {"--target", "--output", "--uniforms", "--spirv", "--spirv-vertex", "--table-data", "--set", "--binding",
+                       "--block", "--vertex-shader", "--html", "--module"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
   if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
