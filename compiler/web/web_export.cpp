@@ -220,8 +220,9 @@ const char* const kAnimatedValue = R"JS(function animatedValue(u, t) {
 
 // The module's builder of the union tables' texture from uniformList's "tables" entry, as the
 // shader reads it (spec/nodes.md, "Union tables"): RGBA32F, width x height texels row by row from
-// (0, 0), nearest filtering and no mipmaps (texelFetch of a texture with the default mipmap filter
-// and one level reads zeros: an incomplete texture).
+// (0, 0), nearest filtering and no mipmaps (with the default mipmap filter and one level the texture
+// is incomplete and texelFetch reads zeros: without its filter calls, the Chromium test drew city.json
+// 13% of pixels off, 2026-12-20).
 const char* const kTablesTexture = R"JS(// The union tables' texture (uniformList's "tables" entry) as the shader reads it: RGBA32F,
 // width x height texels row by row, nearest filtering, one level; null when the scene has none.
 // three.js: pass the namespace (this module imports nothing): it uses DataTexture, RGBAFormat,
