@@ -161,8 +161,8 @@ std::size_t count_arg(const Args& a, const std::string& name, std::size_t fallba
 
 int cmd_compile(int argc, char** argv) {
   Args a = parse_args(argc, argv, 2, {"--full-shader", "--no-opt", "--no-cull", "--no-tables", "--stats", "--dump-ir", "--no-version"},
-                      {"--target", "--output", "--uniforms", "--spirv", "--table-data", "--set", "--binding", "--block",
-                       "--vertex-shader", "--html", "--module"});
+                      {"--target", "--output", "--uniforms", "--spirv", "--spirv-vertex", "--table-data", "--set", "--binding",
+                       "--block", "--vertex-shader", "--html", "--module"});
   if (a.positional.size() != 1) throw UsageError{"compile takes one scene file"};
   CompileOptions opt;
   if (a.has("--target") && !parse_target(a.get("--target"), opt.target))
@@ -178,6 +178,8 @@ int cmd_compile(int argc, char** argv) {
   opt.full_shader = a.has("--full-shader");
   opt.spirv = a.has("--spirv");
   if (opt.spirv && opt.target != Target::Vulkan450) throw UsageError{"--spirv needs --target vulkan450"};
+  opt.spirv_vertex = a.has("--spirv-vertex");
+  if (opt.spirv_vertex && opt.target != Target::Vulkan450) throw UsageError{"--spirv-vertex needs --target vulkan450"};
   if ((a.has("--set") || a.has("--binding") || a.has("--block")) && opt.target != Target::Vulkan450)
     throw UsageError{"--set, --binding and --block place the vulkan450 uniform block: they need --target vulkan450"};
   opt.vulkan.set = static_cast<int>(count_arg(a, "--set", 0, 0, kMaxVulkanSet));
@@ -203,7 +205,7 @@ int cmd_compile(int argc, char** argv) {
   if (opt.vertex_shader && opt.target == Target::Shadertoy)
     throw UsageError{"--vertex-shader: Shadertoy draws its own full-screen quad, so there is none to write"};
 
-  refuse_shared_outputs(a, {"--output", "--uniforms", "--spirv", "--vertex-shader", "--html", "--module"});
+  refuse_shared_outputs(a, {"--output", "--uniforms", "--spirv", "--spirv-vertex", "--vertex-shader", "--html", "--module"});
 
   const std::string path = a.positional[0];
   DiagnosticSink sink(path);
@@ -247,13 +249,14 @@ int cmd_compile(int argc, char** argv) {
   }
   if (opt.vertex_shader) write_file(a.get("--vertex-shader"), out.vertex_glsl.data(), out.vertex_glsl.size());
   if (opt.spirv) write_file(a.get("--spirv"), out.spirv.data(), out.spirv.size() * sizeof(std::uint32_t));
+  if (opt.spirv_vertex) write_file(a.get("--spirv-vertex"), out.vertex_spirv.data(), out.vertex_spirv.size() * sizeof(std::uint32_t));
   if (a.has("--html") || a.has("--module")) {
     // The web outputs are the WebGL2 full shader, whatever --target says, with the same culling
     // and table choices.
     CompileOptions web = opt;
     web.target = Target::Glsl300es;
     web.full_shader = true;
-    web.spirv = false;
+    web.spirv = web.spirv_vertex = false;
     web.vertex_shader = true;
     web.version_line = true;
     web.vulkan = {};
@@ -656,6 +659,9 @@ const Command kCommands[] = {
      "                     scene with colour, vec3 sceneColor(vec3 p): spec/nodes.md, \"Colour\")\n"
      "  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON\n"
      "  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)\n"
+     "  --spirv-vertex FILE\n"
+     "                     write SPIR-V of the full-screen vertex shader (needs --target vulkan450;\n"
+     "                     with --spirv, the pipeline's two stages, entry points main)\n"
      "  --set N, --binding N, --block NAME\n"
      "                     vulkan450: put the params' std140 block at descriptor set N (0 to 62, default\n"
      "                     0; a warning above 3, since Vulkan guarantees only 4 sets), binding N (0 to\n"
