@@ -134,7 +134,7 @@ nlohmann::json bounds_json(const Bounds& b) {
 }
 
 nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz, const Bounds& bounds,
-                             const VulkanBlock& vulkan) {
+                             const VulkanBlock& vulkan, const UniformsJsonScene& scene) {
   using nlohmann::json;
   json list = json::array();
   auto numbers = [](const std::vector<double>& v) {
@@ -147,6 +147,9 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
   };
   for (const auto& u : uniforms) {
     json e = {{"name", u.name}, {"type", u.type}, {"role", u.role}};
+    // From the code that writes the declaration (glsl/emit.h): no initializer, so the program
+    // starts at zero (a sampler at unit 0) whatever "default" says.
+    e["must_be_set"] = uniform_must_be_set(u, target);
     if (u.role == "tables") {
       // The union tables' texture (spec/nodes.md, "Union tables"): RGBA32F, nearest filtering,
       // one level, texels row by row from (0, 0); a sampler, so no default, range or param.
@@ -155,6 +158,9 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
       e["width"] = kTableTextureWidth;
       e["height"] = texels / kTableTextureWidth;
       if (target == Target::Vulkan450) e["set"] = vulkan.set, e["binding"] = vulkan.texture_binding();
+      // GL: the sampler has no binding qualifier (GLSL 4.10 and ES 3.00 take none), so it reads the
+      // unit its uniform holds, 0 from link time until the host sets it with glUniform1i.
+      if (target == Target::Glsl410 || target == Target::Glsl300es) e["unit"] = 0;
       json data = json::array();
       for (double v : u.default_value) data.push_back(static_cast<float>(v));
       e["texels"] = std::move(data);
@@ -163,6 +169,22 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
     }
     if (u.array_size) e["array_size"] = u.array_size;
     if (!u.param.empty()) e["param"] = u.param;
+    if (u.role == "groups") {
+      // The boxes over the positions of u.param (passes/culling.h, instance_group_boxes), as
+      // instance_groups_for recomputes them: what a host that moves the instances must follow.
+      for (const auto& a : uniforms)
+        if (a.param == u.param && a.role == "param" && a.array_size) {
+          e["group_size"] = instance_group_size(a.array_size);
+          e["of"] = a.name;
+        }
+      e["group_padding"] = {
+          {"scale", 1e-5},
+          {"empty", 1e18},
+          {"rule", "per group g (positions g * group_size to g * group_size + group_size - 1 of the active count) and "
+                   "axis: lo and hi the least and greatest coordinate (of the default: as this JSON writes them); pad = scale * max(1, |lo|, |hi|); element 2g is "
+                   "lo - pad and 2g + 1 is hi + pad, both in double, then rounded outward to float (the largest float "
+                   "not above, the smallest not below); a group with no active position holds `empty` in every component"}};
+    }
     if (u.array_size) {
       json positions = json::array();
       for (std::size_t i = 0; i + 2 < u.default_value.size(); i += 3)
@@ -178,7 +200,16 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
     if (u.animate_rate != 0) e["animate"] = {{"rate", u.animate_rate}, {"mode", u.animate_bounce ? "bounce" : "wrap"}};
     list.push_back(e);
   }
-  json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"bounds", bounds_json(bounds)}, {"uniforms", list}};
+  json doc = {{"target", target_name(target)}, {"lipschitz", lipschitz}, {"bounds", bounds_json(bounds)},
+              {"has_color", scene.has_color}, {"uniforms", list}};
+  if (scene.render) {
+    // The render block's camera, for a host's own rays (the full shader's camera uniforms' defaults).
+    const RenderSettings& r = *scene.render;
+    doc["camera"] = {{"position", {r.camera_position[0], r.camera_position[1], r.camera_position[2]}},
+                     {"target", {r.camera_target[0], r.camera_target[1], r.camera_target[2]}},
+                     {"fov", r.fov},
+                     {"up", {0, 1, 0}}};
+  }
   if (target == Target::Vulkan450) {
     // std140 as the block declares it (glsl/emit.h), member for member: what a host writes where.
     std::vector<Std140Member> layout = std140_layout(uniforms);
@@ -195,6 +226,12 @@ nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target ta
   if (target == Target::Shadertoy)
     doc["note"] = "Shadertoy sets no custom uniforms: these are constants in the code (sdfc_resolution is iResolution.xy)";
   return doc;
+}
+
+nlohmann::json uniforms_json(const CompileOutput& out, const CompileOptions& options, const Scene& scene) {
+  // sceneColor is written exactly when the module has colour (emit_scene).
+  return uniforms_json(out.uniforms, options.target, scene_lipschitz(out.module), scene_bounds(out.module), options.vulkan,
+                       {uses_colour(out.module), &scene.render_settings});
 }
 
 }  // namespace sdfc

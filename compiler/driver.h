@@ -54,13 +54,27 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
 // shader whose line i came from IR node code.owners[i].
 void validate_generated(const GlslCode& code, Target target, const Module& m, std::vector<std::uint32_t>* spirv);
 
-// The uniform list for engine integration (--uniforms FILE).
+// What the uniforms JSON says beside the uniform list: whether the code defines
+// `vec3 sceneColor(vec3 p)` ("has_color") and the render block's camera ("camera"; none when null).
+struct UniformsJsonScene {
+  bool has_color = false;
+  const RenderSettings* render = nullptr;
+};
+
+// The uniform list for engine integration (--uniforms FILE; spec/scene-format.md, "The uniforms JSON").
 // `lipschitz` is the scene's bound: an engine's own raymarcher should step distance / lipschitz.
 // `bounds` is the scene's box (null sides where unbounded), for proxy geometry and engines' own culling.
+// Every entry says whether the host must set it ("must_be_set": its declaration has no initializer,
+// uniform_must_be_set); a groups entry gives the group size and padding rule its boxes follow
+// (instance_group_boxes), the tables entry its texture unit (GL) or set and binding (Vulkan).
 // For vulkan450, each member also gets its std140 "offset", "size" and (arrays) "array_stride" in
 // bytes, and "block" its name, set, binding and "size" (`vulkan`: what compile was given).
 nlohmann::json uniforms_json(const std::vector<UniformInfo>& uniforms, Target target, double lipschitz,
-                             const Bounds& bounds = Bounds::unbounded(), const VulkanBlock& vulkan = {});
+                             const Bounds& bounds = Bounds::unbounded(), const VulkanBlock& vulkan = {},
+                             const UniformsJsonScene& scene = {});
+// The same for a compile's output, as `sdfc compile --uniforms` writes it: the options' target and
+// Vulkan block, the module's bound, box and colour, the scene's camera.
+nlohmann::json uniforms_json(const CompileOutput& out, const CompileOptions& options, const Scene& scene);
 // The box as JSON: {"min": [x, y, z], "max": [...], "growth": g} with null for an unbounded side,
 // or {"empty": true}.
 nlohmann::json bounds_json(const Bounds& b);

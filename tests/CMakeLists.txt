@@ -90,3 +90,20 @@ set_tests_properties(schema.validator_and_compiler_agree PROPERTIES TIMEOUT 300 
 add_test(NAME web.pages_draw_what_render_draws COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/check_web.py)
 set_tests_properties(web.pages_draw_what_render_draws PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 COST 5000
                      ENVIRONMENT "SDFC_BINARY=$<TARGET_FILE:sdfc>")
+
+# A host of our own in C (tests/host/): the glsl410 snippet and its --uniforms JSON, nothing of sdfc's
+# source, drawn on EGL surfaceless and held to sdfc render's image (tests/host/check_host.py).
+enable_language(C)
+pkg_check_modules(HOST_EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
+add_executable(sdfc_test_host host/host.c host/json.c)
+set_target_properties(sdfc_test_host PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(sdfc_test_host PRIVATE PkgConfig::HOST_EPOXY m)
+add_dependencies(sdfc_test_host sdfc)
+# The uniforms JSON's host-facing fields against the generated code on every target.
+add_executable(test_host_uniforms host/uniforms_json_test.cpp)
+target_link_libraries(test_host_uniforms PRIVATE sdfc_test_support)
+add_dependencies(test_host_uniforms sdfc)
+catch_discover_tests(test_host_uniforms TEST_PREFIX "host." EXTRA_ARGS --warn=NoTests)
+add_test(NAME host.draws_what_render_draws COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host/check_host.py)
+set_tests_properties(host.draws_what_render_draws PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "SDFC_BINARY=$<TARGET_FILE:sdfc>;SDFC_TEST_HOST=$<TARGET_FILE:sdfc_test_host>;SDFC_HOST_WORK=${CMAKE_CURRENT_BINARY_DIR}/host-out")

@@ -192,8 +192,7 @@ int cmd_compile(int argc, char** argv) {
                              .c_str());
   }
   if (a.has("--uniforms")) {
-    std::string text =
-        uniforms_json(out.uniforms, opt.target, scene_lipschitz(out.module), scene_bounds(out.module), opt.vulkan).dump(2) + "\n";
+    std::string text = uniforms_json(out, opt, scene).dump(2) + "\n";
     if (!write_file(a.get("--uniforms"), text.data(), text.size()))
       throw UsageError{"cannot write " + a.get("--uniforms")};
   }
@@ -212,9 +211,7 @@ int cmd_compile(int argc, char** argv) {
     web.version_line = true;
     web.vulkan = {};
     CompileOutput es = compile_scene(scene, web, base_name(path));
-    WebShaders shaders{es.glsl, es.vertex_glsl,
-                       uniforms_json(es.uniforms, Target::Glsl300es, scene_lipschitz(es.module), scene_bounds(es.module)),
-                       base_name(path)};
+    WebShaders shaders{es.glsl, es.vertex_glsl, uniforms_json(es, web, scene), base_name(path)};
     for (const char* option : {"--html", "--module"}) {
       if (!a.has(option)) continue;
       std::string text = std::string(option) == "--html" ? html_page(shaders) : es_module(shaders);
@@ -599,7 +596,9 @@ const Command kCommands[] = {
      "  --full-shader      write a complete fragment shader (camera uniforms, raymarcher, shading)\n"
      "                     instead of the snippet that defines float sceneSDF(vec3 p) (and, for a\n"
      "                     scene with colour, vec3 sceneColor(vec3 p): spec/nodes.md, \"Colour\")\n"
-     "  --uniforms FILE    write the uniforms the shader declares (name, type, default, range) as JSON\n"
+     "  --uniforms FILE    write the uniforms the shader declares (name, type, default, range, whether\n"
+     "                     the host must set it) as JSON, with has_color, the camera, the instance\n"
+     "                     groups' size and padding and the tables' unit (spec/scene-format.md, \"Outputs\")\n"
      "  --spirv FILE       write SPIR-V of the full fragment shader (needs --target vulkan450)\n"
      "  --set N, --binding N, --block NAME\n"
      "                     vulkan450: put the params' std140 block at descriptor set N (0 to 255, default\n"

@@ -410,6 +410,30 @@ std::size_t std140_block_size(const std::vector<Std140Member>& members) {
   return (end + 15) / 16 * 16;
 }
 
+namespace {
+// " = VALUE" for a scalar or vector's default; "" for arrays and samplers, which take none.
+std::string value_initializer(const UniformInfo& u) {
+  if (u.array_size) return "";
+  if (u.type == "int") return " = " + std::to_string(static_cast<long long>(u.default_value[0]));
+  if (u.type == "float") return " = " + glsl_float(static_cast<float>(u.default_value[0]));
+  if (u.type == "vec3") return " = " + glsl_vec3_literal(u.default_value.data());
+  if (u.type == "vec2")
+    return " = vec2(" + glsl_float(static_cast<float>(u.default_value[0])) + ", " +
+           glsl_float(static_cast<float>(u.default_value[1])) + ")";
+  return "";
+}
+}  // namespace
+
+std::string uniform_initializer(const UniformInfo& u, Target target) {
+  // Only desktop GLSL takes initializers on uniforms: GLSL ES 3.00 has none, Vulkan's block
+  // members none (and Shadertoy's constants are not uniforms).
+  return target == Target::Glsl410 ? value_initializer(u) : "";
+}
+
+bool uniform_must_be_set(const UniformInfo& u, Target target) {
+  return target != Target::Shadertoy && uniform_initializer(u, target).empty();
+}
+
 GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target target, const VulkanBlock& vulkan) {
   GlslCode c;
   if (uniforms.empty()) return c;
@@ -417,16 +441,6 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
     std::string s = u.type + " " + u.name;
     if (u.array_size) s += "[" + std::to_string(u.array_size) + "]";
     return s;
-  };
-  auto initializer = [](const UniformInfo& u) -> std::string {
-    if (u.array_size) return "";
-    if (u.type == "int") return " = " + std::to_string(static_cast<long long>(u.default_value[0]));
-    if (u.type == "float") return " = " + glsl_float(static_cast<float>(u.default_value[0]));
-    if (u.type == "vec3") return " = " + glsl_vec3_literal(u.default_value.data());
-    if (u.type == "vec2")
-      return " = vec2(" + glsl_float(static_cast<float>(u.default_value[0])) + ", " +
-             glsl_float(static_cast<float>(u.default_value[1])) + ")";
-    return "";
   };
   if (target == Target::Shadertoy) {
     // Shadertoy has no custom uniforms: each param is a constant with its default (edit the value
@@ -452,7 +466,7 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
         }
         c.add("const " + decl(u) + " = " + u.type + "[" + std::to_string(u.array_size) + "](" + list + ");");
       } else {
-        c.add("const " + decl(u) + initializer(u) + ";");
+        c.add("const " + decl(u) + value_initializer(u) + ";");
       }
     }
     return c;
@@ -477,7 +491,7 @@ GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target targe
   for (const auto& u : uniforms) {
     // GLSL ES gives samplers lowp by default, which would round the tables' floats.
     if (is_texture(u)) c.add(std::string("uniform ") + (target == Target::Glsl300es ? "highp " : "") + decl(u) + ";");
-    else c.add("uniform " + decl(u) + (target == Target::Glsl410 ? initializer(u) : "") + ";");
+    else c.add("uniform " + decl(u) + uniform_initializer(u, target) + ";");
   }
   return c;
 }

@@ -109,6 +109,12 @@ SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tabl
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
 // std140 block where `vulkan` says (set 0, binding 0 by default).
 GlslCode declare_uniforms(const std::vector<UniformInfo>& uniforms, Target target, const VulkanBlock& vulkan = {});
+// The initializer (" = VALUE") declare_uniforms gives `u` on `target`, "" where it gives none (arrays,
+// samplers, every uniform on glsl300es and vulkan450); such a uniform starts at zero, not at its
+// default, and must be set by the host (uniform_must_be_set; the uniforms JSON's "must_be_set").
+// Shadertoy's values are constants in the code: nothing to set there.
+std::string uniform_initializer(const UniformInfo& u, Target target);
+bool uniform_must_be_set(const UniformInfo& u, Target target);
 
 // The snippet: a header comment, uniforms, helpers and sceneSDF, with no #version line.
 GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name);
