@@ -19,7 +19,7 @@ else
 fi
 
 # The sanitized suites, their binaries, and the CLI they run: only these are built in build-asan.
-sanitized_suites=(diagnostics ir passes glsl golden examples catalogue support lipschitz bounds random_scene deep_graphs primitives colour
+sanitized_suites=(diagnostics ir passes glsl golden examples catalogue support lipschitz bounds rules_worst_case random_scene deep_graphs primitives colour
   physics cpu_renderer fuzz_regressions)
 sanitized_targets=(sdfc)
 for s in "${sanitized_suites[@]}"; do sanitized_targets+=("test_$s"); done
