@@ -1,6 +1,8 @@
 // Bounds honesty and culling: every node's box (passes/bounds.cpp, rules in the catalogue) holds at
-// sampled points outside it, over the catalogue and random graphs, and the culled evaluation gives
-// the unculled value where spec/nodes.md says it does.
+// sampled points outside it and at the worst point a local ascent finds from the worst of them, over
+// the catalogue (over a child of growth 1 and one of growth 1/4) and random graphs, and the culled
+// evaluation gives the unculled value where spec/nodes.md says it does. Each rule's own worst case,
+// derived, is in tests/rules_worst_case_test.cpp.
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -49,9 +51,41 @@ std::vector<glm::dvec3> points_outside(const Bounds& b, std::mt19937& rng, std::
 }
 
 struct Violation {
-  std::size_t checked = 0, failed = 0;
+  std::size_t checked = 0, failed = 0, ascents = 0;
   std::string first;
 };
+
+// A compass search for a local maximum of f from p: tries a step along each axis and each diagonal,
+// both ways, moves to the best that improves (and doubles the step), or halves the step; stops
+// below min_step or after max_evals evaluations. f is -inf where the search may not go.
+template <typename F>
+glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int max_evals) {
+  static const std::vector<glm::dvec3> directions = [] {
+    std::vector<glm::dvec3> d;
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) d.push_back(glm::normalize(glm::dvec3(x, y, z)));
+    return d;
+  }();
+  double fp = f(p);
+  for (int evals = 0; step >= min_step && evals < max_evals;) {
+    glm::dvec3 best = p;
+    double best_f = fp;
+    for (const auto& d : directions) {
+      glm::dvec3 q = p + step * d;
+      double v = f(q);
+      ++evals;
+      if (v > best_f) best = q, best_f = v;
+    }
+    if (best_f > fp) {
+      p = best, fp = best_f, step *= 2;
+    } else {
+      step *= 0.5;
+    }
+  }
+  return p;
+}
 
 // Every shape node of m: value(p) >= growth * distance(p, box) at points outside its box, in double.
 void check_module_bounds(const Module& m, std::uint32_t seed, Violation& v, const std::string& what) {
@@ -69,19 +103,36 @@ void check_module_bounds(const Module& m, std::uint32_t seed, Violation& v, cons
       for (int a = 0; a < 3; ++a)
         for (double s : {b.lo[a], b.hi[a]})
           if (std::isfinite(s)) size = std::max(size, std::fabs(s));
-      for (const auto& p : points_outside(b, rng, 60, 0.5 * size)) {
-        double value = e.distance({p.x, p.y, p.z});
-        double need = b.growth * b.distance({p.x, p.y, p.z});
-        // 1e-9 relative to the magnitudes: the rules are exact in real arithmetic and the
-        // evaluator is double; a wrong rule misses by a sizeable fraction of the distance.
+      // How far the value falls below growth * distance, relative to the tolerance: 1e-9 of the
+      // magnitudes, as the rules are exact in real arithmetic and the evaluator is double (a wrong
+      // rule misses by a sizeable fraction of the distance). Inside the box: nothing to hold.
+      auto shortfall = [&](const glm::dvec3& p) {
+        double dist = b.distance({p.x, p.y, p.z});
+        if (!(dist > 0)) return -kInf;
         double tol = 1e-9 * (size + glm::length(p));
+        return (b.growth * dist - e.distance({p.x, p.y, p.z})) / tol;
+      };
+      auto check = [&](const glm::dvec3& p, const char* how) {
+        double value = e.distance({p.x, p.y, p.z}), need = b.growth * b.distance({p.x, p.y, p.z});
         ++v.checked;
-        if (!(value >= need - tol)) {
-          if (++v.failed == 1)
-            v.first = what + " node %" + std::to_string(id) + " (" + kind_info(m.node(id).kind()).op + ") at (" +
-                      std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + "): value " +
-                      std::to_string(value) + " < " + std::to_string(need) + "\n" + print_module(m);
-        }
+        if (!(shortfall(p) <= 1) && ++v.failed == 1)
+          v.first = what + " node %" + std::to_string(id) + " (" + kind_info(m.node(id).kind()).op + ") at (" +
+                    std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + ", " + how + "): value " +
+                    std::to_string(value) + " < " + std::to_string(need) + "\n" + print_module(m);
+      };
+      std::vector<std::pair<double, glm::dvec3>> worst;
+      for (const auto& p : points_outside(b, rng, 60, 0.5 * size)) {
+        check(p, "sampled");
+        worst.push_back({shortfall(p), p});
+      }
+      // Sixty points rarely land where a rule is tightest (a displace's box needs the child near
+      // growth x distance where the sines' product is -1): from the worst two, a local ascent on
+      // the shortfall, with steps from a tenth of the box's size down to 1e-5 of it.
+      std::partial_sort(worst.begin(), worst.begin() + std::min<std::ptrdiff_t>(2, std::ssize(worst)), worst.end(),
+                        [](const auto& x, const auto& y) { return x.first > y.first; });
+      for (std::size_t i = 0; i < std::min<std::size_t>(2, worst.size()); ++i) {
+        check(ascend(shortfall, worst[i].second, 0.1 * size, 1e-5 * size, 200), "ascended");
+        ++v.ascents;
       }
     }
   }
@@ -89,22 +140,40 @@ void check_module_bounds(const Module& m, std::uint32_t seed, Violation& v, cons
 
 Module compiled(const json& scene) { return optimize(lower_scene(scene_from(scene.dump()))); }
 
+// The sample scene with its (first) child an ellipsoid of growth 1/4, moved off the origin: a rule
+// that grows a box by an offset must divide it by the child's growth, which a child of growth 1
+// cannot tell. Null for a kind without children.
+json with_slow_child(json scene) {
+  json slow = {{"op", "translate"}, {"offset", {0.2, 0.1, 0.0}}, {"child", {{"op", "ellipsoid"}, {"radii", {0.3, 1.2, 0.3}}}}};
+  json& root = scene["root"];
+  if (root.contains("child")) root["child"] = slow;
+  else if (root.contains("children")) root["children"][0] = slow;
+  else return nullptr;
+  return scene;
+}
+
 }  // namespace
 
 TEST_CASE("every node kind's box holds at sampled points outside it") {
   Violation v;
-  std::size_t bounded_primitives = 0;
+  std::size_t bounded_primitives = 0, slow_children = 0;
   for (const auto& kind : catalogue()) {
     if (kind.category == Category::Iterate) continue;  // expanded before the IR
     for (int variant = 0; variant < variant_count(kind); ++variant) {
       Module m = compiled(sample_scene(kind, variant));
       check_module_bounds(m, static_cast<std::uint32_t>(variant + 7), v, kind.op);
       if (kind.category == Category::Primitive && scene_bounds(m).bounded_all()) ++bounded_primitives;
+      json slow = with_slow_child(sample_scene(kind, variant));
+      if (slow.is_null()) continue;
+      check_module_bounds(compiled(slow), static_cast<std::uint32_t>(variant + 70), v, kind.op + " over an ellipsoid");
+      ++slow_children;
     }
   }
   INFO(v.first);
   CHECK(v.failed == 0);
   CHECK(v.checked > 5000);
+  CHECK(v.ascents > 500);
+  CHECK(slow_children > 20);  // every kind with a child
   // The rules give boxes, not just "unbounded": every primitive but the plane has a finite one.
   CHECK(bounded_primitives >= kind_names().size() / 4);
 }
@@ -123,6 +192,7 @@ TEST_CASE("random graphs' boxes hold at every node") {
   INFO(v.first);
   CHECK(v.failed == 0);
   CHECK(v.checked > 20000);
+  CHECK(v.ascents > 500);
   CHECK(finite > 20);  // the generator's scenes are often bounded
 }
 

@@ -1,6 +1,9 @@
-// Lipschitz honesty: sampled gradient norms of every node kind never exceed the bound the compiler
-// claims for it (passes/lipschitz.cpp).
+// Lipschitz honesty: the gradient norms of every node kind, at sampled points and at the largest a
+// local ascent finds from the largest of them, never exceed the bound the compiler claims for it
+// (passes/lipschitz.cpp). Each factor's own worst case, derived, is in tests/rules_worst_case_test.cpp.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 #include "support/scene_samples.h"
 #include "support/test_util.h"
@@ -10,11 +13,59 @@ using namespace sdfc::test;
 
 namespace {
 
-// The largest exact (dual-number) gradient norm over the points, per shape node of the module.
+// A compass search for a local maximum of f from p: tries a step along each axis and each diagonal,
+// both ways, moves to the best that improves (and doubles the step), or halves the step; stops
+// below min_step or after max_evals evaluations.
+template <typename F>
+glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int max_evals) {
+  static const std::vector<glm::dvec3> directions = [] {
+    std::vector<glm::dvec3> d;
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) d.push_back(glm::normalize(glm::dvec3(x, y, z)));
+    return d;
+  }();
+  double fp = f(p);
+  for (int evals = 0; step >= min_step && evals < max_evals;) {
+    glm::dvec3 best = p;
+    double best_f = fp;
+    for (const auto& d : directions) {
+      double v = f(p + step * d);
+      ++evals;
+      if (v > best_f) best = p + step * d, best_f = v;
+    }
+    if (best_f > fp) {
+      p = best, fp = best_f, step *= 2;
+    } else {
+      step *= 0.5;
+    }
+  }
+  return p;
+}
+
+// The largest exact (dual-number) gradient norm over the points and over a local ascent from the
+// largest four of them (steps from 1/20 of the points' extent down to 1e-6 of it). The ascent is on
+// the gradient norm, the limit of |f(p) - f(q)| / |p - q|, and not on that ratio itself: a repeated
+// field jumps at its cells' borders, which the factor does not cover (spec/nodes.md), and the
+// gradient on either side is still held to it.
 double max_gradient_norm(const Module& m, const std::vector<glm::dvec3>& pts) {
   Evaluator<Dual<double>> e(m);
+  auto norm = [&](const glm::dvec3& p) { return glm::length(gradient_at(e, p).gradient); };
+  std::vector<std::pair<double, glm::dvec3>> seen;
+  double extent = 0;
+  for (const auto& p : pts) {
+    seen.push_back({norm(p), p});
+    extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+  }
+  const std::size_t starts = std::min<std::size_t>(4, seen.size());
+  std::partial_sort(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(starts), seen.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
   double worst = 0;
-  for (const auto& p : pts) worst = std::max(worst, glm::length(gradient_at(e, p).gradient));
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    worst = std::max(worst, seen[i].first);
+    if (i < starts) worst = std::max(worst, norm(ascend(norm, seen[i].second, extent / 20, extent * 1e-6, 300)));
+  }
   return worst;
 }
 
