@@ -7,22 +7,34 @@
 // |amplitude| / growth passed the 60 random points per node of tests/bounds_test.cpp, as the
 // violation needs a point where the child reads growth x distance and the sines' product is -1.
 //
-// Mutations each applied to the rule, this suite run (it failed in the case named), and reverted
-// (2026-12-20, on 5774486):
-//  - displace's box grown by |amplitude| (not / growth): "displace over an ellipsoid" (both signs);
-//  - round's and onion's box grown by the offset (not / growth): "round over an ellipsoid", "onion ...";
-//  - smooth_union's box not grown by the reach: "smooth_union quadratic|cubic|exponential ...";
+// Mutations each applied to the rule, the suites run, and the rule reverted (2026-12-20, on
+// 5774486). Each failed this suite in the case named; "sampling" marks those that the ascent of
+// tests/bounds_test.cpp or tests/lipschitz_test.cpp also caught (the Lipschitz suite's fixed
+// factors of the examples and the deformations, which it compares exactly, caught the factor ones):
+//  - displace's box grown by |amplitude|, not |amplitude| / growth: "displace over an ellipsoid"
+//    and "... with a negative amplitude" (sampling: the kinds over a child of growth 1/4, ascended);
+//  - displace's box grown by the amplitude's largest value, not its magnitude: "displace with a
+//    negative amplitude";
+//  - round's and onion's box grown by the offset, not offset / growth: "round over an ellipsoid",
+//    "onion over an ellipsoid" (sampling: a random graph);
+//  - smooth_union's box not grown by the reach: "smooth_union quadratic", "... cubic", "...
+//    exponential" (sampling: a random graph);
 //  - smooth_union's reach not divided by growth: "smooth_union of an ellipsoid with itself";
-//  - tri_prism's growth 0.45 (above its slowest rise 1/sqrt(5) = 0.447): "tri_prism at its corner";
-//  - hex_prism's circumradius rounded up to 1.16 (a looser box): "hex_prism at its vertex" (tightness);
-//  - twist's factor without the + 1: "twist at its rim"; bend's: "bend at its rim";
-//  - stretch's factor max(factor) instead of max / min: "stretch along its smallest factor";
-//  - displace's factor with the amplitude's largest value, not its largest magnitude:
-//    "displace with a negative amplitude" (bounds and Lipschitz).
+//  - smooth instances' reach not divided by growth: "smooth instances of an ellipsoid";
+//  - tri_prism's growth 0.45, above its slowest rise 1 / sqrt(5) = 0.447: "tri_prism at its corner"
+//    (sampling: a random graph, ascended);
+//  - hex_prism's circumradius factor 1.16 (a looser box): "hex_prism at its vertex" (tightness);
+//  - twist's box the square of its child's larger half size, not its corners' radius: "twist";
+//  - twist's factor without the + 1: "twist at its rim", "twist over a stretch at its rim";
+//  - stretch's factor max(factor), not max / min: "stretch along its smallest factor" and every
+//    case over the stretch;
+//  - displace's factor with the amplitude's largest value, not its magnitude: "displace with a
+//    negative amplitude".
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "support/test_util.h"
 
@@ -37,8 +49,8 @@ constexpr double kPi = 3.14159265358979323846;
 // loose by 1% of its size shows as a ratio of 1.2 or more.
 constexpr double kOut = 0.05;
 // The tightness allowed at a probe where the rule is exact in real arithmetic: the evaluator is
-// double, so the ratio is 1 within 1e-12 or so; 1e-6 also covers the rounded constants in the rules
-// (the prisms' circumradius factors are rounded up in the 8th digit).
+// double, so the ratio is 1 within 1e-12 or so; 1e-5 also covers the rounded constants in the rules
+// (hex_prism's circumradius factor 1.1547006 is 6e-8 above 2 / sqrt(3): 1.2e-6 of kOut).
 constexpr double kExact = 1 + 1e-5;
 
 Module compiled(const json& root, const json& params = json::object()) {
@@ -362,12 +374,16 @@ std::vector<LipschitzCase> lipschitz_cases() {
       {"twist at its rim", twist_plane(10, 1, 1), {1 + eps, 0, 0}, std::sqrt(ts * ts + 1), (2 + tx) / std::sqrt(ts * ts + 1) * exact},
       {"twist over a stretch at its rim", twist_plane(10, 1, 2), {1 + eps, 0, 0}, std::sqrt(4 * ts * ts + 1),
        (2 * (1 + tx) + 1) / std::sqrt(4 * ts * ts + 1) * exact},
+      {"bend within its radius", bend_plane(45, 2, 1), {0, 2 - eps, 0}, 1 + bx, (2 + bx) / (1 + bx) * exact},
       {"bend at its rim", bend_plane(45, 2, 1), {0, 2 + eps, 0}, std::sqrt((1 + bx) * (1 + bx) + 1),
        (2 + bx) / std::sqrt((1 + bx) * (1 + bx) + 1) * exact},
       {"bend over a stretch at its rim", bend_plane(45, 2, 2), {0, 2 + eps, 0}, std::sqrt(4 * (1 + bx) * (1 + bx) + 1),
        (2 * (1 + bx) + 1) / std::sqrt(4 * (1 + bx) * (1 + bx) + 1) * exact},
       // (|p / r| - 1) min(r): its gradient min(r) |p / r^2| / |p / r| is 1 on the smallest axis.
       {"ellipsoid", j(R"({"op": "ellipsoid", "radii": [1, 4, 2]})"), {2, 0, 0}, 1, exact},
+      // The other bounds among the primitives: the largest of planes' distances, and |length - r| - t.
+      {"tri_prism", j(R"({"op": "tri_prism", "radius": 1, "half_height": 0.5})"), {0, 0, -2}, 1, exact},
+      {"cut_hollow_sphere", j(R"({"op": "cut_hollow_sphere", "radius": 1, "cut_height": 0.3, "thickness": 0.1})"), {2, 0, 0}, 1, exact},
       {"translate", wrap(R"({"op": "translate", "offset": [1, 2, 3], "child": )", "}"), {1, 2, 4}, 6, exact},
       {"rotate", wrap(R"({"op": "rotate", "axis": [1, 0, 0], "angle": 90, "child": )", "}"), {0, -1, 0}, 6, exact},
       {"scale", wrap(R"({"op": "scale", "factor": 0.5, "child": )", "}"), {0, 0, 0.5}, 6, exact},
@@ -410,5 +426,19 @@ TEST_CASE("each Lipschitz factor holds and is met at its worst case") {
     CHECK(seen == Approx(c.expected).epsilon(1e-8));
     CHECK(seen <= bound * (1 + 1e-9));
     CHECK(bound <= c.tight * seen);
+  }
+}
+
+TEST_CASE("every kind has a bounds worst case and every kind but the exact primitives a Lipschitz one") {
+  // A kind added to the catalogue gets its cases here (the op at the root of a case is the kind).
+  std::set<std::string> bounded, lipschitz;
+  for (const auto& cases : {primitive_cases(), combination_cases(), transform_cases()})
+    for (const auto& c : cases) bounded.insert(c.root["op"].get<std::string>());
+  for (const auto& c : lipschitz_cases()) lipschitz.insert(c.root["op"].get<std::string>());
+  for (const auto& kind : catalogue()) {
+    if (kind.category == Category::Iterate) continue;  // expanded before bounds and factors
+    INFO(kind.op);
+    CHECK(bounded.count(kind.op) == 1);
+    if (kind.category != Category::Primitive || kind.exactness != Exactness::Exact) CHECK(lipschitz.count(kind.op) == 1);
   }
 }
