@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "check/random_scene.h"
 #include "support/scene_samples.h"
 #include "support/test_util.h"
 
@@ -153,4 +154,19 @@ TEST_CASE("deformations have factors above 1 from their fields and params and th
     CHECK(seen <= scene_lipschitz(m) * (1 + 1e-9));
     CHECK(seen > 1.05);
   }
+}
+
+TEST_CASE("random graphs' gradient norms are within their claimed Lipschitz bounds") {
+  // The generator's graphs nest the deformations inside one another and inside every other kind,
+  // where a factor that composes wrongly would show; the ascent climbs from the largest norms.
+  std::size_t above_one = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    Module m = optimize(lower_scene(scene_from(random_scene(seed).dump())));
+    double bound = scene_lipschitz(m);
+    double seen = max_gradient_norm(m, random_points(static_cast<std::uint32_t>(seed), 400, 4.0));
+    INFO("random scene " << seed << ": claimed " << bound << ", sampled " << seen << "\n" << print_module(m));
+    CHECK(seen <= bound * (1 + 1e-9));  // the dual-number gradient is exact up to double rounding
+    above_one += seen > 1.05;
+  }
+  CHECK(above_one > 3);  // some graphs do reach past 1 (their deformations' factors count)
 }
