@@ -55,8 +55,8 @@ struct Violation {
   std::string first;
 };
 
-// A compass search for a local maximum of f from p: tries a step along each axis and each diagonal,
-// both ways, moves to the best that improves (and doubles the step), or halves the step; stops
+// A compass search for a local maximum of f from p: tries a step along each axis and each of the
+// cube's diagonals, both ways (14 directions), moves to the best that improves (and doubles the step), or halves the step; stops
 // below min_step or after max_evals evaluations. f is -inf where the search may not go.
 template <typename F>
 glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int max_evals) {
@@ -65,7 +65,8 @@ glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int ma
     for (int x = -1; x <= 1; ++x)
       for (int y = -1; y <= 1; ++y)
         for (int z = -1; z <= 1; ++z)
-          if (x || y || z) d.push_back(glm::normalize(glm::dvec3(x, y, z)));
+          if (int nonzero = (x != 0) + (y != 0) + (z != 0); nonzero == 1 || nonzero == 3)
+            d.push_back(glm::normalize(glm::dvec3(x, y, z)));
     return d;
   }();
   double fp = f(p);
@@ -131,7 +132,7 @@ void check_module_bounds(const Module& m, std::uint32_t seed, Violation& v, cons
       std::partial_sort(worst.begin(), worst.begin() + std::min<std::ptrdiff_t>(2, std::ssize(worst)), worst.end(),
                         [](const auto& x, const auto& y) { return x.first > y.first; });
       for (std::size_t i = 0; i < std::min<std::size_t>(2, worst.size()); ++i) {
-        check(ascend(shortfall, worst[i].second, 0.1 * size, 1e-5 * size, 200), "ascended");
+        check(ascend(shortfall, worst[i].second, 0.1 * size, 1e-5 * size, 300), "ascended");
         ++v.ascents;
       }
     }

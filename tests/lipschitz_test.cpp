@@ -14,8 +14,8 @@ using namespace sdfc::test;
 
 namespace {
 
-// A compass search for a local maximum of f from p: tries a step along each axis and each diagonal,
-// both ways, moves to the best that improves (and doubles the step), or halves the step; stops
+// A compass search for a local maximum of f from p: tries a step along each axis and each of the
+// cube's diagonals, both ways (14 directions), moves to the best that improves (and doubles the step), or halves the step; stops
 // below min_step or after max_evals evaluations.
 template <typename F>
 glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int max_evals) {
@@ -24,7 +24,8 @@ glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int ma
     for (int x = -1; x <= 1; ++x)
       for (int y = -1; y <= 1; ++y)
         for (int z = -1; z <= 1; ++z)
-          if (x || y || z) d.push_back(glm::normalize(glm::dvec3(x, y, z)));
+          if (int nonzero = (x != 0) + (y != 0) + (z != 0); nonzero == 1 || nonzero == 3)
+            d.push_back(glm::normalize(glm::dvec3(x, y, z)));
     return d;
   }();
   double fp = f(p);
