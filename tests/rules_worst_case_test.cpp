@@ -8,26 +8,28 @@
 // violation needs a point where the child reads growth x distance and the sines' product is -1.
 //
 // Mutations each applied to the rule, the suites run, and the rule reverted (2026-12-20, on
-// 5774486). Each failed this suite in the case named; "sampling" marks those that the ascent of
-// tests/bounds_test.cpp or tests/lipschitz_test.cpp also caught (the Lipschitz suite's fixed
-// factors of the examples and the deformations, which it compares exactly, caught the factor ones):
+// 5774486, with the sampling suites as committed beside this file). Each failed this suite in the
+// case named; "sampling" marks those that the ascent of tests/bounds_test.cpp or
+// tests/lipschitz_test.cpp also caught (the Lipschitz suite's fixed factors of the examples and
+// the deformations, which it compares exactly, caught the factor ones too):
 //  - displace's box grown by |amplitude|, not |amplitude| / growth: "displace over an ellipsoid"
-//    and "... with a negative amplitude" (sampling: the kinds over a child of growth 1/4, ascended);
+//    and "... with a negative amplitude" (sampling: displace over a child of growth 1/4, ascended);
 //  - displace's box grown by the amplitude's largest value, not its magnitude: "displace with a
 //    negative amplitude";
 //  - round's and onion's box grown by the offset, not offset / growth: "round over an ellipsoid",
-//    "onion over an ellipsoid" (sampling: a random graph);
+//    "onion over an ellipsoid" (sampling: round over a child of growth 1/4, and a random graph);
 //  - smooth_union's box not grown by the reach: "smooth_union quadratic", "... cubic", "...
-//    exponential" (sampling: a random graph);
+//    exponential" (sampling: a random graph, ascended);
 //  - smooth_union's reach not divided by growth: "smooth_union of an ellipsoid with itself";
 //  - smooth instances' reach not divided by growth: "smooth instances of an ellipsoid";
 //  - tri_prism's growth 0.45, above its slowest rise 1 / sqrt(5) = 0.447: "tri_prism at its corner"
-//    (sampling: a random graph, ascended);
+//    (sampling: the kind's own sample and a random graph, both ascended to x = 0 near the corner);
 //  - hex_prism's circumradius factor 1.16 (a looser box): "hex_prism at its vertex" (tightness);
 //  - twist's box the square of its child's larger half size, not its corners' radius: "twist";
-//  - twist's factor without the + 1: "twist at its rim", "twist over a stretch at its rim";
+//  - twist's and bend's factor (one rule) without the + 1: "twist at its rim", "bend at its rim"
+//    and both "... over a stretch at its rim";
 //  - stretch's factor max(factor), not max / min: "stretch along its smallest factor" and every
-//    case over the stretch;
+//    case over the stretch (sampling: every kind's and random graphs' gradient norms);
 //  - displace's factor with the amplitude's largest value, not its magnitude: "displace with a
 //    negative amplitude".
 #include <catch2/catch.hpp>
@@ -127,7 +129,9 @@ std::vector<BoundsCase> primitive_cases() {
       // The hexagon has a vertex on x (at 2 / sqrt(3)) and a side facing z (at 1): the box is the
       // circumradius on both, loose by 0.1547 on z; the octagon faces both axes with a side.
       {"hex_prism at its vertex", j(R"({"op": "hex_prism", "radius": 1, "half_height": 0.5})"),
-       {{{2 / std::sqrt(3.0) + d, 0, 0}}, {{0, 0.5 + d, 0}}, {{0, 0, 2 / std::sqrt(3.0) + d}, (2 / std::sqrt(3.0) - 1 + d) / d * kExact}}},
+       {{{2 / std::sqrt(3.0) + d, 0, 0}},
+        {{0, 0.5 + d, 0}},
+        {{0, 0, 2 / std::sqrt(3.0) + d}, (2 / std::sqrt(3.0) - 1 + d) / d * kExact}}},
       {"octagon_prism", j(R"({"op": "octagon_prism", "radius": 1, "half_height": 0.5})"),
        {{{0, -0.5 - d, 0}}, {{1.0823923 + d, 0, 0}, (1.0823923 - 1 + d) / d * kExact}}},
       // The largest plane value rises slowest from the vertex at +z and the cap: along
@@ -138,7 +142,8 @@ std::vector<BoundsCase> primitive_cases() {
       {"round_cone", j(R"({"op": "round_cone", "bottom_radius": 0.3, "top_radius": 0.5, "half_height": 1})"),
        {{{0, 1.5 + d, 0}}, {{0, -1.3 - d, 0}}, {{0.5 + d, 1, 0}}}},
       // The top ball holds the bottom one and reaches below it.
-      {"round_cone whose top ball reaches past the bottom", j(R"({"op": "round_cone", "bottom_radius": 0.1, "top_radius": 3, "half_height": 1})"),
+      {"round_cone whose top ball reaches past the bottom",
+       j(R"({"op": "round_cone", "bottom_radius": 0.1, "top_radius": 3, "half_height": 1})"),
        {{{0, -2 - d, 0}}}},
       {"cut_sphere", j(R"({"op": "cut_sphere", "radius": 1, "cut_height": 0.3})"), {{{1 + d, 0, 0}}, {{0, -1 - d, 0}}}},
       {"cut_hollow_sphere", j(R"({"op": "cut_hollow_sphere", "radius": 1, "cut_height": 0.3, "thickness": 0.1})"),
@@ -193,7 +198,8 @@ std::vector<BoundsCase> combination_cases() {
       {"smooth instances", j(R"({"op": "instances", "positions": "pts", "combine": "smooth_union", "k": 0.4,
                                  "child": {"op": "sphere", "radius": 1}})"),
        {{{1.1 + d, 0, 0}}}, j(R"({"pts": {"type": "vec3_array", "static": true, "default": [[0, 0, 0], [0, 0, 0]]}})")},
-      {"smooth instances of an ellipsoid", {{"op", "instances"}, {"positions", "pts"}, {"combine", "smooth_union"}, {"k", 0.4}, {"child", j(kLongEllipsoid)}},
+      {"smooth instances of an ellipsoid",
+       {{"op", "instances"}, {"positions", "pts"}, {"combine", "smooth_union"}, {"k", 0.4}, {"child", j(kLongEllipsoid)}},
        {{{0, 4.4 + d, 0}}}, j(R"({"pts": {"type": "vec3_array", "static": true, "default": [[0, 0, 0], [0, 0, 0]]}})")},
   };
 }
@@ -228,7 +234,8 @@ std::vector<BoundsCase> transform_cases() {
       {"rotate", j(R"({"op": "rotate", "axis": [0, 0, 1], "angle": 30, "child": {"op": "box", "half_size": [1, 0.5, 0.2]}})"),
        {{{c30 + s30 / 2 + d, s30 - c30 / 2, 0}}}},
       // A param angle may turn the corner (1, -1, 0) onto +x: the cube around its ball, sqrt(2).
-      {"rotate by a param", j(R"({"op": "rotate", "axis": [0, 0, 1], "angle": {"param": "a"}, "child": {"op": "box", "half_size": [1, 1, 0]}})"),
+      {"rotate by a param",
+       j(R"({"op": "rotate", "axis": [0, 0, 1], "angle": {"param": "a"}, "child": {"op": "box", "half_size": [1, 1, 0]}})"),
        {{{std::sqrt(2.0) + d, 0, 0}}}, j(R"({"a": {"type": "float", "default": 0, "min": -90, "max": 90}})"), {{"a", {45}}}},
       {"scale", j(R"({"op": "scale", "factor": 0.5, "child": {"op": "sphere", "radius": 1}})"), {{{0.5 + d, 0, 0}}}},
       {"scale by a param", j(R"({"op": "scale", "factor": {"param": "s"}, "child": {"op": "sphere", "radius": 1}})"),
@@ -249,7 +256,8 @@ std::vector<BoundsCase> transform_cases() {
       {"twist", {{"op", "twist"}, {"rate", 90}, {"radius", 3}, {"child", j(R"({"op": "box", "half_size": [0.8, 1.5, 0.3]})")}},
        {{{rc + d, twist_y, 0}}, {{rc + d, -twist_y, 0}}, {{0, 1.5 + d, 0}}}},
       {"bend", bend, {{{bend_x, 0, 0}}, {{0, 0, 0.2 + d}}}},
-      {"mirror", j(R"({"op": "mirror", "axes": "x", "child": {"op": "translate", "offset": [1.5, 0, 0], "child": {"op": "sphere", "radius": 1}}})"),
+      {"mirror", j(R"({"op": "mirror", "axes": "x", "child": {"op": "translate", "offset": [1.5, 0, 0],
+                      "child": {"op": "sphere", "radius": 1}}})"),
        {{{-2.5 - d, 0, 0}}, {{2.5 + d, 0, 0}}}},
       {"mirror of a child across the plane", j(R"({"op": "mirror", "axes": "x", "child": {"op": "translate", "offset": [0.5, 0, 0],
                                                  "child": {"op": "sphere", "radius": 1}}})"),
@@ -259,9 +267,11 @@ std::vector<BoundsCase> transform_cases() {
                                          "offset": [2, 0, 0], "child": {"op": "sphere", "radius": 0.5}}})"),
        {{{-4.5 - d, 0, 0}}}, j(R"({"o": {"type": "float", "default": 0, "min": -1, "max": 1}})"), {{"o", {-1}}}},
       {"repeat", j(R"({"op": "repeat", "period": [2, 0, 0], "child": {"op": "sphere", "radius": 0.5}})"), {{{2, 0.5 + d, 0}}}},
-      {"repeat_finite", j(R"({"op": "repeat_finite", "period": [2, 0, 0], "count": [3, 1, 1], "child": {"op": "sphere", "radius": 0.5}})"),
+      {"repeat_finite", j(R"({"op": "repeat_finite", "period": [2, 0, 0], "count": [3, 1, 1],
+                             "child": {"op": "sphere", "radius": 0.5}})"),
        {{{2.5 + d, 0, 0}}, {{-2.5 - d, 0, 0}}}},
-      {"repeat_finite of an even count", j(R"({"op": "repeat_finite", "period": [2, 0, 0], "count": [4, 1, 1], "child": {"op": "sphere", "radius": 0.5}})"),
+      {"repeat_finite of an even count", j(R"({"op": "repeat_finite", "period": [2, 0, 0], "count": [4, 1, 1],
+                                              "child": {"op": "sphere", "radius": 0.5}})"),
        {{{3.5 + d, 0, 0}}}},
       {"color", j(R"({"op": "color", "color": [1, 0, 0], "child": {"op": "sphere", "radius": 1}})"), {{{1 + d, 0, 0}}}},
   };
