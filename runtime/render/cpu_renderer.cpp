@@ -109,7 +109,11 @@ class RowRenderer {
         T ux = (T(2) * fx - static_cast<T>(width_)) / static_cast<T>(height_);
         T uy = (T(2) * fy - static_cast<T>(height_)) / static_cast<T>(height_);
         V rd = normalize(right * ux + up * uy + forward * focal);
-        rays.push_back({static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x), position, rd});
+        Ray<T> ray;  // the march's state at its defaults (no -Wmissing-field-initializers)
+        ray.pixel = static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x);
+        ray.ro = position;
+        ray.rd = rd;
+        rays.push_back(ray);
       }
     march(rays, stats);
     for (const Ray<T>& ray : rays) {
