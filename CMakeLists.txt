@@ -41,7 +41,8 @@ endif()
 add_subdirectory(runtime)
 
 # The CLI fronts both layers: it compiles (compiler/) and runs shaders headless (runtime/).
-add_executable(sdfc compiler/cli/main.cpp)
+add_executable(sdfc compiler/cli/main.cpp compiler/cli/cli_args.cpp compiler/cli/compile_command.cpp
+  compiler/cli/inspect_commands.cpp compiler/cli/check_commands.cpp compiler/cli/run_commands.cpp)
 target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_gl sdfc_render sdfc_viewer sdfc_physics sdfc_bench)
 # `sdfc bench` reads the example scenes from the checkout unless --examples says otherwise.
 target_compile_definitions(sdfc PRIVATE SDFC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
