@@ -20,7 +20,7 @@ foreach(suite diagnostics ir passes glsl golden examples catalogue support cli l
 endforeach()
 
 # The physics runtime (Bullet): no GL needed.
-add_executable(test_physics physics_test.cpp)
+add_executable(test_physics physics_test.cpp physics_scene_test.cpp)
 target_link_libraries(test_physics PRIVATE sdfc_test_support sdfc_physics)
 target_compile_options(test_physics PRIVATE -ffp-contract=off)
 add_dependencies(test_physics sdfc)

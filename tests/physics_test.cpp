@@ -1,5 +1,6 @@
 // The physics block (validation) and the Bullet runtime (runtime/physics): determinism, walls, CCD,
 // resets of broken bodies, ball counts, the accumulator, and the CLI's simulate and render --time.
+// Collision with the scene (physics.collide_with_scene) is in physics_scene_test.cpp.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +9,6 @@
 #include <cstdlib>
 #include <limits>
 
-#include "physics/scene_collider.h"
 #include "physics/world.h"
 #include "support/test_util.h"
 
@@ -309,32 +309,6 @@ TEST_CASE("bound bodies are validated", "[physics]") {
   CHECK(test::has_error(e, "/physics/bodies/2/drives", "did you mean \"ball\"?"));
 }
 
-// ---- Collision with the scene (physics.collide_with_scene, issue 15) ----
-
-namespace {
-
-// One body driving `ball` above whatever `geometry` is, in a box whose floor is far below it.
-std::string body_over(const std::string& geometry, const std::string& start, bool collide, double radius = 0.5,
-                      const std::string& extra = "") {
-  return R"({"version": 1,
-    "params": {"ball": {"type": "vec3", "default": )" + start + R"(, "min": [-10, -10, -10], "max": [10, 10, 10]}},
-    "physics": {"collide_with_scene": )" + std::string(collide ? "true" : "false") +
-         R"(, "box": {"min": [-4, -4, -4], "max": [4, 6, 4]})" + extra + R"(,
-      "bodies": [{"drives": "ball", "radius": )" + std::to_string(radius) + R"(, "restitution": 0.5}]},
-    "root": {"op": "union", "children": [)" + geometry + R"(,
-      {"op": "translate", "offset": {"param": "ball"}, "child": {"op": "sphere", "radius": )" + std::to_string(radius) + "}}]}}";
-}
-
-const char* kFloor = R"({"op": "plane", "normal": [0, 1, 0], "offset": -1.1})";
-// A bowl: a box with a spherical dent, rim radius sqrt(2.6^2 - 1.2^2) = 2.31 at y = 0, bottom at y = -1.4.
-const char* kBowl = R"({"op": "subtraction", "children": [
-    {"op": "translate", "offset": [0, -1, 0], "child": {"op": "box", "half_size": [3.5, 1, 3.5]}},
-    {"op": "translate", "offset": [0, 1.2, 0], "child": {"op": "sphere", "radius": 2.6}}]})";
-
-physics::Vec3d body_position(const World& w) { return w.driven_params().at(0).second; }
-
-}  // namespace
-
 TEST_CASE("collide_with_scene is validated and off by default", "[physics]") {
   auto e = test::errors_of(ball_scene(R"({"collide_with_scene": 1, "balls": {"positions": "balls"}})"));
   CHECK(test::has_error(e, "/physics/collide_with_scene", "not a boolean"));
@@ -343,158 +317,4 @@ TEST_CASE("collide_with_scene is validated and off by default", "[physics]") {
   w->run_steps(10, 0);
   CHECK_FALSE(w->collides_with_scene());
   CHECK(w->total_scene_queries() == 0);  // a scene without the switch pays nothing
-}
-
-TEST_CASE("the scene collider leaves out the shapes the bodies drive", "[physics]") {
-  // At the ball's own centre the full field is -0.5 (inside its sphere); the static field is the floor's.
-  Scene s = test::scene_from(body_over(kFloor, "[0.3, 2, -0.2]", true));
-  physics::SceneCollider c(s, {s.physics_settings.bodies[0].param});
-  std::vector<physics::SceneCollider::Sample> out;
-  c.query({{0.3, 2.0, -0.2}, {1.0, -1.6, 0.0}, {NAN, 0.0, 0.0}}, out);
-  REQUIRE(out.size() == 3);
-  CHECK(out[0].distance == Approx(3.1).margin(1e-12));  // 2 - (-1.1), in double
-  CHECK(out[0].normal[1] == Approx(1.0).margin(1e-12));
-  CHECK(out[1].distance == Approx(-0.5).margin(1e-12));  // inside the floor: negative, the normal still up
-  CHECK(out[1].normal[1] == Approx(1.0).margin(1e-12));
-  CHECK_FALSE(out[2].finite);  // what World resets and reports
-  CHECK(c.queries() == 3);
-  // A body far above the floor's half-space needs no query (bounds of the static geometry).
-  CHECK_FALSE(c.may_touch({0, 5, 0}, 0.5, 0.5));
-  CHECK(c.may_touch({0, -0.2, 0}, 0.5, 0.5));
-  // The balls of an instances node are left out the same way.
-  Scene b = test::scene_from(test::read_text(test::source_dir() + "/examples/marble_bowl.json"));
-  physics::SceneCollider bowl(b, {b.physics_settings.balls.param});
-  bowl.query({{0.0, -1.1, 0.0}}, out);  // 0.3 above the dent's bottom, where the example's balls' field is not
-  CHECK(out[0].distance == Approx(0.3).margin(1e-9));
-}
-
-// Tolerance 0.01 (2% of the radius): Bullet resolves a resting contact to within its linear slop
-// and the solver's residual; measured -0.6000000238 (float rounding of Bullet's state).
-TEST_CASE("a ball dropped on the plane y = -1.1 comes to rest on it", "[physics]") {
-  auto w = World::create(test::scene_from(body_over(kFloor, "[0.3, 2, -0.2]", true)), 1);
-  REQUIRE(w->collides_with_scene());
-  w->step();
-  CHECK(w->scene_queries() == 0);  // 3.1 above the floor: beyond its reach, no query
-  for (int i = 0; i < 1200; ++i) w->step();
-  auto p = body_position(*w);
-  CHECK(p[1] == Approx(-1.1 + 0.5).margin(0.01));
-  CHECK(p[0] == Approx(0.3).margin(1e-3));
-  CHECK(w->scene_queries() == 1);
-  CHECK(w->scene_contacts() == 1);
-  CHECK(w->reset_count() == 0);
-  // Without the switch the floor is air: the ball falls to the box's floor at -4.
-  auto air = World::create(test::scene_from(body_over(kFloor, "[0.3, 2, -0.2]", false)), 1);
-  for (int i = 0; i < 1200; ++i) air->step();
-  CHECK(body_position(*air)[1] == Approx(-4 + 0.5).margin(0.01));
-}
-
-TEST_CASE("a ball in a bowl stays in it for 10000 steps", "[physics]") {
-  auto w = World::create(test::scene_from(body_over(kBowl, "[1.2, 1.0, 0.4]", true, 0.3)), 3);
-  w->run_steps(1, 0);  // one seeded impulse: the ball rolls around the dent
-  double lowest = 1e9, widest = 0;
-  for (int i = 0; i < 10000; ++i) {
-    w->step();
-    auto p = body_position(*w);
-    widest = std::max(widest, std::hypot(p[0], p[2]));
-    lowest = std::min(lowest, p[1]);
-  }
-  CHECK(widest < 2.31);  // inside the rim
-  // Never below the dent's surface: its bottom is -1.4, so the centre stays above -1.4 + 0.3 (less
-  // 0.01 of contact slop, as above).
-  CHECK(lowest > -1.1 - 0.01);
-  CHECK(w->reset_count() == 0);
-  CHECK(body_position(*w)[1] < 0.0);  // still in the dent at the end
-}
-
-TEST_CASE("a body started inside the geometry is pushed out and not launched", "[physics]") {
-  // Centre 0.4 below the floor's surface: the ball is 0.9 deep.
-  auto w = World::create(test::scene_from(body_over(kFloor, "[0, -1.5, 0]", true)), 1);
-  int out_after = -1;
-  double highest = -1e9;
-  for (int i = 0; i < 600; ++i) {
-    w->step();
-    auto p = body_position(*w);
-    if (out_after < 0 && p[1] >= -0.6 - 0.01) out_after = i + 1;
-    highest = std::max(highest, p[1]);
-  }
-  INFO("left after " << out_after << " steps, highest " << highest);
-  CHECK(out_after > 0);
-  CHECK(out_after <= 60);  // half a second at 120 Hz
-  // Not launched: it never rises more than a radius above where it rests (a launch at the
-  // penetration speed 0.9 * 120 m/s would fly to the box's ceiling).
-  auto p = body_position(*w);
-  CHECK(p[1] == Approx(-0.6).margin(0.01));
-  CHECK(highest < -0.6 + 0.5);
-}
-
-TEST_CASE("a fast ball does not tunnel through scene geometry thinner than its radius", "[physics]") {
-  // A wall 0.1 thick at x = 0 (radius 0.5), no gravity, the ball fired at it at 8 and at 30 m/s
-  // (a space-bar impulse gives at most about 7).
-  const std::string wall = R"({"op": "box", "half_size": [0.05, 3, 3]})";
-  for (double speed : {8.0, 30.0}) {
-    INFO("speed " << speed);
-    auto w = World::create(test::scene_from(body_over(wall, "[-2, 1, 0]", true, 0.5, R"(, "gravity": [0, 0, 0])")), 1);
-    REQUIRE(w->body_count() == 1);
-    w->set_body_velocity(0, {speed, 0, 0});
-    double largest_x = -1e9;
-    for (int i = 0; i < 240; ++i) {
-      w->step();
-      largest_x = std::max(largest_x, body_position(*w)[0]);
-    }
-    CHECK(largest_x < -0.05);  // never past the wall's near face
-    CHECK(w->reset_count() == 0);
-    // The control: without the switch the wall is air and the same shot goes through it.
-    auto air = World::create(test::scene_from(body_over(wall, "[-2, 1, 0]", false, 0.5, R"(, "gravity": [0, 0, 0])")), 1);
-    air->set_body_velocity(0, {speed, 0, 0});
-    double air_x = -1e9;
-    for (int i = 0; i < 240; ++i) {
-      air->step();
-      air_x = std::max(air_x, body_position(*air)[0]);
-    }
-    CHECK(air_x > 1.0);
-  }
-}
-
-TEST_CASE("collision with the scene is deterministic", "[physics]") {
-  Scene s = test::scene_from(test::read_text(test::source_dir() + "/examples/marble_bowl.json"));
-  auto run = [&](std::uint64_t seed) {
-    auto w = World::create(s, seed);
-    w->run_steps(900, 300);
-    return std::make_pair(w->state_json(), w->total_scene_queries());
-  };
-  auto a = run(4), b = run(4), c = run(5);
-  CHECK(a.first == b.first);
-  CHECK(a.second == b.second);
-  CHECK(a.first != c.first);
-  CHECK(a.second > 900);  // the marbles near the bowl are queried every step
-}
-
-TEST_CASE("sdfc simulate --stats reports the scene queries per step", "[physics][cli]") {
-  std::string scene = test::source_dir() + "/examples/marble_bowl.json";
-  auto r = test::run_sdfc("simulate " + scene + " --steps 120 --stats");
-  REQUIRE(r.exit_code == 0);
-  CHECK(r.err.find("scene queries") != std::string::npos);
-  auto plain = test::run_sdfc("simulate " + test::source_dir() + "/examples/bouncy_balls.json --steps 10 --stats");
-  CHECK(plain.err.find("no collision with the scene") != std::string::npos);
-  CHECK(test::run_sdfc("simulate " + scene + " --steps 120").out == r.out);  // --stats changes nothing else
-}
-
-TEST_CASE("the geometry bodies collide with follows the params' values") {
-  // The floor's height is a param, as a slider would move it: set to -2, the ball rests on -2.
-  const std::string floor = R"({"op": "plane", "normal": [0, 1, 0], "offset": {"param": "h"}})";
-  std::string text = body_over(floor, "[0, 2, 0]", true);
-  text.replace(text.find("\"params\": {"), 11, R"("params": {"h": {"type": "float", "default": -1.1, "min": -3, "max": 0}, )");
-  Scene s = test::scene_from(text);
-  auto w = World::create(s, 1);
-  std::vector<std::vector<double>> values(s.params.size());
-  for (std::size_t i = 0; i < s.params.size(); ++i)
-    if (s.params[i].name == "h") values[i] = {-2.0};
-  w->set_param_values(values);
-  for (int i = 0; i < 1200; ++i) w->step();
-  CHECK(body_position(*w)[1] == Approx(-2.0 + 0.5).margin(0.01));  // the tolerance of the resting test above
-  // Back at its default the floor is at -1.1 again, and the ball is pushed up onto it.
-  for (auto& v : values) v.clear();
-  w->set_param_values(values);
-  for (int i = 0; i < 1200; ++i) w->step();
-  CHECK(body_position(*w)[1] == Approx(-1.1 + 0.5).margin(0.01));
 }

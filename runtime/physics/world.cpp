@@ -51,14 +51,16 @@ void reset_body(btDiscreteDynamicsWorld& world, btRigidBody& body, const Vec3d& 
   world.updateSingleAabb(&body);
 }
 
-// The scene as Bullet sees it (physics.collide_with_scene): one static box per body, its top face
-// the tangent plane of the static surface at the point nearest the body's centre, re-placed before
-// every step from the batched distance and gradient (scene_collider.h). Bullet's own sphere-box
-// contact, solver, restitution, friction and swept-sphere CCD then do the rest, for the patch that
-// matters to that body; the filter below pairs each patch with its owner only (another body's patch
-// is the surface where that body is, not where this one is). Why not a custom collision algorithm:
-// Bullet's CCD sweep casts every concave shape it meets to btConcaveShape and walks its triangles, so
-// a custom shape would have to go without CCD, and thin geometry would tunnel.
+// The scene as Bullet sees it (physics.collide_with_scene): one static box per surface a body
+// touches, its top face the surface's plane (the tangent plane at the nearest point for the first),
+// re-placed before every step from the batched distance, gradient and probes (scene_collider.h). A
+// ball in a groove or a corner gets a patch for each face: with only the nearest one, the other face
+// is air to Bullet for that step, and the ball slides into it and is pushed back out by the next
+// step's patch, over and over. Bullet's own sphere-box contact, solver, restitution, friction and
+// swept-sphere CCD then do the rest; the filter below pairs each patch with its owner only (another
+// body's patch is the surface where that body is, not where this one is). Why not a custom collision
+// algorithm: Bullet's CCD sweep casts every concave shape it meets to btConcaveShape and walks its
+// triangles, so a custom shape would have to go without CCD, and thin geometry would tunnel.
 constexpr int kScenePatchTag = 0x5DFC;
 
 struct PatchFilter : btOverlapFilterCallback {
@@ -79,7 +81,7 @@ struct ScenePatch {
   std::unique_ptr<btBoxShape> shape{std::make_unique<btBoxShape>(btVector3(1, 1, 1))};  // scaled to the patch
   std::unique_ptr<btRigidBody> body;
   bool in_world = false;
-  Vec3d normal{0, 1, 0};  // the last one: the fallback where the gradient vanishes
+  Vec3d normal{0, 1, 0};  // the first patch's last normal: the fallback where the gradient vanishes
 
   explicit ScenePatch(const btCollisionObject* owner) {
     btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
@@ -108,12 +110,18 @@ struct World::Impl {
   // Collision with the scene; none of it exists unless the scene asks for it.
   std::unique_ptr<SceneCollider> collider;
   PatchFilter filter;
-  std::vector<std::unique_ptr<ScenePatch>> ball_patches, body_patches;
+  // Each body's patches, one per surface it touches (at most SceneCollider::kMaxSurfaces), the
+  // nearest first; those not in use are out of the world.
+  using Patches = std::vector<std::unique_ptr<ScenePatch>>;
+  std::vector<Patches> ball_patches, body_patches;
 
   void park(ScenePatch& patch) {
     if (!patch.in_world) return;
     world.removeRigidBody(patch.body.get());
     patch.in_world = false;
+  }
+  void park(Patches& patches, std::size_t from = 0) {
+    for (std::size_t i = from; i < patches.size(); ++i) park(*patches[i]);
   }
 };
 
@@ -185,8 +193,8 @@ World::World(const Scene& scene, std::uint64_t seed)
 
 World::~World() {
   if (!impl_) return;
-  for (auto& patch : impl_->ball_patches) impl_->park(*patch);
-  for (auto& patch : impl_->body_patches) impl_->park(*patch);
+  for (auto& patches : impl_->ball_patches) impl_->park(patches);
+  for (auto& patches : impl_->body_patches) impl_->park(patches);
   for (auto& body : impl_->balls) impl_->world.removeRigidBody(body.get());
   for (auto& body : impl_->bodies) impl_->world.removeRigidBody(body.get());
   for (auto& body : impl_->walls) impl_->world.removeRigidBody(body.get());
@@ -235,7 +243,7 @@ void World::set_ball_count(int n) {
   n = std::clamp(n, 0, settings_.balls.max_count);
   while (ball_count() < n) add_ball(ball_count());
   while (ball_count() > n) {
-    if (impl_->ball_patches.size() >= impl_->balls.size()) impl_->park(*impl_->ball_patches[impl_->balls.size() - 1]);
+    if (impl_->ball_patches.size() >= impl_->balls.size()) impl_->park(impl_->ball_patches[impl_->balls.size() - 1]);
     impl_->world.removeRigidBody(impl_->balls.back().get());
     impl_->balls.pop_back();
   }
@@ -326,45 +334,92 @@ void World::set_param_values(const std::vector<std::vector<double>>& values) {
   if (impl_->collider) impl_->collider->set_param_values(values);
 }
 
+void World::set_time(double t) {
+  if (std::isfinite(t)) clock_offset_ = t - simulated_time();
+}
+
+double World::scene_time() const { return clock_offset_ + simulated_time(); }
+
+namespace {
+
+// Puts `patch` below the plane with unit normal `nrm` at signed distance `d` from the centre p: a
+// box whose top face is the plane, centred under the point nearest p, c = p - n d. A centre inside
+// the geometry (d < 0) gets a box deep and wide enough that its top face is the nearest one, so
+// Bullet pushes the body out along n (split impulse: out, not launched).
+void place(btDiscreteDynamicsWorld& world, ScenePatch& patch, const Vec3d& p, const Vec3d& nrm, double d, double radius,
+           double motion) {
+  double depth = std::max(0.0, -d);
+  double half_thickness = radius + depth;
+  double half_width = 2.0 * radius + depth + motion;
+  Vec3d centre;
+  for (int a = 0; a < 3; ++a) centre[a] = p[a] - nrm[a] * d - nrm[a] * half_thickness;
+  // A basis whose second axis is n (the box's local +y, its top face).
+  btVector3 y = bt(nrm);
+  btVector3 x = std::fabs(nrm[0]) < 0.9 ? btVector3(1, 0, 0).cross(y) : btVector3(0, 0, 1).cross(y);
+  x.normalize();
+  btVector3 z = x.cross(y);
+  btTransform t;
+  t.setBasis(btMatrix3x3(x.x(), y.x(), z.x(), x.y(), y.y(), z.y(), x.z(), y.z(), z.z()));
+  t.setOrigin(bt(centre));
+  patch.shape->setLocalScaling(btVector3(static_cast<btScalar>(half_width), static_cast<btScalar>(half_thickness),
+                                         static_cast<btScalar>(half_width)));
+  patch.body->setWorldTransform(t);
+  patch.body->setInterpolationWorldTransform(t);
+  if (!patch.in_world) {
+    world.addRigidBody(patch.body.get());
+    patch.in_world = true;
+  } else {
+    world.updateSingleAabb(patch.body.get());
+  }
+}
+
+}  // namespace
+
 void World::collide_with_scene() {
   SceneCollider& scene = *impl_->collider;
+  scene.set_time(scene_time());  // the obstacle as it is now: animated params at the world's clock
   const double h = settings_.time_step;
   struct Near {
     btRigidBody* body;
-    ScenePatch* patch;
-    double radius, reach;
+    Impl::Patches* patches;
     int ball;  // the ball's index, or -1 - the bound body's index
   };
   std::vector<Near> near;
-  std::vector<std::array<double, 3>> centres;
-  auto consider = [&](btRigidBody& body, std::vector<std::unique_ptr<ScenePatch>>& patches, std::size_t i, double r, int tag) {
-    while (patches.size() <= i) patches.push_back(std::make_unique<ScenePatch>(&body));
-    ScenePatch& patch = *patches[i];
-    patch.body->setUserPointer(&body);
+  std::vector<SceneCollider::Body> queried;
+  auto consider = [&](btRigidBody& body, std::vector<Impl::Patches>& all, std::size_t i, double r, int tag) {
+    while (all.size() <= i) all.emplace_back();
+    Impl::Patches& patches = all[i];
+    while (patches.size() < SceneCollider::kMaxSurfaces) patches.push_back(std::make_unique<ScenePatch>(&body));
+    for (auto& patch : patches) patch->body->setUserPointer(&body);
     // How far the surface may be and still matter this step: the step's motion, twice (the sweep
     // and the solver's look-ahead), and half a radius of slack for resting contact.
     double reach = 0.5 * r + 2.0 * h * double(body.getLinearVelocity().length());
     Vec3d p = vd(body.getWorldTransform().getOrigin());
     if (!std::isfinite(reach) || !scene.may_touch(p, r, reach)) {
-      impl_->park(patch);
+      impl_->park(patches);
       return;
     }
-    near.push_back({&body, &patch, r, reach, tag});
-    centres.push_back(p);
+    near.push_back({&body, &patches, tag});
+    queried.push_back({p, r, reach, patches[0]->normal});
   };
   for (std::size_t i = 0; i < impl_->balls.size(); ++i)
     consider(*impl_->balls[i], impl_->ball_patches, i, settings_.balls.radius, static_cast<int>(i));
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
     consider(*impl_->bodies[i], impl_->body_patches, i, settings_.bodies[i].radius, -1 - static_cast<int>(i));
-  std::vector<SceneCollider::Sample> samples;
-  scene.query(centres, samples);
-  last_queries_ = static_cast<int>(centres.size());
+  std::vector<SceneCollider::Touch> touches;
+  const long long probes_before = scene.probes();
+  scene.touching(queried, touches);
+  last_queries_ = static_cast<int>(queried.size());
   total_queries_ += last_queries_;
+  last_probes_ = static_cast<int>(scene.probes() - probes_before);
+  total_probes_ += last_probes_;
+  last_patches_ = 0;
   for (std::size_t k = 0; k < near.size(); ++k) {
     const Near& n = near[k];
-    const SceneCollider::Sample& s = samples[k];
-    if (!s.finite) {
-      impl_->park(*n.patch);
+    const SceneCollider::Touch& touch = touches[k];
+    Impl::Patches& patches = *n.patches;
+    if (!touch.finite) {
+      impl_->park(patches);
       Vec3d to = n.ball >= 0 ? spawn_position(n.ball) : Vec3d{settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[0],
                                                               settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[1],
                                                               settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[2]};
@@ -372,46 +427,18 @@ void World::collide_with_scene() {
       reset_body(impl_->world, *n.body, to);
       ++resets_;
       if (reports_.size() < 1000)
-        reports_.push_back(who + ": non-finite scene distance or gradient at " + vec(centres[k]) + " before step " +
+        reports_.push_back(who + ": non-finite scene distance or gradient at " + vec(queried[k].centre) + " before step " +
                            std::to_string(steps_) + "; reset to " + vec(to));
       continue;
     }
-    if (s.distance - n.radius > n.reach) {
-      impl_->park(*n.patch);
-      continue;
+    const double motion = 2.0 * h * double(n.body->getLinearVelocity().length());
+    for (std::size_t j = 0; j < touch.surfaces.size(); ++j) {
+      const SceneCollider::Surface& s = touch.surfaces[j];
+      if (j == 0) patches[0]->normal = s.normal;
+      place(impl_->world, *patches[j], queried[k].centre, s.normal, s.distance, queried[k].radius, motion);
     }
-    ScenePatch& patch = *n.patch;
-    if (s.has_normal) patch.normal = s.normal;
-    const Vec3d& nrm = patch.normal;
-    // The patch: a box below the tangent plane at the nearest point c = p - n d. A centre inside
-    // the geometry (d < 0) gets a box deep and wide enough that its top face is the nearest one,
-    // so Bullet pushes the body out along n (split impulse: out, not launched).
-    double depth = std::max(0.0, -s.distance);
-    double half_thickness = n.radius + depth;
-    double half_width = 2.0 * n.radius + depth + 2.0 * h * double(n.body->getLinearVelocity().length());
-    Vec3d c, centre;
-    for (int a = 0; a < 3; ++a) {
-      c[a] = centres[k][a] - nrm[a] * s.distance;
-      centre[a] = c[a] - nrm[a] * half_thickness;
-    }
-    // A basis whose second axis is n (the box's local +y, its top face).
-    btVector3 y = bt(nrm);
-    btVector3 x = std::fabs(nrm[0]) < 0.9 ? btVector3(1, 0, 0).cross(y) : btVector3(0, 0, 1).cross(y);
-    x.normalize();
-    btVector3 z = x.cross(y);
-    btTransform t;
-    t.setBasis(btMatrix3x3(x.x(), y.x(), z.x(), x.y(), y.y(), z.y(), x.z(), y.z(), z.z()));
-    t.setOrigin(bt(centre));
-    patch.shape->setLocalScaling(btVector3(static_cast<btScalar>(half_width), static_cast<btScalar>(half_thickness),
-                                           static_cast<btScalar>(half_width)));
-    patch.body->setWorldTransform(t);
-    patch.body->setInterpolationWorldTransform(t);
-    if (!patch.in_world) {
-      impl_->world.addRigidBody(patch.body.get());
-      patch.in_world = true;
-    } else {
-      impl_->world.updateSingleAabb(patch.body.get());
-    }
+    last_patches_ += static_cast<int>(touch.surfaces.size());
+    impl_->park(patches, touch.surfaces.size());
   }
 }
 
@@ -423,17 +450,20 @@ void World::step() {
   ++steps_;
   check_bodies("after");
   check_bound_bodies("after");
-  int contacts = 0, scene_contacts = 0;
+  int contacts = 0;
+  std::vector<const void*> touching;  // the bodies with a scene patch in contact
   for (int m = 0; m < impl_->dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = impl_->dispatcher.getManifoldByIndexInternal(m);
     contacts += manifold->getNumContacts();
-    if (manifold->getNumContacts() > 0 && (manifold->getBody0()->getUserIndex() == kScenePatchTag ||
-                                           manifold->getBody1()->getUserIndex() == kScenePatchTag))
-      ++scene_contacts;
+    if (manifold->getNumContacts() == 0) continue;
+    if (manifold->getBody0()->getUserIndex() == kScenePatchTag) touching.push_back(manifold->getBody1());
+    else if (manifold->getBody1()->getUserIndex() == kScenePatchTag) touching.push_back(manifold->getBody0());
   }
+  std::sort(touching.begin(), touching.end());
   last_contacts_ = contacts;
   total_contacts_ += contacts;
-  last_scene_contacts_ = scene_contacts;
+  last_patch_contacts_ = static_cast<int>(touching.size());
+  last_scene_contacts_ = static_cast<int>(std::unique(touching.begin(), touching.end()) - touching.begin());
 }
 
 AdvanceReport World::advance(double seconds) {

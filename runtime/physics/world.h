@@ -78,15 +78,27 @@ class World {
   long long total_contact_points() const { return total_contacts_; }
 
   // Collision with the scene (physics.collide_with_scene): whether it is on, the scene queries
-  // (body centres whose distance and gradient were evaluated) in the last step and in all steps,
-  // and the bodies touching the scene's surface patch after the last step.
+  // (body centres whose distance and gradient were evaluated) in the last step and in all steps, the
+  // probes beyond them (points evaluated to find a second or third surface: one for a body near one
+  // surface), the patches placed before the last step (one per surface a body is near), the bodies
+  // touching the scene after it and the patches in contact.
   bool collides_with_scene() const;
   // The params' current values (index by param, an empty entry: its default) for the geometry the
   // bodies collide with: the viewer passes its sliders each frame. Nothing without the switch.
   void set_param_values(const std::vector<std::vector<double>>& values);
+  // The scene's clock, for params with "animate": the geometry collided with in the next step is
+  // the scene at t (Param::value_at), and each step adds the time step. Without a call the clock is
+  // simulated_time() (sdfc simulate, render --time); the viewer sets it to its own clock each frame,
+  // which goes on where physics drops time and does not restart when a reload makes a new world.
+  void set_time(double t);
+  double scene_time() const;
   int scene_queries() const { return last_queries_; }
   long long total_scene_queries() const { return total_queries_; }
+  int scene_probes() const { return last_probes_; }
+  long long total_scene_probes() const { return total_probes_; }
+  int scene_patches() const { return last_patches_; }
   int scene_contacts() const { return last_scene_contacts_; }
+  int scene_patch_contacts() const { return last_patch_contacts_; }
 
   // The bound bodies' centres, each with the index of the vec3 param it drives; always finite.
   std::vector<std::pair<int, Vec3d>> driven_params() const;
@@ -105,7 +117,7 @@ class World {
   void add_ball(int i);
   void check_bodies(const char* when);
   void check_bound_bodies(const char* when);
-  void collide_with_scene();  // before each step: the surface patch under each body near the scene
+  void collide_with_scene();  // before each step: a surface patch for each surface near each body
 
   PhysicsSettings settings_;
   std::vector<double> defaults_;  // the param's default centres
@@ -120,7 +132,12 @@ class World {
   long long total_contacts_ = 0;
   int last_queries_ = 0;
   long long total_queries_ = 0;
+  int last_probes_ = 0;
+  long long total_probes_ = 0;
+  int last_patches_ = 0;
   int last_scene_contacts_ = 0;
+  int last_patch_contacts_ = 0;
+  double clock_offset_ = 0;  // scene_time() - simulated_time()
   std::vector<std::string> reports_;
 };
 

@@ -515,6 +515,9 @@ int run(const ViewerOptions& options) {
             if (c.name == params[i].name && params[i].type != ParamType::Vec3Array)
               values[i].assign(c.value.begin(), c.value.begin() + static_cast<long>(params[i].components()));
         world->set_param_values(values);
+        // And its animated params at the viewer's clock, where this frame's steps start (the last
+        // frame's time): the drawn scene's, though physics drops time and a reload restarts it.
+        world->set_time(now - dt - started);
       }
       stats.physics_steps += world->advance(frame > 0 ? dt : 0.0).steps;
       if (world->settings().balls.param >= 0) w.program->set_positions(world->positions_param(), world->positions_floats());
