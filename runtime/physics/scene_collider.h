@@ -43,22 +43,28 @@ class SceneCollider {
 
   // The surfaces a body touches, for its contact patches. A surface is a plane: its unit normal (the
   // way out) and the centre's signed distance to it.
+  static constexpr std::size_t kMaxSurfaces = 4;
   struct Body {
     std::array<double, 3> centre;
-    double radius, reach;                 // a surface matters when distance - radius <= reach
-    std::array<double, 3> fallback{0, 1, 0};  // the normal where the gradient vanishes (the last one)
+    double radius, reach;  // a surface matters when distance - radius <= reach
+    // The normals of the surfaces the body touched in the last step (the first kept where it touched
+    // none): the first probes look along them, in the same batch as the centres, and the first is
+    // the fallback where the gradient vanishes.
+    std::array<std::array<double, 3>, kMaxSurfaces> last{{{0, 1, 0}}};
+    std::size_t last_count = 1;
   };
   struct Surface {
     std::array<double, 3> normal;
     double distance;
   };
   struct Touch {
-    bool finite = true;              // false: NaN or infinity at the centre (World resets the body)
-    std::vector<Surface> surfaces;   // the nearest first; empty: nothing within reach
+    bool finite = true;  // false: NaN or infinity at the centre (World resets the body)
+    std::size_t count = 0;  // surfaces within reach, the nearest first; 0: none
+    std::array<Surface, kMaxSurfaces> surfaces{};
   };
-  static constexpr std::size_t kMaxSurfaces = 4;
-  // One query per centre (counted in queries()), then the probes that look for more surfaces
-  // (counted in probes(); one per body within reach of one surface), each round one batch.
+  // One batch: each centre (counted in queries()) and a probe beside it along each last normal
+  // (counted in probes()); then one batch a round for bodies that found a new surface, or whose
+  // nearest surface turned more than 5 degrees since the last step.
   void touching(const std::vector<Body>& bodies, std::vector<Touch>& out);
 
   // Whether a body of radius r at p can be within `reach` of the static surface: false when p is

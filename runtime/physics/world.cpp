@@ -81,7 +81,7 @@ struct ScenePatch {
   std::unique_ptr<btBoxShape> shape{std::make_unique<btBoxShape>(btVector3(1, 1, 1))};  // scaled to the patch
   std::unique_ptr<btRigidBody> body;
   bool in_world = false;
-  Vec3d normal{0, 1, 0};  // the first patch's last normal: the fallback where the gradient vanishes
+  Vec3d normal{0, 1, 0};  // its surface's last normal: where a probe looks next step; the first's is kept as the fallback
 
   explicit ScenePatch(const btCollisionObject* owner) {
     btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
@@ -114,6 +114,16 @@ struct World::Impl {
   // nearest first; those not in use are out of the world.
   using Patches = std::vector<std::unique_ptr<ScenePatch>>;
   std::vector<Patches> ball_patches, body_patches;
+  // collide_with_scene's scratch, kept so that a step allocates nothing.
+  struct Near {
+    btRigidBody* body;
+    Patches* patches;
+    int ball;  // the ball's index, or -1 - the bound body's index
+  };
+  std::vector<Near> near;
+  std::vector<SceneCollider::Body> queried;
+  std::vector<SceneCollider::Touch> touches;
+  std::vector<const void*> touching;  // the bodies with a scene patch in contact
 
   void park(ScenePatch& patch) {
     if (!patch.in_world) return;
@@ -379,13 +389,10 @@ void World::collide_with_scene() {
   SceneCollider& scene = *impl_->collider;
   scene.set_time(scene_time());  // the obstacle as it is now: animated params at the world's clock
   const double h = settings_.time_step;
-  struct Near {
-    btRigidBody* body;
-    Impl::Patches* patches;
-    int ball;  // the ball's index, or -1 - the bound body's index
-  };
-  std::vector<Near> near;
-  std::vector<SceneCollider::Body> queried;
+  auto& near = impl_->near;
+  auto& queried = impl_->queried;
+  near.clear();
+  queried.clear();
   auto consider = [&](btRigidBody& body, std::vector<Impl::Patches>& all, std::size_t i, double r, int tag) {
     while (all.size() <= i) all.emplace_back();
     Impl::Patches& patches = all[i];
@@ -400,13 +407,17 @@ void World::collide_with_scene() {
       return;
     }
     near.push_back({&body, &patches, tag});
-    queried.push_back({p, r, reach, patches[0]->normal});
+    SceneCollider::Body b{p, r, reach};
+    b.last[0] = patches[0]->normal;
+    b.last_count = 1;
+    for (std::size_t j = 1; j < patches.size() && patches[j]->in_world; ++j) b.last[b.last_count++] = patches[j]->normal;
+    queried.push_back(b);
   };
   for (std::size_t i = 0; i < impl_->balls.size(); ++i)
     consider(*impl_->balls[i], impl_->ball_patches, i, settings_.balls.radius, static_cast<int>(i));
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
     consider(*impl_->bodies[i], impl_->body_patches, i, settings_.bodies[i].radius, -1 - static_cast<int>(i));
-  std::vector<SceneCollider::Touch> touches;
+  auto& touches = impl_->touches;
   const long long probes_before = scene.probes();
   scene.touching(queried, touches);
   last_queries_ = static_cast<int>(queried.size());
@@ -415,7 +426,7 @@ void World::collide_with_scene() {
   total_probes_ += last_probes_;
   last_patches_ = 0;
   for (std::size_t k = 0; k < near.size(); ++k) {
-    const Near& n = near[k];
+    const Impl::Near& n = near[k];
     const SceneCollider::Touch& touch = touches[k];
     Impl::Patches& patches = *n.patches;
     if (!touch.finite) {
@@ -432,13 +443,13 @@ void World::collide_with_scene() {
       continue;
     }
     const double motion = 2.0 * h * double(n.body->getLinearVelocity().length());
-    for (std::size_t j = 0; j < touch.surfaces.size(); ++j) {
+    for (std::size_t j = 0; j < touch.count; ++j) {
       const SceneCollider::Surface& s = touch.surfaces[j];
-      if (j == 0) patches[0]->normal = s.normal;
+      patches[j]->normal = s.normal;
       place(impl_->world, *patches[j], queried[k].centre, s.normal, s.distance, queried[k].radius, motion);
     }
-    last_patches_ += static_cast<int>(touch.surfaces.size());
-    impl_->park(patches, touch.surfaces.size());
+    last_patches_ += static_cast<int>(touch.count);
+    impl_->park(patches, touch.count);
   }
 }
 
@@ -451,7 +462,8 @@ void World::step() {
   check_bodies("after");
   check_bound_bodies("after");
   int contacts = 0;
-  std::vector<const void*> touching;  // the bodies with a scene patch in contact
+  auto& touching = impl_->touching;
+  touching.clear();
   for (int m = 0; m < impl_->dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = impl_->dispatcher.getManifoldByIndexInternal(m);
     contacts += manifold->getNumContacts();
