@@ -124,6 +124,7 @@ void SceneCollider::query(const std::vector<std::array<double, 3>>& centres, std
 //    edge or a convex curve seen from the side is nearer than the surface itself and is refused (its
 //    box would stand in the air beside the edge and push the body off it),
 //  - it is within the body's reach.
+// (tests/physics_scene_test.cpp: a V-groove, a corner of three faces, a ball beside a low block's edge.)
 // A refusal in a later round ends the body's search (the probe cannot look past a surface it cannot
 // use), as does a non-finite probe (outside the body: not a reason to reset it). Why not a ring of
 // probes around the ball, or a second closest point with the first's neighbourhood cut out: a ring

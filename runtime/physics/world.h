@@ -79,9 +79,9 @@ class World {
 
   // Collision with the scene (physics.collide_with_scene): whether it is on, the scene queries
   // (body centres whose distance and gradient were evaluated) in the last step and in all steps, the
-  // probes beyond them (points evaluated to find a second or third surface: one for a body near one
-  // surface), the patches placed before the last step (one per surface a body is near), the bodies
-  // touching the scene after it and the patches in contact.
+  // probes beyond them (points evaluated to find a second or third surface: one per queried body,
+  // more for one near several surfaces), the patches placed before the last step (one per surface a
+  // body is near), the bodies touching the scene after it and the patches in contact.
   bool collides_with_scene() const;
   // The params' current values (index by param, an empty entry: its default) for the geometry the
   // bodies collide with: the viewer passes its sliders each frame. Nothing without the switch.
