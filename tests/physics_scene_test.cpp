@@ -363,7 +363,7 @@ TEST_CASE("an animated floor is collided with where it is at the simulated time"
   REQUIRE(floor_at(s, t) == Approx(-1.0).margin(1e-3));
   CHECK(body_position(*w)[1] == Approx(floor_at(s, t) + 0.5).margin(0.02));
   // sdfc simulate steps the same world: the body ends on the floor where it is at 4 s.
-  std::filesystem::path dir = std::filesystem::path(SDFC_BINARY).parent_path() / "physics-test";
+  std::filesystem::path dir = std::filesystem::path(SDFC_BINARY).parent_path() / "physics-test";  // the build tree
   std::filesystem::create_directories(dir);
   std::string path = (dir / "rising-floor.json").string();
   std::ofstream(path) << rising_floor_scene("[0, 1, 0]");

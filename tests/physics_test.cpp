@@ -39,6 +39,13 @@ bool inside(const World& w) {
   return true;
 }
 
+// Where these tests write: under the build tree, beside the sdfc they run.
+std::filesystem::path build_scratch() {
+  std::filesystem::path dir = std::filesystem::path(SDFC_BINARY).parent_path() / "physics-test";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 bool all_finite(const std::vector<float>& v) {
   for (float f : v)
     if (!std::isfinite(f)) return false;
@@ -240,7 +247,7 @@ TEST_CASE("advance steps at a fixed rate and keeps the remainder and drops time 
 
 TEST_CASE("sdfc render --stats says whether the scene has physics", "[physics][cli]") {
   std::string dir = test::source_dir() + "/examples/";
-  std::string out = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") + "/sdfc_physics_test.png";
+  std::string out = (build_scratch() / "sdfc_physics_test.png").string();
   auto balls = test::run_sdfc("render " + dir + "bouncy_balls.json --cpu --stats --time 0.5 --width 16 --height 12 -o " + out);
   CHECK(balls.exit_code == 0);
   CHECK(balls.err.find("physics: 40 bodies") != std::string::npos);
@@ -288,7 +295,7 @@ TEST_CASE("a body drives a vec3 param: it falls and the param follows", "[physic
   CHECK(w->state_json().find("\"drives\": \"ball\"") != std::string::npos);
   // The CLI: simulate reports the body, and render --time --cpu draws with it (the GL path draws it
   // in render_test.cpp: this suite runs under the sanitizers, without Mesa).
-  std::string path = (std::filesystem::temp_directory_path() / "sdfc-bound-body.json").string();
+  std::string path = (build_scratch() / "sdfc-bound-body.json").string();
   std::ofstream(path) << kBoundScene;
   auto sim = test::run_sdfc("simulate " + path + " --steps 600");
   CHECK(sim.exit_code == 0);
