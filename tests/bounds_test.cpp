@@ -57,39 +57,6 @@ struct Violation {
   std::string first;
 };
 
-// A compass search for a local maximum of f from p: tries a step along each axis and each of the
-// cube's diagonals, both ways (14 directions), moves to the best that improves (and doubles the step), or halves the step; stops
-// below min_step or after max_evals evaluations. f is -inf where the search may not go.
-template <typename F>
-glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int max_evals) {
-  static const std::vector<glm::dvec3> directions = [] {
-    std::vector<glm::dvec3> d;
-    for (int x = -1; x <= 1; ++x)
-      for (int y = -1; y <= 1; ++y)
-        for (int z = -1; z <= 1; ++z)
-          if (int nonzero = (x != 0) + (y != 0) + (z != 0); nonzero == 1 || nonzero == 3)
-            d.push_back(glm::normalize(glm::dvec3(x, y, z)));
-    return d;
-  }();
-  double fp = f(p);
-  for (int evals = 0; step >= min_step && evals < max_evals;) {
-    glm::dvec3 best = p;
-    double best_f = fp;
-    for (const auto& d : directions) {
-      glm::dvec3 q = p + step * d;
-      double v = f(q);
-      ++evals;
-      if (v > best_f) best = q, best_f = v;
-    }
-    if (best_f > fp) {
-      p = best, fp = best_f, step *= 2;
-    } else {
-      step *= 0.5;
-    }
-  }
-  return p;
-}
-
 // Every shape node of m: value(p) >= growth * distance(p, box) at points outside its box, in double.
 void check_module_bounds(const Module& m, std::uint32_t seed, Violation& v, const std::string& what) {
   std::vector<Bounds> bounds = shape_bounds(m);

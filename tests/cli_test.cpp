@@ -295,18 +295,18 @@ TEST_CASE("an animated param over the whole float range compiles for every targe
 
 // Issue 26: a twist of radius 0 over a repeat_finite left every point "not compared" and passed.
 TEST_CASE("sdfc check fails when it could compare fewer than half of its points") {
-  const std::string scene = temp_file("uncomparable.json", R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": 0,
+  auto twisted = [](const std::string& name, const std::string& radius) {
+    return temp_file(name, R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": )" + radius + R"(,
       "child": {"op": "repeat_finite", "period": [0.5, 0.5, 0.5], "count": [2, 2, 2], "child": {"op": "sphere", "radius": 0.2}}}})");
-  auto r = run_sdfc("check " + scene + " --points 2000");
+  };
+  auto r = run_sdfc("check " + twisted("uncomparable.json", "0") + " --points 2000");
   INFO(r.out << r.err);
   CHECK(r.exit_code == 1);
   CHECK(r.out.find("check FAILED: too few points compared") != std::string::npos);
   CHECK(r.out.find("worst: none (no point was compared)") != std::string::npos);
   CHECK(r.out.find("check passed") == std::string::npos);
   // The same scene with a radius that reaches its child compares its points, and passes.
-  const std::string fine = temp_file("comparable.json", R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": 2,
-      "child": {"op": "repeat_finite", "period": [0.5, 0.5, 0.5], "count": [2, 2, 2], "child": {"op": "sphere", "radius": 0.2}}}})");
-  auto ok = run_sdfc("check " + fine + " --points 2000");
+  auto ok = run_sdfc("check " + twisted("comparable.json", "2") + " --points 2000");
   INFO(ok.out << ok.err);
   CHECK(ok.exit_code == 0);
   CHECK(ok.out.find("check passed") != std::string::npos);

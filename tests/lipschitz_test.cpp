@@ -14,38 +14,6 @@ using namespace sdfc::test;
 
 namespace {
 
-// A compass search for a local maximum of f from p: tries a step along each axis and each of the
-// cube's diagonals, both ways (14 directions), moves to the best that improves (and doubles the step), or halves the step; stops
-// below min_step or after max_evals evaluations.
-template <typename F>
-glm::dvec3 ascend(const F& f, glm::dvec3 p, double step, double min_step, int max_evals) {
-  static const std::vector<glm::dvec3> directions = [] {
-    std::vector<glm::dvec3> d;
-    for (int x = -1; x <= 1; ++x)
-      for (int y = -1; y <= 1; ++y)
-        for (int z = -1; z <= 1; ++z)
-          if (int nonzero = (x != 0) + (y != 0) + (z != 0); nonzero == 1 || nonzero == 3)
-            d.push_back(glm::normalize(glm::dvec3(x, y, z)));
-    return d;
-  }();
-  double fp = f(p);
-  for (int evals = 0; step >= min_step && evals < max_evals;) {
-    glm::dvec3 best = p;
-    double best_f = fp;
-    for (const auto& d : directions) {
-      double v = f(p + step * d);
-      ++evals;
-      if (v > best_f) best = p + step * d, best_f = v;
-    }
-    if (best_f > fp) {
-      p = best, fp = best_f, step *= 2;
-    } else {
-      step *= 0.5;
-    }
-  }
-  return p;
-}
-
 // The largest exact (dual-number) gradient norm over the points and over a local ascent from the
 // largest four of them (steps from 1/20 of the points' extent down to 1e-6 of it). The ascent is on
 // the gradient norm, the limit of |f(p) - f(q)| / |p - q|, and not on that ratio itself: a repeated

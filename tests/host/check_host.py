@@ -30,10 +30,10 @@ Writes under SDFC_HOST_WORK (the build tree); sdfc from SDFC_BINARY, the host fr
 Exit 0 when every check passes, 1 otherwise."""
 import json
 import os
-import struct
 import subprocess
 import sys
-import zlib
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from images import far_off_fraction, read_png  # noqa: E402  (the suite's PNG reader and comparison)
 
 if sys.argv[1:2] == ["--list-test-names-only"]:  # tests/check_ctest_entries.py asks what this checks
     print("draws_what_render_draws")
@@ -59,61 +59,12 @@ def check(ok, what):
         failures.append(what)
 
 
-def read_png(path):
-    """RGB rows of an 8-bit RGB or RGBA PNG (what sdfc render writes)."""
-    data = open(path, "rb").read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
-    pos, idat, width, height, colour = 8, b"", 0, 0, 0
-    while pos < len(data):
-        (n,) = struct.unpack(">I", data[pos:pos + 4])
-        kind, chunk = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
-        pos += 12 + n
-        if kind == b"IHDR":
-            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", chunk[:13])
-            assert depth == 8 and colour in (2, 6) and interlace == 0, f"{path}: unsupported PNG"
-        elif kind == b"IDAT":
-            idat += chunk
-    raw, bpp = zlib.decompress(idat), 3 if colour == 2 else 4
-    stride, rows, prev, i = width * bpp, [], bytearray(width * bpp), 0
-    for _ in range(height):
-        kind, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
-        i += 1 + stride
-        for x in range(stride):
-            a = line[x - bpp] if x >= bpp else 0
-            b, c = prev[x], prev[x - bpp] if x >= bpp else 0
-            if kind == 1:
-                line[x] = (line[x] + a) & 255
-            elif kind == 2:
-                line[x] = (line[x] + b) & 255
-            elif kind == 3:
-                line[x] = (line[x] + (a + b) // 2) & 255
-            elif kind == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(bytes(v for x in range(width) for v in line[x * bpp:x * bpp + 3]))
-        prev = line
-    return width, height, rows
-
-
 def read_ppm(path):
     data = open(path, "rb").read()
     magic, size, depth, pixels = data.split(b"\n", 3)
     width, height = map(int, size.split())
     assert magic == b"P6" and depth == b"255" and len(pixels) == 3 * width * height, path
     return width, height, [pixels[3 * width * y:3 * width * (y + 1)] for y in range(height)]
-
-
-def far_off_fraction(a, b):
-    (wa, ha, ra), (wb, hb, rb) = a, b
-    if (wa, ha) != (wb, hb):
-        return 1.0
-    far = 0
-    for y in range(ha):
-        for x in range(wa):
-            if max(abs(ra[y][3 * x + c] - rb[y][3 * x + c]) for c in range(3)) > 16:
-                far += 1
-    return far / (wa * ha)
 
 
 def run(args):
