@@ -1,6 +1,8 @@
 #include "bench_support.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -81,9 +83,14 @@ std::vector<Sample> time_interleaved_all(const std::vector<std::function<void()>
   return out;
 }
 
+namespace {
+// The system's reason for a failed write (a full disk, a missing folder), as the CLI says it.
+std::string write_reason() { return errno ? std::strerror(errno) : "write error"; }
+}  // namespace
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header) : path_(path), columns_(header.size()) {
   std::ofstream f(path_, std::ios::trunc);
-  if (!f) throw BenchInputError("cannot write " + path_);
+  if (!f) throw BenchInputError("cannot write " + path_ + ": " + write_reason());
   for (std::size_t i = 0; i < header.size(); ++i) f << (i ? "," : "") << header[i];
   f << "\n";
 }
@@ -98,7 +105,7 @@ void CsvWriter::row(const std::vector<std::string>& cells) {
   std::ofstream f(path_, std::ios::app);
   for (std::size_t i = 0; i < cells.size(); ++i) f << (i ? "," : "") << cells[i];
   f << "\n";
-  if (!f) throw BenchInputError("cannot write " + path_);
+  if (!f) throw BenchInputError("cannot write " + path_ + ": " + write_reason());
 }
 
 std::string num(double v, int significant) {
@@ -112,7 +119,7 @@ void write_text_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::trunc);
   f << text;
   f.close();
-  if (!f) throw BenchInputError("cannot write " + path);
+  if (!f) throw BenchInputError("cannot write " + path + ": " + write_reason());
 }
 
 void Progress::step(const std::string& what) {

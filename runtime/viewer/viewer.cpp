@@ -4,6 +4,8 @@
 #include "viewer/viewer.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -553,8 +555,11 @@ int run(const ViewerOptions& options) {
     // Closing is known before the frame is drawn (the close request comes with the events polled
     // above), so a closed window still leaves its screenshot.
     bool last = (options.frames > 0 && frame >= options.frames) || glfwWindowShouldClose(w.handle);
+    errno = 0;
     if (last && !options.screenshot_path.empty() && !save_screenshot(options.screenshot_path, fb_width, fb_height)) {
-      std::cerr << "sdfc view: cannot write " << options.screenshot_path << "\n";
+      // The path and the system's reason, as the CLI's other outputs say it.
+      std::cerr << "sdfc view: error: cannot write " << options.screenshot_path << ": "
+                << (errno ? std::strerror(errno) : "write error") << "\n";
       return kExitBadInput;
     }
     glfwSwapBuffers(w.handle);
