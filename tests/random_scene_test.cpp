@@ -332,7 +332,7 @@ TEST_CASE("random scenes with uniform zero periods pass the interpreter against 
   RandomSceneOptions o;
   o.param_probability = 0.6;
   o.edge_probability = 0.3;
-  std::size_t checked = 0;
+  std::size_t checked = 0, uncomparable = 0;
   for (std::uint64_t seed = 0; seed < 400 && checked < 10; ++seed) {
     json scene = random_scene(seed, o);
     std::string text = scene.dump();
@@ -345,8 +345,16 @@ TEST_CASE("random scenes with uniform zero periods pass the interpreter against 
     for (const auto& p : pts) got.push_back(f.distance_at(p));
     DifferentialReport r = compare_to_reference(m, pts, got, "float interpreter");
     INFO("seed " << seed << ": " << text << "\n" << r.summary());
+    // A graph float cannot resolve at most of its points holds nothing (kMinComparedShare): drawn
+    // again, as sdfc fuzz does, and counted.
+    if (!r.enough_compared()) {
+      CHECK(r.outside == 0);
+      ++uncomparable;
+      continue;
+    }
     CHECK(r.ok());
     ++checked;
   }
   CHECK(checked >= 5);
+  CHECK(uncomparable <= checked);
 }

@@ -360,7 +360,7 @@ TEST_CASE("a param animated by time draws at --time T what its value at T draws"
   o.full_shader = true;
   o.target = Target::Shadertoy;
   CompileOutput toy = compile_scene(animated, o, "animated.json");
-  REQUIRE(toy.glsl.find("#define u_r (") != std::string::npos);
+  REQUIRE(toy.glsl.find("#define u_r sdfc_animated(") != std::string::npos);
   const int w = 48, h = 36;
   std::vector<UniformInfo> at_three = {{"iResolution", "vec3", 0, "", "viewport", {double(w), double(h), 1.0}, {}, {}},
                                        {"iTime", "float", 0, "", "viewport", {3.0}, {}, {}}};
