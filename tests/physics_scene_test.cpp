@@ -397,3 +397,21 @@ TEST_CASE("an animation the static geometry does not read rebuilds nothing", "[p
   Scene rising = test::scene_from(rising_floor_scene("[0, 1, 0]"));
   CHECK(physics::SceneCollider(rising, {rising.physics_settings.bodies[0].param}).animated());
 }
+
+// Each body's patch list is kept by pointer while the world collides them with the scene: a world
+// of 64 balls once moved the lists of earlier balls as it grew them (a crash in sdfc bench's physics
+// section, and a heap use after free that the sanitized suite reports).
+TEST_CASE("a bowl of 64 balls collides with the scene for 200 steps", "[physics]") {
+  nlohmann::json doc = nlohmann::json::parse(test::read_text(test::source_dir() + "/examples/marble_bowl.json"));
+  doc["params"]["marbles"]["max_count"] = 64;
+  doc["physics"]["balls"]["count"] = 64;
+  doc["physics"]["collide_with_scene"] = true;
+  auto w = World::create(test::scene_from(doc.dump()), 1);
+  REQUIRE(w);
+  w->run_steps(200, 0);
+  const std::vector<double> p = w->positions_doubles();
+  REQUIRE(p.size() >= 3 * 64);
+  for (double v : p) CHECK(std::isfinite(v));
+  CHECK(w->total_scene_queries() > 0);
+  CHECK(w->steps_taken() == 200);  // (64 marbles overflow the bowl: some leave it and are reset, as before)
+}

@@ -393,9 +393,12 @@ void World::collide_with_scene() {
   auto& queried = impl_->queried;
   near.clear();
   queried.clear();
+  // Every body's patch list exists before the loop below keeps pointers to them (`near`): growing
+  // the vectors there moved the lists of earlier bodies (bench's 64 balls: a crash).
+  if (impl_->ball_patches.size() < impl_->balls.size()) impl_->ball_patches.resize(impl_->balls.size());
+  if (impl_->body_patches.size() < impl_->bodies.size()) impl_->body_patches.resize(impl_->bodies.size());
   auto consider = [&](btRigidBody& body, std::vector<Impl::Patches>& all, std::size_t i, double r, int tag) {
-    while (all.size() <= i) all.emplace_back();
-    Impl::Patches& patches = all[i];
+    Impl::Patches& patches = all.at(i);
     while (patches.size() < SceneCollider::kMaxSurfaces) patches.push_back(std::make_unique<ScenePatch>(&body));
     for (auto& patch : patches) patch->body->setUserPointer(&body);
     // How far the surface may be and still matter this step: the step's motion, twice (the sweep
