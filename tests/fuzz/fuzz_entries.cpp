@@ -107,7 +107,10 @@ std::string compare(const Module& reference, const Module& tested_ir, const std:
     if (std::isnan(tested[i])) return name + ": NaN in float at the finite point " + point_text(points[i]);
   // A NaN or infinity in the reference fails the comparison too (compare_to_reference counts it).
   DifferentialReport r = compare_to_reference(reference, tested_ir, points, tested, name);
-  return r.ok() ? "" : name + " outside the tolerance policy\n" + r.summary();
+  // A wrong value is a finding; an input whose points float cannot resolve at all (fewer than
+  // kMinComparedShare compared, which sdfc check fails) is not the code's defect, only an input the
+  // fuzzer learns nothing from: it passes here, as sdfc fuzz draws such a graph again.
+  return r.outside == 0 ? "" : name + " outside the tolerance policy\n" + r.summary();
 }
 
 }  // namespace
