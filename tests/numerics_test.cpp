@@ -4,7 +4,9 @@
 #include <cmath>
 #include <random>
 
+#include "check/random_scene.h"
 #include "check/sample_points.h"
+#include "check/tolerance.h"
 #include "eval/value_math.h"
 #include "support/gl_fixture.h"
 #include "support/scene_samples.h"
@@ -396,7 +398,7 @@ TEST_CASE("lengths past 1.8e19 do not overflow: nested tiny scales around every 
   }
 }
 
-TEST_CASE("sdf_length equals length below 2^62 and stays finite and within 2 ulp above") {
+TEST_CASE("sdf_length equals length below 2^62 and stays finite and within 2 ulp above and saturates past the largest float") {
   using cpu::V3;
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -415,7 +417,9 @@ TEST_CASE("sdf_length equals length below 2^62 and stays finite and within 2 ulp
     }
   }
   CHECK(cpu::sdf_length(V3<float>(3e38f, 0, 0)) == 3e38f);
-  CHECK(std::isinf(cpu::sdf_length(V3<float>(3e38f, 3e38f, 0))));  // 4.2e38 is past every float
+  // 4.2e38 is past every float: the largest float, the nearest below it (issue 26: inf - inf in a
+  // primitive then made NaN).
+  CHECK(cpu::sdf_length(V3<float>(3e38f, 3e38f, 0)) == std::numeric_limits<float>::max());
 }
 
 // Issue 11: sin and cos of a float angle of 1e6 degrees (17453.293 radians, float ulp 0.002) were
@@ -456,4 +460,124 @@ TEST_CASE("large rotation angles are reduced before they reach float") {
   double sd, cd;
   degree_sincos(1e6, sd, cd);
   CHECK(std::fabs(sd - std::sin(280.0 * 3.14159265358979323846 / 180.0)) <= 1e-15);
+}
+
+// Issue 26: float overflow inside a kind gave NaN or inf where the distance is finite: a twist of
+// rate 3600 at y = 6e36 (rate * y in radians past the largest float, then sin(inf)), a displace of
+// frequency 1000 at x = 1e36, a scale of 1e-6 at x = 1e33 (p / s = 1e39). Every kind, at its sample
+// fields and with each ranged field at either end of its range (the largest rates, amplitudes and
+// frequencies, the smallest and largest factors), is evaluated at points from 1e30 to 3e38 on each
+// axis (past 3.4e38 a coordinate is no float): float and double interpreters and the shader.
+namespace {
+
+nlohmann::json with_field(nlohmann::json scene, const FieldSpec& f, double v) {
+  scene["root"][f.name] = f.type == FieldType::Vec3 ? nlohmann::json{v, v, v} : nlohmann::json(v);
+  return scene;
+}
+
+bool loads(const nlohmann::json& scene) {
+  DiagnosticSink sink("far.json");
+  Scene s;
+  return load_scene_text(scene.dump(), sink, s);
+}
+
+std::vector<glm::dvec3> far_points() {
+  std::vector<glm::dvec3> pts;
+  for (double m : {1e30, 1e33, 1e36, 6e36, 3e38}) {
+    for (int a = 0; a < 3; ++a)
+      for (double sign : {1.0, -1.0}) {
+        glm::dvec3 p(0.3, -0.2, 0.1);
+        p[a] = sign * m;
+        pts.push_back(p);
+      }
+    pts.push_back({m, -m, m});
+    pts.push_back({-m, m, -m});
+  }
+  pts.push_back({3e38, -1e30, 6e36});
+  pts.push_back({-1e33, 3e38, -3e38});
+  return pts;
+}
+
+}  // namespace
+
+TEST_CASE("every kind with extreme field values is finite at far points (1e30 to 3e38) in float double and the shader") {
+  const std::vector<glm::dvec3> pts = far_points();
+  std::size_t scenes = 0;
+  for (const auto& k : catalogue()) {
+    for (int variant = 0; variant < variant_count(k); ++variant) {
+      const nlohmann::json sample = sample_scene(k, variant);
+      std::vector<nlohmann::json> cases = {sample};
+      if (variant == 0)
+        for (const auto& f : k.fields) {
+          if (f.type != FieldType::Float && f.type != FieldType::Vec3) continue;
+          for (double v : {f.range.min, f.range.max})
+            if (std::isfinite(v) && !(f.range.min_open && v == f.range.min) && loads(with_field(sample, f, v)))
+              cases.push_back(with_field(sample, f, v));
+        }
+      for (const auto& scene : cases) {
+        INFO(scene["root"].dump());
+        Values v = evaluate_all(scene.dump(), pts);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          INFO("at (" << pts[i].x << ", " << pts[i].y << ", " << pts[i].z << "): f64 " << v.f64[i] << " f32 " << v.f32[i]
+                      << " shader " << v.shader[i]);
+          CHECK(std::isfinite(v.f64[i]));
+          CHECK(std::isfinite(v.f32[i]));
+          CHECK(std::isfinite(v.shader[i]));
+        }
+        ++scenes;
+      }
+    }
+  }
+  CHECK(scenes > 2 * catalogue().size());  // the extremes were walked, not only the samples
+}
+
+// Issue 26: a unit sphere and a box translated by (2, 0, 0), together translated by (1e4, -1e4, 1e4),
+// failed sdfc check at 5000 points: 366 outside, worst 2.2e-4 against 1.5e-5. The check's points were
+// not floats: GCC 12.2 at -O2 vectorized the rounding of each coordinate into a copy of x and y, so
+// the reference read p and every float side float(p), 3.8e-4 away in y, and the budget's rounding
+// term read 0 for the same reason (check/tolerance.h, float_point).
+namespace {
+// Whether x is exactly a float, by its mantissa's bits rather than by a round trip through float
+// (the very conversion that was miscompiled).
+bool is_float(double x) {
+  int e = 0;
+  double m = std::ldexp(std::frexp(x, &e), 24);
+  return x == 0.0 || (std::fabs(x) <= 3.4028234663852886e38 && e >= -125 && m == std::trunc(m));
+}
+}  // namespace
+
+TEST_CASE("a union translated by 1e4 passes the check: its points are floats and the budget counts rounding") {
+  const char* json = R"({"version": 1,
+      "render": {"camera": {"position": [10000, -10000, 10008], "target": [10000, -10000, 10000]}},
+      "root": {"op": "translate", "offset": [10000, -10000, 10000], "child": {"op": "union", "children": [
+        {"op": "sphere", "radius": 1}, {"op": "translate", "offset": [2, 0, 0], "child": {"op": "box", "half_size": 0.5}}]}}})";
+  Scene s = scene_from(json);
+  Module m = optimize(lower_scene(s));
+  PointSet pts = check_points(m, 5000, 1);
+  std::size_t not_float = 0;
+  for (const auto& p : pts.points) not_float += !is_float(p.x) || !is_float(p.y) || !is_float(p.z);
+  CHECK(not_float == 0);
+  gl::ShaderCheck r = gl::check_scene(gl_context(), s, pts.points);
+  INFO(r.shader.summary() << "\n" << r.float_interpreter.summary() << "\n" << r.unoptimized.summary());
+  CHECK(r.ok());
+  CHECK(r.unoptimized.unresolvable == 0);  // every point compared
+  // A point 3e-4 off the float grid in y (ulp there 2^-10): the float side reads y = -10000, and the
+  // budget holds the field's change over that step, 3e-4 for this 1-Lipschitz field, beyond the rest.
+  TolerancePolicy policy = tolerance_policy(m);
+  const glm::dvec3 on(9999.0, -10000.0, 10000.0), off(9999.0, -10000.0003, 10000.0);
+  CHECK(policy.budget(off, 0.0) - policy.budget(on, 0.0) >= 3e-4 * 0.999);
+}
+
+TEST_CASE("some random graphs are placed far from the origin") {
+  std::size_t far = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    nlohmann::json scene = random_scene(seed);
+    const auto& root = scene["root"];
+    if (root.is_object() && root["op"] == "translate" && root["offset"].is_array()) {
+      double largest = 0;
+      for (const auto& c : root["offset"]) largest = std::max(largest, c.is_number() ? std::fabs(c.get<double>()) : 0.0);
+      far += largest > 100;
+    }
+  }
+  CHECK(far >= 8);  // about 10% of the graphs that have a level to spare
 }

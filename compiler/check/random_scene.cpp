@@ -140,14 +140,23 @@ std::vector<const NodeKind*> kinds_where(bool leaves) {
 class Generator {
  public:
   Generator(std::uint64_t seed, const RandomSceneOptions& options)
-      : rng_(seed), edge_rng_(seed ^ 0x9E3779B97F4A7C15ull), options_(options), inner_(kinds_where(false)),
+      : rng_(seed), edge_rng_(seed ^ 0x9E3779B97F4A7C15ull), far_rng_(seed ^ 0xD1B54A32D192ED03ull), options_(options), inner_(kinds_where(false)),
         leaves_(kinds_where(true)) {
     if (leaves_.empty()) throw InternalError("random_scene: the catalogue has no leaf kind");
     placeholder_ = make_placeholder();
   }
 
   json run() {
-    json root = child(max_levels()).first;
+    auto [root, height] = child(max_levels());
+    // Now and then the whole graph placed far from the origin, a translate of up to 1e4 per axis at
+    // the root, where there is a level for it: float's spacing there is 1e-3 while the objects keep
+    // their unit sizes (issue 26: a union translated by (1e4, -1e4, 1e4) was 15 times its budget).
+    // Drawn from a stream of its own, so that every other graph of a seed stays what it was.
+    if (height < max_levels() && far_unit() < options_.far_probability) {
+      json offset = json::array();
+      for (int c = 0; c < 3; ++c) offset.push_back(std::round((far_unit() * 2 - 1) * 1e7) / 1000);
+      root = json{{"op", "translate"}, {"offset", std::move(offset)}, {"child", std::move(root)}};
+    }
     json scene = {{"version", 1}};
     if (!params_.empty()) scene["params"] = params_;
     if (!nodes_.empty()) scene["nodes"] = nodes_;
@@ -160,6 +169,7 @@ class Generator {
   // The draws of edge values for params come from a stream of their own, so the rest of a seed's
   // scene is what it was before params could take them.
   std::mt19937_64 edge_rng_;
+  std::mt19937_64 far_rng_;
   const RandomSceneOptions& options_;
   std::vector<const NodeKind*> inner_, leaves_;  // kinds with children, and without
   json placeholder_;
@@ -255,6 +265,7 @@ class Generator {
   }
 
   double edge_unit() { return double(edge_rng_() >> 11) * 0x1.0p-53; }
+  double far_unit() { return double(far_rng_() >> 11) * 0x1.0p-53; }
 
   // Count fields accept a static float param with a whole default.
   json count_scalar(const Range& r) {

@@ -16,15 +16,6 @@ std::uint64_t Rng::next() {
   return z ^ (z >> 31);
 }
 
-namespace {
-
-glm::dvec3 as_float(const glm::dvec3& p) {
-  return {static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
-          static_cast<double>(static_cast<float>(p.z))};
-}
-
-}  // namespace
-
 PointSet check_points(const Module& m, std::size_t count, std::uint64_t seed) {
   count = std::max<std::size_t>(count, 64);
   Rng rng(seed);
@@ -124,7 +115,7 @@ PointSet check_points(const Module& m, std::size_t count, std::uint64_t seed) {
   }
   for (std::size_t i = 0; i < remaining; ++i) pts.push_back(starts[i] + nudges[i]);
   out.near_surface = remaining;
-  for (auto& p : pts) p = as_float(p);
+  for (auto& p : pts) p = float_point(p);  // check/tolerance.h: GCC 12.2 dropped the rounding of x and y
   return out;
 }
 

@@ -418,6 +418,15 @@ class Walker {
 
 }  // namespace
 
+glm::dvec3 float_point(const glm::dvec3& p) {
+  glm::dvec3 out;
+  for (int a = 0; a < 3; ++a) {
+    volatile float f = static_cast<float>(p[a]);  // a store and a load the vectorizer keeps
+    out[a] = static_cast<double>(f);
+  }
+  return out;
+}
+
 double TolerancePolicy::budget(const glm::dvec3& p, double reference) const {
   return budgets({p}, {reference}, 1)[0];
 }
@@ -432,15 +441,18 @@ std::vector<double> TolerancePolicy::budgets(const std::vector<glm::dvec3>& poin
                                              unsigned threads, std::vector<char>* unresolved) const {
   std::vector<double> out(points.size());
   if (unresolved) unresolved->assign(points.size(), 0);
+  const double root_lipschitz = paths->lipschitz[paths->module.root];  // max(1, L)
   auto work = [&](std::size_t begin, std::size_t end) {
     Walker w(*paths);
     for (std::size_t i = begin; i < end; ++i) {
       const glm::dvec3& p = points[i];
       double ref = i < reference.size() && std::isfinite(reference[i]) ? std::fabs(reference[i]) : 0.0;
-      double rounding = std::max({std::fabs(double(float(p.x)) - p.x), std::fabs(double(float(p.y)) - p.y),
-                                  std::fabs(double(float(p.z)) - p.z)});
+      // The reference reads p, a float evaluation float(p): their fields differ there by at most
+      // the field's Lipschitz bound times the distance between the two (0 for the check's points).
+      const glm::dvec3 f = float_point(p);
+      double rounding = std::max({std::fabs(f.x - p.x), std::fabs(f.y - p.y), std::fabs(f.z - p.z)});
       Walker::Result r = w.run(p, rounding);
-      out[i] = 32.0 * kUlp * (1.0 + ref) + 2.0 * rounding + r.w;
+      out[i] = 32.0 * kUlp * (1.0 + ref) + root_lipschitz * glm::length(f - p) + r.w;
       if (unresolved) (*unresolved)[i] = r.unresolved;
     }
   };

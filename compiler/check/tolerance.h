@@ -18,7 +18,7 @@ struct TolerancePolicy {
 
   // The budget at p for a float evaluation of the IR this policy was made from, against a reference
   // value `reference` at p:
-  //   32 * 2^-23 * (1 + |reference|) + 2 * max_i |float(p_i) - p_i|  +  W(root, p)
+  //   32 * 2^-23 * (1 + |reference|) + max(1, L(root)) * ||float_point(p) - p||  +  W(root, p)
   // where W walks the IR from the root at p, mapping the point through each transform as the
   // evaluator does (in double), and W(X, q) = own(X, q) + max over X's branches of
   // factor * W(child, q_child) (factor: |s| below a scale node, else 1), with
@@ -49,6 +49,14 @@ struct TolerancePolicy {
 
   std::shared_ptr<const PathBudget> paths;  // set by tolerance_policy
 };
+
+// p with each coordinate rounded to the nearest float: the point a float evaluation reads. Out of
+// line and through a volatile float, because GCC 12.2 (Debian 12.2.0-14) at -O2 vectorizes
+// {double(float(p.x)), double(float(p.y)), double(float(p.z))} into p.x and p.y unchanged and z
+// alone rounded (one cvtsd2ss in the object code), so the check's points were not floats and the
+// budget's rounding term read 0 for x and y (issue 26: a union translated by (1e4, -1e4, 1e4),
+// 2.2e-4 off at y rounded by 3.8e-4, against a budget of 1.5e-5).
+glm::dvec3 float_point(const glm::dvec3& p);
 
 // The policy for a float evaluation of `m` (the IR that evaluator runs: the optimized module for the
 // shader and the float interpreter, the lowered one for the unoptimized interpreter).

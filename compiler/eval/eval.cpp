@@ -256,19 +256,25 @@ Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) con
       co_await shape(run, n.kids[0], q, out);
       co_return;
     }
+    // The child's point and the value saturate at the largest float where they overflow (issue 26:
+    // scale 1e-6 at x = 1e33 made p / s = 1e39, and inf - inf inside a child is NaN), exactly as
+    // the shader clamps them: where finite, the same bits. The saturated point is the nearest point
+    // of the box of floats, no farther than p / s from any surface inside that box (clamping each
+    // coordinate projects onto the box), so s times the child's value there never overestimates;
+    // a value past the largest float is the largest float, below it (spec/nodes.md, `scale`).
     case KindId::Scale: {
       T s = a0();
-      Points q = mapped([&](const vec3& x) { return x / s; });
+      Points q = mapped([&](const vec3& x) { return cpu::vsaturate(x / s); });
       co_await shape(run, n.kids[0], q, out);
-      for (std::size_t i = 0; i < count; ++i) out[i] = out[i] * s;
+      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::saturate(out[i] * s);
       co_return;
     }
     case KindId::Stretch: {
       vec3 s = lift(v3(n.args[0]));
       T largest = cpu::max_(s.x, cpu::max_(s.y, s.z));
-      Points q = mapped([&](const vec3& x) { return x / s; });
+      Points q = mapped([&](const vec3& x) { return cpu::vsaturate(x / s); });
       co_await shape(run, n.kids[0], q, out);
-      for (std::size_t i = 0; i < count; ++i) out[i] = out[i] * largest;
+      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::saturate(out[i] * largest);
       co_return;
     }
     case KindId::Twist:

@@ -2,6 +2,8 @@
 // CPU implementations of each node kind, one function per kind, spelled to match the GLSL helpers in
 // glsl/kinds_glsl.cpp operation for operation (same order of float operations, GLSL built-in
 // semantics), so float results agree to rounding of the built-ins (length, exp2, log2...).
+#include <limits>
+
 #include "eval/math.h"
 
 namespace sdfc::cpu {
@@ -40,18 +42,29 @@ template <typename T> V3<T> vmax(V3<T> v, T m) { return {max_(v.x, m), max_(v.y,
 template <typename T> V2<T> vmax(V2<T> v, T m) { return {max_(v.x, m), max_(v.y, m)}; }
 template <typename T> V3<T> vabs(V3<T> v) { return {abs_(v.x), abs_(v.y), abs_(v.z)}; }
 
+// The largest finite value of T's precision: 3.4028235e38 for float (and the shader), 1.8e308 for
+// double. Where a float result would overflow, it is this instead (issue 26; spec/nodes.md).
+template <typename T> T largest() { return T(std::numeric_limits<typename ScalarOf<T>::type>::max()); }
+// x, or the largest finite value of its sign where x overflowed: the same x wherever it is finite.
+// A coloured distance keeps its colour and margins (the bound is not a surface).
+template <typename T> T saturate(T x) { return clamp_(x, -largest<T>(), largest<T>()); }
+template <typename S> Coloured<S> saturate(Coloured<S> x) { return with_value(x, saturate(x.v)); }
+template <typename T> V3<T> vsaturate(V3<T> v) { return {saturate(v.x), saturate(v.y), saturate(v.z)}; }
+
 // length() that does not overflow: the squares of components beyond about 1.8e19 overflow a float
 // (three nested scale(1e-6) around a unit sphere gave +inf at |p| >= 18.5). At or past 2^62 the
 // vector is scaled by 2^-66 first and the length by 2^66 after: powers of two, so the scaling itself
-// is exact, and below 2^62 the result is length()'s, bit for bit. The twin of the GLSL helper
-// sdfc_length (glsl/kinds_glsl.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
+// is exact, and below 2^62 the result is length()'s, bit for bit. A length past the largest float
+// (|(3e38, 3e38, 0)| = 4.2e38) is the largest float: the nearest float below the length, so a
+// distance made of it still never overestimates (issue 26). The twin of the GLSL helper sdfc_length
+// (glsl/kinds_glsl.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
 template <typename T> T sdf_length(V3<T> v) {
   T l = length(v);
-  return l < lit<T>(0x1p62) ? l : length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66);
+  return l < lit<T>(0x1p62) ? l : min_(length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66), largest<T>());
 }
 template <typename T> T sdf_length(V2<T> v) {
   T l = length(v);
-  return l < lit<T>(0x1p62) ? l : length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66);
+  return l < lit<T>(0x1p62) ? l : min_(length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66), largest<T>());
 }
 
 constexpr double kMinBlend = 1.17549435e-38;  // below this a blend is hard (catalogue.h)
@@ -316,6 +329,22 @@ template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
   return min_(min_(segment_distance(p, a, b), segment_distance(p, b, c)), segment_distance(p, c, a)) - t;
 }
 
+// k * x, an angle in radians (or a sine's argument) that grows with a coordinate, with x first
+// clamped to +-h / max(|k|, 1/2), h half the largest value (float: 1.7e38, about 2^127): rate 3600
+// (k = 62.8 per unit) at y = 6e36 made 3.8e38, past the largest float, and sin(inf) is NaN (issue
+// 26). The clamp binds only where |k x| would pass h (to the division's rounding; never for
+// |k| <= 1/2, whose limit is the largest value, nor in double at a float's coordinates); elsewhere the angle is k * x, bit for bit. Where it binds, a
+// float x cannot resolve the phase: one float step of x turns the angle by |k| ulp(x) >= h 2^-24,
+// about 2^103 radians, so every angle is the exact field's at a point within float's own spacing
+// of x (the tolerance walk allows the twist (1 + |q|) (2^-11 + 8 u (1 + a)) for its turn, far past
+// any value there); the turned point, or the sine, is as good as float can make it, and finite.
+// As sdfc_turn_angle spells it.
+template <typename T> T turn_limit(T k) { return largest<T>() * lit<T>(0.5) / max_(abs_(k), lit<T>(0.5)); }
+template <typename T> T turn_angle(T k, T x) {
+  T limit = turn_limit(k);
+  return k * clamp_(x, -limit, limit);
+}
+
 // twist and bend (spec/nodes.md): the point's (a, b) plane first pulled in to the disc of `radius`
 // (`excess`: by how much, added to the child's value), then turned by -rate * t degrees, t the
 // coordinate `t` of the pulled point: the child's slice at t turns by +rate * t. As sdfc_twist and
@@ -328,7 +357,7 @@ template <typename T> V3<T> turned(V3<T> p, int a, int b, int t, T rate, T radiu
     p[a] = p[a] * f;
     p[b] = p[b] * f;
   }
-  T angle = (rate * lit<T>(0.017453292519943295)) * p[t];
+  T angle = turn_angle(rate * lit<T>(0.017453292519943295), p[t]);
   T c = cos_(angle), s = sin_(angle);
   V3<T> q = p;
   q[a] = c * p[a] + s * p[b];
@@ -340,8 +369,15 @@ template <typename T> V3<T> turned(V3<T> p, int a, int b, int t, T rate, T radiu
 template <typename T> V3<T> twisted(V3<T> p, T rate, T radius, T& excess) { return turned(p, 0, 2, 1, rate, radius, excess); }
 template <typename T> V3<T> bent(V3<T> p, T rate, T radius, T& excess) { return turned(p, 0, 1, 0, rate, radius, excess); }
 
-// displace's offset: a sin(f x) sin(f y) sin(f z), as sdfc_displacement spells it.
-template <typename T> T displacement(V3<T> p, T a, T f) { return a * (sin_(f * p.x) * sin_(f * p.y) * sin_(f * p.z)); }
+// displace's offset: a sin(f x) sin(f y) sin(f z), as sdfc_displacement spells it, with x, y and z
+// clamped as turn_angle clamps them: frequency 1000 at x = 1e36 overflowed to sin(inf) = NaN (issue
+// 26). Any phase gives a sine in [-1, 1], so the offset stays within |a|, the bound spec/nodes.md
+// gives.
+template <typename T> T displacement(V3<T> p, T a, T f) {
+  T limit = turn_limit(f);
+  V3<T> q(clamp_(p.x, -limit, limit), clamp_(p.y, -limit, limit), clamp_(p.z, -limit, limit));
+  return a * (sin_(f * q.x) * sin_(f * q.y) * sin_(f * q.z));
+}
 
 // As the GLSL helpers: branch-free, k below kMinBlend divides by kMinBlend instead (h stays below 1
 // and the correction below k, so the blend is the hard minimum up to less than kMinBlend).

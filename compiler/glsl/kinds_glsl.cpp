@@ -10,14 +10,15 @@ namespace sdfc {
 const std::vector<HelperSource>& helper_sources() {
   // Listed in output order: a helper comes after the helpers it calls.
   static const std::vector<HelperSource> helpers = {
-      {"sdfc_length", {}, R"(// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+      {"sdfc_length", {}, R"(// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 })"},
       {"sdfc_safe_normalize", {}, R"(// Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
 vec3 sdfc_safe_normalize(vec3 v) {
@@ -262,7 +263,13 @@ float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
   }
   return min(min(sdfc_segment_distance(p, a, b), sdfc_segment_distance(p, b, c)), sdfc_segment_distance(p, c, a)) - t;
 })"},
-      {"sdfc_twist", {"sdfc_length"}, R"(// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
+      {"sdfc_turn_angle", {}, R"(// k * x with x clamped to +-1.7e38 / max(|k|, 0.5): never inf (sin(inf) is NaN), and k * x
+// itself wherever |k x| stays below 1.7e38, where float's x can resolve the phase at all.
+float sdfc_turn_angle(float k, float x) {
+  float limit = 1.7014117e38 / max(abs(k), 0.5);
+  return k * clamp(x, -limit, limit);
+})"},
+      {"sdfc_twist", {"sdfc_length", "sdfc_turn_angle"}, R"(// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
 vec4 sdfc_twist(vec3 p, float rate, float r) {
   float l = sdfc_length(p.xz);
   float w = max(l - r, 0.0);
@@ -271,12 +278,12 @@ vec4 sdfc_twist(vec3 p, float rate, float r) {
     p.x = p.x * f;
     p.z = p.z * f;
   }
-  float a = (rate * 0.0174532924) * p.y;
+  float a = sdfc_turn_angle(rate * 0.0174532924, p.y);
   float c = cos(a);
   float s = sin(a);
   return vec4(c * p.x + s * p.z, p.y, c * p.z - s * p.x, w);
 })"},
-      {"sdfc_bend", {"sdfc_length"}, R"(// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
+      {"sdfc_bend", {"sdfc_length", "sdfc_turn_angle"}, R"(// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
 vec4 sdfc_bend(vec3 p, float rate, float r) {
   float l = sdfc_length(p.xy);
   float w = max(l - r, 0.0);
@@ -285,13 +292,16 @@ vec4 sdfc_bend(vec3 p, float rate, float r) {
     p.x = p.x * f;
     p.y = p.y * f;
   }
-  float a = (rate * 0.0174532924) * p.x;
+  float a = sdfc_turn_angle(rate * 0.0174532924, p.x);
   float c = cos(a);
   float s = sin(a);
   return vec4(c * p.x + s * p.y, c * p.y - s * p.x, p.z, w);
 })"},
-      {"sdfc_displacement", {}, R"(float sdfc_displacement(vec3 p, float a, float f) {
-  return a * (sin(f * p.x) * sin(f * p.y) * sin(f * p.z));
+      {"sdfc_displacement", {}, R"(// The point clamped as sdfc_turn_angle clamps x, once for the three sines.
+float sdfc_displacement(vec3 p, float a, float f) {
+  float limit = 1.7014117e38 / max(abs(f), 0.5);
+  vec3 q = clamp(p, -limit, limit);
+  return a * (sin(f * q.x) * sin(f * q.y) * sin(f * q.z));
 })"},
       {"sdfc_sincos_degrees", {}, R"(// sin and cos of an angle in degrees, reduced mod 360 first (as the rotations are).
 vec3 sdfc_sincos_degrees(float degrees) {
@@ -428,6 +438,9 @@ Task<std::string> culled_union(GlslWriter& w, NodeId id, std::string p, const Un
   co_return acc;
 }
 
+// x clamped to the largest float: x itself wherever it is finite (GLSL 4.x has signed infinities).
+std::string saturated(const std::string& x) { return "clamp(" + x + ", -3.4028235e38, 3.4028235e38)"; }
+
 std::string call(GlslWriter& w, const std::string& helper, const std::string& p, const Node& n) {
   w.use_helper(helper);
   std::string s = helper + "(" + p;
@@ -532,15 +545,17 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
     }
     case KindId::Translate: co_return co_await w.shape(n.kids[0], w.point(p + " - " + w.value(n.args[0]), id));
     case KindId::Rotate: co_return co_await w.shape(n.kids[0], w.point(w.value(n.args[0]) + " * " + p, id));
+    // The point and the value clamped to the largest float, as the evaluator saturates them
+    // (eval/eval.cpp): p / 1e-6 at 1e33 is inf, and inf - inf in the child NaN.
     case KindId::Scale: {
       std::string s = w.value(n.args[0]);
-      std::string d = co_await w.shape(n.kids[0], w.point(p + " / " + s, id));
-      co_return w.dist(d + " * " + s, id);
+      std::string d = co_await w.shape(n.kids[0], w.point(saturated(p + " / " + s), id));
+      co_return w.dist(saturated(d + " * " + s), id);
     }
     case KindId::Stretch: {
       std::string s = w.value(n.args[0]);
-      std::string d = co_await w.shape(n.kids[0], w.point(p + " / " + s, id));
-      co_return w.dist(d + " * max(" + s + ".x, max(" + s + ".y, " + s + ".z))", id);
+      std::string d = co_await w.shape(n.kids[0], w.point(saturated(p + " / " + s), id));
+      co_return w.dist(saturated(d + " * max(" + s + ".x, max(" + s + ".y, " + s + ".z))"), id);
     }
     case KindId::Twist:
     case KindId::Bend: {
