@@ -517,11 +517,13 @@ TEST_CASE("every kind with extreme field values is finite at far points (1e30 to
       for (const auto& scene : cases) {
         INFO(scene["root"].dump());
         Values v = evaluate_all(scene.dump(), pts);
+        const std::vector<double> unoptimized = float_distances(lower_scene(scene_from(scene.dump())), pts);
         for (std::size_t i = 0; i < pts.size(); ++i) {
           INFO("at (" << pts[i].x << ", " << pts[i].y << ", " << pts[i].z << "): f64 " << v.f64[i] << " f32 " << v.f32[i]
-                      << " shader " << v.shader[i]);
+                      << " unoptimized f32 " << unoptimized[i] << " shader " << v.shader[i]);
           CHECK(std::isfinite(v.f64[i]));
           CHECK(std::isfinite(v.f32[i]));
+          CHECK(std::isfinite(unoptimized[i]));
           CHECK(std::isfinite(v.shader[i]));
         }
         ++scenes;

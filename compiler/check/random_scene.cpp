@@ -147,12 +147,13 @@ class Generator {
   }
 
   json run() {
-    auto [root, height] = child(max_levels());
     // Now and then the whole graph placed far from the origin, a translate of up to 1e4 per axis at
-    // the root, where there is a level for it: float's spacing there is 1e-3 while the objects keep
+    // the root (one level less below it): float's spacing there is 1e-3 while the objects keep
     // their unit sizes (issue 26: a union translated by (1e4, -1e4, 1e4) was 15 times its budget).
-    // Drawn from a stream of its own, so that every other graph of a seed stays what it was.
-    if (height < max_levels() && far_unit() < options_.far_probability) {
+    // Drawn from a stream of its own, so that every graph not placed far stays what it was.
+    const bool far = max_levels() > 1 && far_unit() < options_.far_probability;
+    json root = child(far ? max_levels() - 1 : max_levels()).first;
+    if (far) {
       json offset = json::array();
       for (int c = 0; c < 3; ++c) offset.push_back(std::round((far_unit() * 2 - 1) * 1e7) / 1000);
       root = json{{"op", "translate"}, {"offset", std::move(offset)}, {"child", std::move(root)}};

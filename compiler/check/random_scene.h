@@ -22,8 +22,8 @@ struct RandomSceneOptions {
   double long_list_probability = 0;
   double long_array_probability = 0;
   double colour_probability = 0.1;    // chance a node carries the color member (spec/nodes.md, "Colour")
-  // Chance the graph is placed far from the origin: its root translated by up to 1e4 per axis (drawn
-  // from a stream of its own: the graph itself is the seed's either way).
+  // Chance the graph is placed far from the origin: a translate by up to 1e4 per axis at its root,
+  // over a graph one level shallower (drawn from a stream of its own: other graphs stay the seed's).
   double far_probability = 0.1;
 };
 

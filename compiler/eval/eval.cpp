@@ -286,7 +286,8 @@ Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) con
       for (std::size_t i = 0; i < count; ++i)
         q.p[i] = twist ? cpu::twisted(p[i], rate, radius, excess[i]) : cpu::bent(p[i], rate, radius, excess[i]);
       co_await shape(run, n.kids[0], q, out);
-      for (std::size_t i = 0; i < count; ++i) out[i] = out[i] + excess[i];
+      // Saturated: a point past the largest float from the axis is pulled in by about that much.
+      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::saturate(out[i] + excess[i]);
       co_return;
     }
     case KindId::Displace: {

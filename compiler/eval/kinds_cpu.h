@@ -113,7 +113,7 @@ template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
   T dd = min_(dot(ca, ca), dot(cb, cb));
   if (dd < lit<T>(0x1p124)) return s * sqrt_(dd);
   V2<T> sa = ca * lit<T>(0x1p-66), sb = cb * lit<T>(0x1p-66);
-  return s * (sqrt_(min_(dot(sa, sa), dot(sb, sb))) * lit<T>(0x1p66));
+  return s * min_(sqrt_(min_(dot(sa, sa), dot(sb, sb))) * lit<T>(0x1p66), largest<T>());  // as sdf_length past the largest float
 }
 
 template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - offset; }
@@ -128,14 +128,20 @@ template <typename T> T ellipsoid(V3<T> p, V3<T> r) {
   return sdf_length(p * (V3<T>(m) / r)) - m;
 }
 
+// The plane sum is taken halved (mh = m / 2: every step scaled by a power of two, so the same bits
+// doubled back), so that p.x + p.y + p.z does not overflow at coordinates up to the largest float
+// (3e38 on each axis was inf, where the distance is 5.2e38 and so the largest float, but so was
+// (2e38, 2e38, 0), whose distance 2.3e38 is a float; issue 26). 1.5 p < mh is 3 p < m, exactly.
 template <typename T> T octahedron(V3<T> p, T s) {
   p = vabs(p);
-  T m = p.x + p.y + p.z - s;
+  const T h = lit<T>(0.5);
+  T mh = p.x * h + p.y * h + p.z * h - s * h;
   V3<T> q;
-  if (T(3) * p.x < m) q = p;
-  else if (T(3) * p.y < m) q = V3<T>(p.y, p.z, p.x);
-  else if (T(3) * p.z < m) q = V3<T>(p.z, p.x, p.y);
-  else return m * lit<T>(0.57735026918962573);  // 1/sqrt(3), rounded down in float: never over 1-Lipschitz
+  if (lit<T>(1.5) * p.x < mh) q = p;
+  else if (lit<T>(1.5) * p.y < mh) q = V3<T>(p.y, p.z, p.x);
+  else if (lit<T>(1.5) * p.z < mh) q = V3<T>(p.z, p.x, p.y);
+  // 1/sqrt(3), rounded down in float: never over 1-Lipschitz.
+  else return saturate(mh * lit<T>(0.57735026918962573) * T(2));
   T k = clamp(lit<T>(0.5) * (q.z - q.y + s), T(0), s);
   return sdf_length(V3<T>(q.x, q.y - s + k, q.z - k));
 }
@@ -174,7 +180,10 @@ template <typename T> T hex_prism(V3<T> p, T r, T h) {
 
 template <typename T> T octagon_prism(V3<T> p, T r, T h) {
   const T nx = lit<T>(-0.9238795325112867), nz = lit<T>(0.3826834323650898), tan22 = lit<T>(0.41421356237309503);
-  T x = abs_(p.x), z = abs_(p.z);
+  // At most 2^126 (8.5e37), so that the two reflections stay finite: at x = 3e38 the first made
+  // -inf and inf, and the second inf - inf (issue 26). Clamping projects the point onto a box that
+  // holds the prism (of radius below 7.8e37), so the value at the clamped point is no larger.
+  T x = min_(abs_(p.x), lit<T>(0x1p126)), z = min_(abs_(p.z), lit<T>(0x1p126));
   T f = T(2) * min_(nx * x + nz * z, T(0));
   x = x - f * nx;
   z = z - f * nz;
@@ -186,8 +195,9 @@ template <typename T> T octagon_prism(V3<T> p, T r, T h) {
 }
 
 // 0.8660254 is below sqrt(3) / 2 in float and double: the side planes' normals are at most unit.
+// Saturated: the side plane's sum overflows only where the distance is past the largest float.
 template <typename T> T tri_prism(V3<T> p, T r, T h) {
-  return max_(abs_(p.y) - h, max_(abs_(p.x) * lit<T>(0.8660254) + p.z * lit<T>(0.5), -p.z) - r * lit<T>(0.5));
+  return saturate(max_(abs_(p.y) - h, max_(abs_(p.x) * lit<T>(0.8660254) + p.z * lit<T>(0.5), -p.z) - r * lit<T>(0.5)));
 }
 
 template <typename T> T link(V3<T> p, T le, T r1, T r2) {
@@ -249,8 +259,11 @@ template <typename T> T cut_hollow_sphere(V3<T> p, T r, T h, T t) {
 template <typename T> T pyramid(V3<T> p, T b, T H) {
   T s = T(2) * b;
   T hu = H / s;
-  T px = abs_(p.x) / s, pz = abs_(p.z) / s, py = (p.y + lit<T>(0.5) * H) / s;
-  if (py < T(0)) return sdf_length(V3<T>(max_(px - lit<T>(0.5), T(0)), py, max_(pz - lit<T>(0.5), T(0)))) * s;
+  // The unit-base coordinates saturate at the largest float (a base of 2e-6 made 5e38 of 1e33, and
+  // then inf - inf), which projects the point onto a box that holds the pyramid: the value there is
+  // no larger; so does the result (issue 26). As sdfc_pyramid spells it.
+  T px = saturate(abs_(p.x) / s), pz = saturate(abs_(p.z) / s), py = saturate((p.y + lit<T>(0.5) * H) / s);
+  if (py < T(0)) return saturate(sdf_length(V3<T>(max_(px - lit<T>(0.5), T(0)), py, max_(pz - lit<T>(0.5), T(0)))) * s);
   if (pz > px) {
     T t = px;
     px = pz;
@@ -267,11 +280,14 @@ template <typename T> T pyramid(V3<T> p, T b, T H) {
   T db = sdf_length(V3<T>(m * (qx + lit<T>(0.5) * t), qy - m2 * t, qz));
   T d = min_(qy, -qx * m2 - qy * lit<T>(0.5)) > T(0) ? abs_(qz) : min_(da, db);
   // At or above the base plane: inside where below every face (qz < 0), the nearer of face and base.
-  return (qz < T(0) ? max_(-(d / m), -py) : d / m) * s;
+  return saturate((qz < T(0) ? max_(-(d / m), -py) : d / m) * s);
 }
 
+// x and z at most 2^62 (4.6e18), so that la (la - 2 x) and the side's products stay finite (x = 3e38
+// made 2 x inf, and 0 * inf or inf - inf NaN; issue 26): the point projected onto a box that holds
+// the rhombus (half diagonals below 2^62), where the value is no larger. As sdfc_rhombus spells it.
 template <typename T> T rhombus(V3<T> p, T la, T lb, T h, T ra) {
-  T x = abs_(p.x), z = abs_(p.z);
+  T x = min_(abs_(p.x), lit<T>(0x1p62)), z = min_(abs_(p.z), lit<T>(0x1p62));
   T bb = la * la + lb * lb;
   T f = bb > T(0) ? clamp((la * (la - T(2) * x) - lb * (lb - T(2) * z)) / bb, T(-1), T(1)) : T(0);
   V2<T> e(x - lit<T>(0.5) * la * (T(1) - f), z - lit<T>(0.5) * lb * (T(1) + f));
@@ -309,7 +325,13 @@ template <typename T> T segment_distance(V3<T> p, V3<T> a, V3<T> b) {
 // opposite the longest edge: cross(ba, ac) = cross(cb, ba) = cross(ac, cb), but of two long, nearly
 // parallel edges the product cancels (a corner at 1e6 and two near the origin: a normal 10% off in
 // float, and the inside test failing 34,000 units from any edge; found by the eval fuzzer).
+// The point is first clamped to +-2^62 per axis, so that no dot product of an edge and p - a corner
+// overflows (corners at 1000 and p = 1e36: dot(pa, ba) past the largest float, inf - inf, NaN;
+// issue 26): projected onto a box that holds the triangle (corners within 2^61), where the value is
+// no larger. As sdfc_triangle spells it.
 template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
+  const T big_p = lit<T>(0x1p62);
+  p = V3<T>(clamp_(p.x, -big_p, big_p), clamp_(p.y, -big_p, big_p), clamp_(p.z, -big_p, big_p));
   V3<T> ba = b - a, cb = c - b, ac = a - c;
   T lab = dot(ba, ba), lbc = dot(cb, cb), lca = dot(ac, ac);
   V3<T> nor = lbc >= lab && lbc >= lca ? cross(ba, ac) : lab >= lca ? cross(ac, cb) : cross(cb, ba);

@@ -82,7 +82,7 @@ mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   if (dd < 2.1267648e37) return s * sqrt(dd);
   vec2 sa = ca * 1.3552527e-20;  // past 2^124 (or inf), as sdfc_length: squares of the vectors times 2^-66
   vec2 sb = cb * 1.3552527e-20;
-  return s * (sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19);
+  return s * min(sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19, 3.4028235e38);
 })"},
       {"sdfc_ellipsoid", {"sdfc_length"}, R"(// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
@@ -90,14 +90,16 @@ float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
   return sdfc_length(p * (vec3(m) / r)) - m;
 })"},
-      {"sdfc_octahedron", {"sdfc_length"}, R"(float sdfc_octahedron(vec3 p, float s) {
+      {"sdfc_octahedron", {"sdfc_length"}, R"(// The plane sum halved (exactly: powers of two), so that it does not overflow near the largest float.
+float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);
-  float m = p.x + p.y + p.z - s;
+  float mh = p.x * 0.5 + p.y * 0.5 + p.z * 0.5 - s * 0.5;
   vec3 q;
-  if (3.0 * p.x < m) q = p;
-  else if (3.0 * p.y < m) q = p.yzx;
-  else if (3.0 * p.z < m) q = p.zxy;
-  else return m * 0.577350259;  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz)
+  if (1.5 * p.x < mh) q = p;
+  else if (1.5 * p.y < mh) q = p.yzx;
+  else if (1.5 * p.z < mh) q = p.zxy;
+  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz); past the largest float, it.
+  else return clamp(mh * 0.577350259 * 2.0, -3.4028235e38, 3.4028235e38);
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
 })"},
@@ -123,9 +125,10 @@ float sdfc_hex_prism(vec3 p, float r, float h) {
   vec2 e = vec2(x - clamp(x, -0.57735026 * r, 0.57735026 * r), z - r);
   return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
 })"},
-      {"sdfc_octagon_prism", {"sdfc_capped"}, R"(float sdfc_octagon_prism(vec3 p, float r, float h) {
-  float x = abs(p.x);
-  float z = abs(p.z);
+      {"sdfc_octagon_prism", {"sdfc_capped"}, R"(// x and z at most 2^126, so that the two reflections stay finite.
+float sdfc_octagon_prism(vec3 p, float r, float h) {
+  float x = min(abs(p.x), 8.507059e37);
+  float z = min(abs(p.z), 8.507059e37);
   float f = 2.0 * min(-0.9238795 * x + 0.38268343 * z, 0.0);
   x = x - f * -0.9238795;
   z = z - f * 0.38268343;
@@ -136,7 +139,8 @@ float sdfc_hex_prism(vec3 p, float r, float h) {
   return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
 })"},
       {"sdfc_tri_prism", {}, R"(float sdfc_tri_prism(vec3 p, float r, float h) {
-  return max(abs(p.y) - h, max(abs(p.x) * 0.8660254 + p.z * 0.5, -p.z) - r * 0.5);
+  float d = max(abs(p.y) - h, max(abs(p.x) * 0.8660254 + p.z * 0.5, -p.z) - r * 0.5);
+  return clamp(d, -3.4028235e38, 3.4028235e38);  // the side's sum is inf only past the largest float
 })"},
       {"sdfc_link", {"sdfc_length"}, R"(float sdfc_link(vec3 p, float le, float r1, float r2) {
   vec2 q = vec2(p.x, max(abs(p.y) - le, 0.0));
@@ -183,10 +187,10 @@ float sdfc_cut_sphere(vec3 p, float r, float h) {
 float sdfc_pyramid(vec3 p, float b, float H) {
   float s = 2.0 * b;
   float hu = H / s;
-  float px = abs(p.x) / s;
-  float pz = abs(p.z) / s;
-  float py = (p.y + 0.5 * H) / s;
-  if (py < 0.0) return sdfc_length(vec3(max(px - 0.5, 0.0), py, max(pz - 0.5, 0.0))) * s;
+  float px = clamp(abs(p.x) / s, -3.4028235e38, 3.4028235e38);  // the unit-base point saturated
+  float pz = clamp(abs(p.z) / s, -3.4028235e38, 3.4028235e38);
+  float py = clamp((p.y + 0.5 * H) / s, -3.4028235e38, 3.4028235e38);
+  if (py < 0.0) return clamp(sdfc_length(vec3(max(px - 0.5, 0.0), py, max(pz - 0.5, 0.0))) * s, -3.4028235e38, 3.4028235e38);
   if (pz > px) {
     float t = px;
     px = pz;
@@ -204,11 +208,12 @@ float sdfc_pyramid(vec3 p, float b, float H) {
   float da = sdfc_length(vec3(m * (qx + c), qy, qz));
   float db = sdfc_length(vec3(m * (qx + 0.5 * t), qy - m2 * t, qz));
   float d = min(qy, -qx * m2 - qy * 0.5) > 0.0 ? abs(qz) : min(da, db);
-  return (qz < 0.0 ? max(-(d / m), -py) : d / m) * s;
+  return clamp((qz < 0.0 ? max(-(d / m), -py) : d / m) * s, -3.4028235e38, 3.4028235e38);
 })"},
-      {"sdfc_rhombus", {"sdfc_capped"}, R"(float sdfc_rhombus(vec3 p, float la, float lb, float h, float ra) {
-  float x = abs(p.x);
-  float z = abs(p.z);
+      {"sdfc_rhombus", {"sdfc_capped"}, R"(// x and z at most 2^62, so that the products below stay finite.
+float sdfc_rhombus(vec3 p, float la, float lb, float h, float ra) {
+  float x = min(abs(p.x), 4.611686e18);
+  float z = min(abs(p.z), 4.611686e18);
   float bb = la * la + lb * lb;
   float f = bb > 0.0 ? clamp((la * (la - 2.0 * x) - lb * (lb - 2.0 * z)) / bb, -1.0, 1.0) : 0.0;
   vec2 e = vec2(x - 0.5 * la * (1.0 - f), z - 0.5 * lb * (1.0 + f));
@@ -238,7 +243,9 @@ float sdfc_solid_angle(vec3 p, float r, vec3 sc) {
       {"sdfc_triangle", {"sdfc_segment_distance"}, R"(// Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
 // The normal from the corner opposite the longest edge: two long, nearly parallel edges cancel.
 // Each edge's side is measured from its corner nearer p, for the same reason.
+// p clamped to +-2^62 first, so that no dot product of an edge and p - a corner overflows.
 float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
+  p = clamp(p, -4.611686e18, 4.611686e18);
   vec3 ba = b - a;
   vec3 cb = c - b;
   vec3 ac = a - c;
@@ -563,7 +570,7 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       std::string t = w.fresh("t");
       w.statement("vec4 " + t + " = " + call(w, n.kind() == KindId::Twist ? "sdfc_twist" : "sdfc_bend", p, n) + ";", id);
       std::string d = co_await w.shape(n.kids[0], w.point(t + ".xyz", id));
-      co_return w.dist(d + " + " + t + ".w", id);
+      co_return w.dist(saturated(d + " + " + t + ".w"), id);
     }
     case KindId::Displace: {
       std::string a = w.value(n.args[0]), f = w.value(n.args[1]);

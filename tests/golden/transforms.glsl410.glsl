@@ -3,14 +3,15 @@
 uniform float u_shift = 0.5;
 uniform float u_spin = 3e+01;
 uniform vec3 u_tilt = vec3(1e+01, 2e+01, 3e+01);
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 // Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
 vec3 sdfc_safe_normalize(vec3 v) {
@@ -59,7 +60,7 @@ float sdfc_capped_cone(vec3 p, float h, float r1, float r2) {
   if (dd < 2.1267648e37) return s * sqrt(dd);
   vec2 sa = ca * 1.3552527e-20;  // past 2^124 (or inf), as sdfc_length: squares of the vectors times 2^-66
   vec2 sb = cb * 1.3552527e-20;
-  return s * (sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19);
+  return s * min(sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19, 3.4028235e38);
 }
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
@@ -67,14 +68,16 @@ float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
   return sdfc_length(p * (vec3(m) / r)) - m;
 }
+// The plane sum halved (exactly: powers of two), so that it does not overflow near the largest float.
 float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);
-  float m = p.x + p.y + p.z - s;
+  float mh = p.x * 0.5 + p.y * 0.5 + p.z * 0.5 - s * 0.5;
   vec3 q;
-  if (3.0 * p.x < m) q = p;
-  else if (3.0 * p.y < m) q = p.yzx;
-  else if (3.0 * p.z < m) q = p.zxy;
-  else return m * 0.577350259;  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz)
+  if (1.5 * p.x < mh) q = p;
+  else if (1.5 * p.y < mh) q = p.yzx;
+  else if (1.5 * p.z < mh) q = p.zxy;
+  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz); past the largest float, it.
+  else return clamp(mh * 0.577350259 * 2.0, -3.4028235e38, 3.4028235e38);
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
 }
@@ -106,10 +109,10 @@ float sceneSDF(vec3 p) {
     }
     if (0.59999996 * sdfc_box_distance(p, vec3(-1.100025, -1.3000251, -1.100025), vec3(2.500025, 1.3000251, 1.100025)) <= max(d1, 0.0)) {
       if (sdfc_box_distance(p, vec3(-1.1000111), vec3(1.1000111)) <= max(d1, 0.0)) {
-        vec3 p3 = p / 2.0;
+        vec3 p3 = clamp(p / 2.0, -3.4028235e38, 3.4028235e38);
         float d5 = sdfc_sphere(p3, 0.5);
         float d6 = abs(d5) - 0.05;
-        float d7 = d6 * 2.0;
+        float d7 = clamp(d6 * 2.0, -3.4028235e38, 3.4028235e38);
         d1 = min(d1, d7);
       }
       if (0.59999996 * sdfc_box_distance(p, vec3(-0.700025, -1.3000251, -0.700025), vec3(2.500025, 1.3000251, 0.700025)) <= max(d1, 0.0)) {

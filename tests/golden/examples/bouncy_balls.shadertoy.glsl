@@ -5,14 +5,15 @@ const int sdfc_count_balls = 40;
 const vec3 sdfc_groups_balls[16] = vec3[16](vec3(-2.2000222, 0.99998695, -1.6500165), vec3(2.2000222, 1.3000131, -0.54998344), vec3(-2.2000222, 0.99998695, -0.5500165), vec3(2.2000222, 1.3000131, 1.6500165), vec3(-2.2000222, 0.99997497, -1.6500165), vec3(2.2000222, 2.500025, 1.6500165), vec3(-2.2000222, 2.1999748, -1.6500165), vec3(2.2000222, 2.500025, 0.5500165), vec3(-2.2000222, 2.1999748, 0.54998344), vec3(2.2000222, 2.500025, 1.6500165), vec3(1e+18), vec3(1e+18), vec3(1e+18), vec3(1e+18), vec3(1e+18), vec3(1e+18));
 const float u_blending = 0.6;
 const float u_visible_size = 0.5;
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;

@@ -3,14 +3,15 @@
 // vec3 sceneColor(vec3 p): the albedo of the surface nearest p (linear RGB, each in [0, 1]).
 uniform float u_bend_rate = 25.0;
 uniform float u_twist_rate = 6e+01;
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
@@ -23,6 +24,12 @@ float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
   return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 }
+// k * x with x clamped to +-1.7e38 / max(|k|, 0.5): never inf (sin(inf) is NaN), and k * x
+// itself wherever |k x| stays below 1.7e38, where float's x can resolve the phase at all.
+float sdfc_turn_angle(float k, float x) {
+  float limit = 1.7014117e38 / max(abs(k), 0.5);
+  return k * clamp(x, -limit, limit);
+}
 // p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
 vec4 sdfc_twist(vec3 p, float rate, float r) {
   float l = sdfc_length(p.xz);
@@ -32,7 +39,7 @@ vec4 sdfc_twist(vec3 p, float rate, float r) {
     p.x = p.x * f;
     p.z = p.z * f;
   }
-  float a = (rate * 0.0174532924) * p.y;
+  float a = sdfc_turn_angle(rate * 0.0174532924, p.y);
   float c = cos(a);
   float s = sin(a);
   return vec4(c * p.x + s * p.z, p.y, c * p.z - s * p.x, w);
@@ -46,13 +53,16 @@ vec4 sdfc_bend(vec3 p, float rate, float r) {
     p.x = p.x * f;
     p.y = p.y * f;
   }
-  float a = (rate * 0.0174532924) * p.x;
+  float a = sdfc_turn_angle(rate * 0.0174532924, p.x);
   float c = cos(a);
   float s = sin(a);
   return vec4(c * p.x + s * p.y, c * p.y - s * p.x, p.z, w);
 }
+// The point clamped as sdfc_turn_angle clamps x, once for the three sines.
 float sdfc_displacement(vec3 p, float a, float f) {
-  return a * (sin(f * p.x) * sin(f * p.y) * sin(f * p.z));
+  float limit = 1.7014117e38 / max(abs(f), 0.5);
+  vec3 q = clamp(p, -limit, limit);
+  return a * (sin(f * q.x) * sin(f * q.y) * sin(f * q.z));
 }
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
@@ -60,9 +70,9 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
 }
 float sceneSDF(vec3 p) {
   vec3 p0 = p - vec3(-4.2, 0.3, 0.0);
-  vec3 p1 = p0 / vec3(0.6, 1.3, 0.6);
+  vec3 p1 = clamp(p0 / vec3(0.6, 1.3, 0.6), -3.4028235e38, 3.4028235e38);
   float d0 = sdfc_sphere(p1, 1.0);
-  float d1 = d0 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z));
+  float d1 = clamp(d0 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z)), -3.4028235e38, 3.4028235e38);
   float d2 = d1;
   if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.7500175, 1e+30)) <= max(d2, 0.0)) {
     if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.2300124, 1e+30)) <= max(d2, 0.0)) {
@@ -78,13 +88,13 @@ float sceneSDF(vec3 p) {
       vec4 t0 = sdfc_twist(p3, u_twist_rate, 0.75);
       vec3 p4 = t0.xyz;
       float d6 = sdfc_box(p4, vec3(0.5, 1.35, 0.3));
-      float d7 = d6 + t0.w;
+      float d7 = clamp(d6 + t0.w, -3.4028235e38, 3.4028235e38);
       d2 = min(d2, d7);
       vec3 p5 = p - vec3(4.2, 0.1, 0.0);
       vec4 t1 = sdfc_bend(p5, u_bend_rate, 1.4);
       vec3 p6 = t1.xyz;
       float d8 = sdfc_round_box(p6, vec3(1.2, 0.2, 0.3), 0.08);
-      float d9 = d8 + t1.w;
+      float d9 = clamp(d8 + t1.w, -3.4028235e38, 3.4028235e38);
       d2 = min(d2, d9);
     }
   }
@@ -92,9 +102,9 @@ float sceneSDF(vec3 p) {
 }
 vec3 sceneColor(vec3 p) {
   vec3 p7 = p - vec3(-4.2, 0.3, 0.0);
-  vec3 p8 = p7 / vec3(0.6, 1.3, 0.6);
+  vec3 p8 = clamp(p7 / vec3(0.6, 1.3, 0.6), -3.4028235e38, 3.4028235e38);
   float d10 = sdfc_sphere(p8, 1.0);
-  float d11 = d10 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z));
+  float d11 = clamp(d10 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z)), -3.4028235e38, 3.4028235e38);
   vec3 p9 = p - vec3(-1.4, 0.2, 0.0);
   float d12 = sdfc_sphere(p9, 0.95);
   float d13 = d12 + sdfc_displacement(p9, 0.08, 6.0);
@@ -102,12 +112,12 @@ vec3 sceneColor(vec3 p) {
   vec4 t2 = sdfc_twist(p10, u_twist_rate, 0.75);
   vec3 p11 = t2.xyz;
   float d14 = sdfc_box(p11, vec3(0.5, 1.35, 0.3));
-  float d15 = d14 + t2.w;
+  float d15 = clamp(d14 + t2.w, -3.4028235e38, 3.4028235e38);
   vec3 p12 = p - vec3(4.2, 0.1, 0.0);
   vec4 t3 = sdfc_bend(p12, u_bend_rate, 1.4);
   vec3 p13 = t3.xyz;
   float d16 = sdfc_round_box(p13, vec3(1.2, 0.2, 0.3), 0.08);
-  float d17 = d16 + t3.w;
+  float d17 = clamp(d16 + t3.w, -3.4028235e38, 3.4028235e38);
   float d18 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
   float d19 = d11;
   vec3 c0 = vec3(0.9, 0.35, 0.3);

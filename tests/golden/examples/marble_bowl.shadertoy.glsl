@@ -6,14 +6,15 @@ const vec3 u_marbles[32] = vec3[32](vec3(0.25, 1.2, 0.0), vec3(-0.258, 1.55, 0.2
 const int sdfc_count_marbles = 16;
 const vec3 sdfc_groups_marbles[12] = vec3[12](vec3(-0.64001006, 1.1999705, -0.44801003), vec3(0.63301, 2.9500296, 0.43601), vec3(-1.0630107, 3.2999494, -1.132013), vec3(0.9860107, 5.0500507, 1.288013), vec3(-1.2550153, 5.3999352, -1.7350174), vec3(1.5140152, 6.4500647, 1.3500174), vec3(1e+18), vec3(1e+18), vec3(1e+18), vec3(1e+18), vec3(1e+18), vec3(1e+18));
 const vec3 sdfc_colours0[32] = vec3[32](vec3(0.95, 0.237, 0.237), vec3(0.237, 0.446, 0.95), vec3(0.654, 0.95, 0.237), vec3(0.95, 0.237, 0.862), vec3(0.237, 0.95, 0.83), vec3(0.95, 0.622, 0.237), vec3(0.414, 0.237, 0.95), vec3(0.269, 0.95, 0.237), vec3(0.95, 0.237, 0.477), vec3(0.237, 0.685, 0.95), vec3(0.893, 0.95, 0.237), vec3(0.799, 0.237, 0.95), vec3(0.237, 0.95, 0.591), vec3(0.95, 0.383, 0.237), vec3(0.237, 0.3, 0.95), vec3(0.508, 0.95, 0.237), vec3(0.95, 0.237, 0.716), vec3(0.237, 0.924, 0.95), vec3(0.95, 0.768, 0.237), vec3(0.56, 0.237, 0.95), vec3(0.237, 0.95, 0.351), vec3(0.95, 0.237, 0.332), vec3(0.237, 0.54, 0.95), vec3(0.748, 0.95, 0.237), vec3(0.944, 0.237, 0.95), vec3(0.237, 0.95, 0.736), vec3(0.95, 0.528, 0.237), vec3(0.32, 0.237, 0.95), vec3(0.363, 0.95, 0.237), vec3(0.95, 0.237, 0.571), vec3(0.237, 0.779, 0.95), vec3(0.95, 0.913, 0.237));
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;

@@ -8,14 +8,15 @@ layout(std140, set = 0, binding = 0) uniform SdfcParams {
   vec3 sdfc_groups_marbles[12];
 };
 const vec3 sdfc_colours0[32] = vec3[32](vec3(0.95, 0.237, 0.237), vec3(0.237, 0.446, 0.95), vec3(0.654, 0.95, 0.237), vec3(0.95, 0.237, 0.862), vec3(0.237, 0.95, 0.83), vec3(0.95, 0.622, 0.237), vec3(0.414, 0.237, 0.95), vec3(0.269, 0.95, 0.237), vec3(0.95, 0.237, 0.477), vec3(0.237, 0.685, 0.95), vec3(0.893, 0.95, 0.237), vec3(0.799, 0.237, 0.95), vec3(0.237, 0.95, 0.591), vec3(0.95, 0.383, 0.237), vec3(0.237, 0.3, 0.95), vec3(0.508, 0.95, 0.237), vec3(0.95, 0.237, 0.716), vec3(0.237, 0.924, 0.95), vec3(0.95, 0.768, 0.237), vec3(0.56, 0.237, 0.95), vec3(0.237, 0.95, 0.351), vec3(0.95, 0.237, 0.332), vec3(0.237, 0.54, 0.95), vec3(0.748, 0.95, 0.237), vec3(0.944, 0.237, 0.95), vec3(0.237, 0.95, 0.736), vec3(0.95, 0.528, 0.237), vec3(0.32, 0.237, 0.95), vec3(0.363, 0.95, 0.237), vec3(0.95, 0.237, 0.571), vec3(0.237, 0.779, 0.95), vec3(0.95, 0.913, 0.237));
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;

@@ -2,14 +2,15 @@
 // float sceneSDF(vec3 p): signed distance to the scene at p.
 // vec3 sceneColor(vec3 p): the albedo of the surface nearest p (linear RGB, each in [0, 1]).
 uniform float u_blend;
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
