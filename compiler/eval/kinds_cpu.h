@@ -283,11 +283,12 @@ template <typename T> T pyramid(V3<T> p, T b, T H) {
   return saturate((qz < T(0) ? max_(-(d / m), -py) : d / m) * s);
 }
 
-// x and z at most 2^62 (4.6e18), so that la (la - 2 x) and the side's products stay finite (x = 3e38
-// made 2 x inf, and 0 * inf or inf - inf NaN; issue 26): the point projected onto a box that holds
-// the rhombus (half diagonals below 2^62), where the value is no larger. As sdfc_rhombus spells it.
+// x and z at most 2^100 (1.3e30), so that la (la - 2 x) and the side's products stay finite for
+// half diagonals below 2^24 (x = 3e38 made 2 x inf, and 0 * inf or inf - inf NaN; issue 26): the
+// point projected onto a box that holds the rhombus, where the value is no larger. Below 2^100 the
+// value is as before, bit for bit. As sdfc_rhombus spells it.
 template <typename T> T rhombus(V3<T> p, T la, T lb, T h, T ra) {
-  T x = min_(abs_(p.x), lit<T>(0x1p62)), z = min_(abs_(p.z), lit<T>(0x1p62));
+  T x = min_(abs_(p.x), lit<T>(0x1p100)), z = min_(abs_(p.z), lit<T>(0x1p100));
   T bb = la * la + lb * lb;
   T f = bb > T(0) ? clamp((la * (la - T(2) * x) - lb * (lb - T(2) * z)) / bb, T(-1), T(1)) : T(0);
   V2<T> e(x - lit<T>(0.5) * la * (T(1) - f), z - lit<T>(0.5) * lb * (T(1) + f));
@@ -325,12 +326,12 @@ template <typename T> T segment_distance(V3<T> p, V3<T> a, V3<T> b) {
 // opposite the longest edge: cross(ba, ac) = cross(cb, ba) = cross(ac, cb), but of two long, nearly
 // parallel edges the product cancels (a corner at 1e6 and two near the origin: a normal 10% off in
 // float, and the inside test failing 34,000 units from any edge; found by the eval fuzzer).
-// The point is first clamped to +-2^62 per axis, so that no dot product of an edge and p - a corner
-// overflows (corners at 1000 and p = 1e36: dot(pa, ba) past the largest float, inf - inf, NaN;
-// issue 26): projected onto a box that holds the triangle (corners within 2^61), where the value is
-// no larger. As sdfc_triangle spells it.
+// The point is first clamped to +-2^100 (1.3e30) per axis, so that no dot product of an edge and
+// p - a corner overflows for corners within 2^24 (corners at 1000 and p = 1e36: dot(pa, ba) past the
+// largest float, inf - inf, NaN; issue 26): projected onto a box that holds the triangle, where the
+// value is no larger. Below 2^100 the value is as before, bit for bit. As sdfc_triangle spells it.
 template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
-  const T big_p = lit<T>(0x1p62);
+  const T big_p = lit<T>(0x1p100);
   p = V3<T>(clamp_(p.x, -big_p, big_p), clamp_(p.y, -big_p, big_p), clamp_(p.z, -big_p, big_p));
   V3<T> ba = b - a, cb = c - b, ac = a - c;
   T lab = dot(ba, ba), lbc = dot(cb, cb), lca = dot(ac, ac);

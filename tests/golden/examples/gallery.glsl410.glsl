@@ -177,10 +177,10 @@ float sdfc_pyramid(vec3 p, float b, float H) {
   float d = min(qy, -qx * m2 - qy * 0.5) > 0.0 ? abs(qz) : min(da, db);
   return clamp((qz < 0.0 ? max(-(d / m), -py) : d / m) * s, -3.4028235e38, 3.4028235e38);
 }
-// x and z at most 2^62, so that the products below stay finite.
+// x and z at most 2^100, so that the products below stay finite.
 float sdfc_rhombus(vec3 p, float la, float lb, float h, float ra) {
-  float x = min(abs(p.x), 4.611686e18);
-  float z = min(abs(p.z), 4.611686e18);
+  float x = min(abs(p.x), 1.2676506e30);
+  float z = min(abs(p.z), 1.2676506e30);
   float bb = la * la + lb * lb;
   float f = bb > 0.0 ? clamp((la * (la - 2.0 * x) - lb * (lb - 2.0 * z)) / bb, -1.0, 1.0) : 0.0;
   vec2 e = vec2(x - 0.5 * la * (1.0 - f), z - 0.5 * lb * (1.0 + f));
@@ -210,9 +210,9 @@ float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
 // Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
 // The normal from the corner opposite the longest edge: two long, nearly parallel edges cancel.
 // Each edge's side is measured from its corner nearer p, for the same reason.
-// p clamped to +-2^62 first, so that no dot product of an edge and p - a corner overflows.
+// p clamped to +-2^100 first, so that no dot product of an edge and p - a corner overflows.
 float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
-  p = clamp(p, -4.611686e18, 4.611686e18);
+  p = clamp(p, -1.2676506e30, 1.2676506e30);
   vec3 ba = b - a;
   vec3 cb = c - b;
   vec3 ac = a - c;
