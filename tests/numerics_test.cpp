@@ -570,6 +570,20 @@ TEST_CASE("a union translated by 1e4 passes the check: its points are floats and
   CHECK(policy.budget(off, 0.0) - policy.budget(on, 0.0) >= 3e-4 * 0.999);
 }
 
+// Issue 26, found by the far graphs (sdfc fuzz, seed 5037): llvmpipe folded a translate's offset
+// into the child's constants, (p - o) - c as p - (o + c), rounding them at 5000: a capped torus was
+// 1.5e-4 off at the end of its arc, 18 times its budget. The translate's point is `precise` now.
+TEST_CASE("a translate's offset is not folded into its child's constants by the shader compiler") {
+  const char* json = R"({"version": 1, "root": {"op": "translate", "offset": [1, 0, 5000],
+      "child": {"op": "capped_torus", "angle": 1, "major_radius": 1, "minor_radius": 0}}})";
+  Scene s = scene_from(json);
+  Module m = optimize(lower_scene(s));
+  gl::ShaderCheck r = gl::check_scene(gl_context(), s, check_points(m, 2000, 1).points);
+  INFO(r.shader.summary());
+  CHECK(r.ok());
+  CHECK(r.shader.unresolvable == 0);  // every point compared
+}
+
 TEST_CASE("some random graphs are placed far from the origin") {
   std::size_t far = 0;
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {

@@ -550,7 +550,17 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       w.set_colour(w.value(n.args[0]));  // over the child's colour
       co_return d;
     }
-    case KindId::Translate: co_return co_await w.shape(n.kids[0], w.point(p + " - " + w.value(n.args[0]), id));
+    case KindId::Translate: {
+      // `precise` where the target has it (GLSL 4.00 and up): without it a compiler may fold the
+      // offset into the child's own constants, (p - o) - c as p - (o + c), rounding them at the
+      // offset's magnitude (llvmpipe: a capped torus translated by 5000 on z, 1.5e-4 off at its arc's
+      // end, 18 times its budget; issue 26). GLSL ES 3.00 has no `precise`.
+      const std::string q = p + " - " + w.value(n.args[0]);
+      if (w.target() != Target::Glsl410 && w.target() != Target::Vulkan450) co_return co_await w.shape(n.kids[0], w.point(q, id));
+      const std::string name = w.fresh("p");
+      w.statement("precise vec3 " + name + " = " + q + ";", id);
+      co_return co_await w.shape(n.kids[0], name);
+    }
     case KindId::Rotate: co_return co_await w.shape(n.kids[0], w.point(w.value(n.args[0]) + " * " + p, id));
     // The point and the value clamped to the largest float, as the evaluator saturates them
     // (eval/eval.cpp): p / 1e-6 at 1e33 is inf, and inf - inf in the child NaN.

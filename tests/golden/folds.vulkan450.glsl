@@ -58,7 +58,7 @@ float sceneSDF(vec3 p) {
     float d2 = sdfc_round_box(p1, vec3(0.5), 0.1);
     d1 = min(d1, d2);
     vec3 p2 = vec3(abs(p.x), abs(p.y), abs(p.z));
-    vec3 p3 = p2 - vec3(2.0);
+    precise vec3 p3 = p2 - vec3(2.0);
     float d3 = sdfc_capsule(p3, vec3(0.0, -0.5, 0.0), vec3(0.0, 0.5, 0.0), 0.2);
     d1 = min(d1, d3);
   }

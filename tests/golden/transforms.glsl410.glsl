@@ -120,7 +120,7 @@ float sceneSDF(vec3 p) {
         float d9 = d8 - 0.1;
         d1 = min(d1, d9);
         vec3 p4 = vec3(abs(p.x - vec3(2.0, 0.0, 0.0).x) + vec3(2.0, 0.0, 0.0).x, abs(p.y - vec3(2.0, 0.0, 0.0).y) + vec3(2.0, 0.0, 0.0).y, p.z);
-        vec3 p5 = p4 - v2;
+        precise vec3 p5 = p4 - v2;
         float d10 = sdfc_ellipsoid(p5, vec3(0.5, 0.3, 0.4));
         d1 = min(d1, d10);
       }

@@ -87,33 +87,33 @@ float sceneSDF(vec3 p) {
         if (0.380406 * sdfc_box_distance(p, vec3(-18.975193, -0.00019185, -19.185192), vec3(-12.532807, 5.276192, -1.5584575)) <= max(d1, 0.0)) {
           if (0.380406 * sdfc_box_distance(p, vec3(-18.975193, -0.00019185, -19.185192), vec3(-12.532807, 4.014192, -12.985807)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(-18.95019, -0.0001895, -14.82019), vec3(-17.64781, 0.3241895, -13.51781)) <= max(d1, 0.0)) {
-              vec3 p0 = p - vec3(-18.299, 0.162, -14.169);
+              precise vec3 p0 = p - vec3(-18.299, 0.162, -14.169);
               float d2 = sdfc_torus(p0, 0.489, 0.162);
               d1 = min(d1, d2);
             }
             if (0.380406 * sdfc_box_distance(p, vec3(-18.975193, -0.00019185, -19.185192), vec3(-12.532807, 4.014192, -12.985807)) <= max(d1, 0.0)) {
-              vec3 p1 = p - vec3(-18.26, 0.431, -18.052);
+              precise vec3 p1 = p - vec3(-18.26, 0.431, -18.052);
               float d3 = sdfc_ellipsoid(p1, vec3(0.715, 0.431, 1.133));
               d1 = min(d1, d3);
-              vec3 p2 = p - vec3(-13.724, 2.007, -14.24);
+              precise vec3 p2 = p - vec3(-13.724, 2.007, -14.24);
               float d4 = sdfc_ellipsoid(p2, vec3(1.191, 2.007, 1.254));
               d1 = min(d1, d4);
             }
           }
           if (sdfc_box_distance(p, vec3(-18.95819, -0.00018958001, -10.29619), vec3(-13.7273855, 5.27619, -1.5584598)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(-18.95819, -0.00018958001, -10.29619), vec3(-13.93481, 5.27619, -9.0358095)) <= max(d1, 0.0)) {
-              vec3 p3 = p - vec3(-14.178, 2.638, -9.87);
+              precise vec3 p3 = p - vec3(-14.178, 2.638, -9.87);
               float d5 = sdfc_capsule(p3, vec3(0.0, -2.395, 0.0), vec3(0.0, 2.395, 0.0), 0.243);
               d1 = min(d1, d5);
-              vec3 p4 = p - vec3(-18.318, 1.857, -9.666);
+              precise vec3 p4 = p - vec3(-18.318, 1.857, -9.666);
               float d6 = sdfc_round_box(p4, vec3(0.64, 1.648, 0.63), 0.209);
               d1 = min(d1, d6);
             }
             if (sdfc_box_distance(p, vec3(-18.385185, -0.00018385, -6.241184), vec3(-13.727391, 3.523184, -1.5584655)) <= max(d1, 0.0)) {
-              vec3 p5 = p - vec3(-17.686, 1.026, -5.542);
+              precise vec3 p5 = p - vec3(-17.686, 1.026, -5.542);
               float d7 = sdfc_capsule(p5, vec3(0.0, -0.327, 0.0), vec3(0.0, 0.327, 0.0), 0.699);
               d1 = min(d1, d7);
-              vec3 p6 = p - vec3(-14.474, 1.849, -2.305);
+              precise vec3 p6 = p - vec3(-14.474, 1.849, -2.305);
               vec3 p7 = mat3(0.6691306, 0.0, 0.7431448, 0.0, 1.0, 0.0, -0.7431448, 0.0, 0.6691306) * p6;
               float d8 = sdfc_round_box(p7, vec3(0.528, 1.674, 0.529), 0.175);
               d1 = min(d1, d8);
@@ -123,39 +123,39 @@ float sceneSDF(vec3 p) {
         if (0.36051044 * sdfc_box_distance(p, vec3(-14.543708, -0.0001949608, -19.496275), vec3(-0.745805, 9.522196, -4.926473)) <= max(d1, 0.0)) {
           if (0.51709086 * sdfc_box_distance(p, vec3(-14.468111, -0.00019496078, -19.496275), vec3(-0.745805, 4.333195, -12.9008045)) <= max(d1, 0.0)) {
             if (0.51709086 * sdfc_box_distance(p, vec3(-14.468111, -0.00019496078, -19.496275), vec3(-9.297805, 4.333195, -12.9008045)) <= max(d1, 0.0)) {
-              vec3 p8 = p - vec3(-10.009, 1.375, -13.788);
+              precise vec3 p8 = p - vec3(-10.009, 1.375, -13.788);
               float d9 = sdfc_ellipsoid(p8, vec3(0.711, 1.375, 0.887));
               d1 = min(d1, d9);
-              vec3 p9 = p - vec3(-13.631, 2.281, -18.3);
+              precise vec3 p9 = p - vec3(-13.631, 2.281, -18.3);
               vec3 p10 = mat3(0.1391731, 0.0, 0.99026805, 0.0, 1.0, 0.0, -0.99026805, 0.0, 0.1391731) * p9;
               float d10 = sdfc_round_box(p10, vec3(1.111, 2.052, 0.689), 0.229);
               d1 = min(d1, d10);
             }
             if (sdfc_box_distance(p, vec3(-6.9851913, -0.00019131001, -19.131193), vec3(-0.74580866, 1.5021914, -13.444808)) <= max(d1, 0.0)) {
-              vec3 p11 = p - vec3(-6.499, 0.751, -13.931);
+              precise vec3 p11 = p - vec3(-6.499, 0.751, -13.931);
               float d11 = sdfc_capped_cylinder(p11, 0.751, 0.486);
               d1 = min(d1, d11);
-              vec3 p12 = p - vec3(-2.088, 0.335, -17.789);
+              precise vec3 p12 = p - vec3(-2.088, 0.335, -17.789);
               float d12 = sdfc_torus(p12, 1.007, 0.335);
               d1 = min(d1, d12);
             }
           }
           if (0.36051044 * sdfc_box_distance(p, vec3(-14.543658, -0.00014543513, -11.81321), vec3(-4.676854, 9.522146, -4.9265223)) <= max(d1, 0.0)) {
             if (0.36051044 * sdfc_box_distance(p, vec3(-14.543658, -0.00014543513, -11.81321), vec3(-8.580593, 5.6421456, -4.9265223)) <= max(d1, 0.0)) {
-              vec3 p13 = p - vec3(-13.583, 2.121, -6.034);
+              precise vec3 p13 = p - vec3(-13.583, 2.121, -6.034);
               vec3 p14 = mat3(0.9848077, 0.0, 0.17364818, 0.0, 1.0, 0.0, -0.17364818, 0.0, 0.9848077) * p13;
               float d13 = sdfc_round_box(p14, vec3(0.802, 1.854, 0.983), 0.267);
               d1 = min(d1, d13);
-              vec3 p15 = p - vec3(-10.017, 2.821, -10.377);
+              precise vec3 p15 = p - vec3(-10.017, 2.821, -10.377);
               vec3 p16 = mat3(0.7547096, 0.0, 0.656059, 0.0, 1.0, 0.0, -0.656059, 0.0, 0.7547096) * p15;
               float d14 = sdfc_ellipsoid(p16, vec3(1.019, 2.821, 1.017));
               d1 = min(d1, d14);
             }
             if (sdfc_box_distance(p, vec3(-6.8821044, -0.00010397, -10.397104), vec3(-4.6768956, 9.522104, -5.633896)) <= max(d1, 0.0)) {
-              vec3 p17 = p - vec3(-5.816, 4.624, -9.659);
+              precise vec3 p17 = p - vec3(-5.816, 4.624, -9.659);
               float d15 = sdfc_round_box(p17, vec3(1.066, 4.379, 0.738), 0.245);
               d1 = min(d1, d15);
-              vec3 p18 = p - vec3(-5.523, 4.761, -6.48);
+              precise vec3 p18 = p - vec3(-5.523, 4.761, -6.48);
               float d16 = sdfc_capped_cone(p18, 4.761, 0.846, 0.279);
               d1 = min(d1, d16);
             }
@@ -166,35 +166,35 @@ float sceneSDF(vec3 p) {
         if (0.7127746 * sdfc_box_distance(p, vec3(-18.863493, -0.00018863304, -3.2811887), vec3(-1.6198113, 8.064189, 6.7837825)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(-18.863493, -0.00018863304, -3.1631887), vec3(-9.066811, 1.2721887, 6.7837825)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(-18.863493, 0.17581137, 4.3922176), vec3(-17.146507, 1.2361887, 6.7837825)) <= max(d1, 0.0)) {
-              vec3 p19 = p - vec3(-18.005, 0.706, 5.588);
+              precise vec3 p19 = p - vec3(-18.005, 0.706, 5.588);
               vec3 p20 = mat3(0.25881904, 0.0, 0.9659258, 0.0, 1.0, 0.0, -0.9659258, 0.0, 0.25881904) * p19;
               float d17 = sdfc_round_box(p20, vec3(1.077, 0.53, 0.6), 0.176);
               d1 = min(d1, d17);
             }
             if (sdfc_box_distance(p, vec3(-18.504698, -0.00018504514, -3.1631851), vec3(-9.066814, 1.2721851, 3.0976977)) <= max(d1, 0.0)) {
-              vec3 p21 = p - vec3(-17.61, 0.636, 2.203);
+              precise vec3 p21 = p - vec3(-17.61, 0.636, 2.203);
               vec3 p22 = mat3(0.6293204, 0.0, 0.777146, 0.0, 1.0, 0.0, -0.777146, 0.0, 0.6293204) * p21;
               float d18 = sdfc_octahedron(p22, 0.636);
               d1 = min(d1, d18);
-              vec3 p23 = p - vec3(-10.024, 0.509, -2.206);
+              precise vec3 p23 = p - vec3(-10.024, 0.509, -2.206);
               float d19 = sdfc_round_box(p23, vec3(0.957, 0.382, 0.957), 0.127);
               d1 = min(d1, d19);
             }
           }
           if (0.7127746 * sdfc_box_distance(p, vec3(-10.478106, -0.00010478, -3.2811048), vec3(-1.6198952, 8.064105, 6.568105)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(-10.478106, -0.00010478, -3.2811048), vec3(-4.914895, 6.884105, 2.607105)) <= max(d1, 0.0)) {
-              vec3 p24 = p - vec3(-6.06, 3.442, -2.136);
+              precise vec3 p24 = p - vec3(-6.06, 3.442, -2.136);
               float d20 = sdfc_capped_cylinder(p24, 3.442, 1.145);
               d1 = min(d1, d20);
-              vec3 p25 = p - vec3(-9.603, 3.111, 1.732);
+              precise vec3 p25 = p - vec3(-9.603, 3.111, 1.732);
               float d21 = sdfc_capped_cylinder(p25, 3.111, 0.875);
               d1 = min(d1, d21);
             }
             if (0.7127746 * sdfc_box_distance(p, vec3(-6.805081, -8.0640006e-05, 1.5509193), vec3(-1.6199193, 8.064081, 6.568081)) <= max(d1, 0.0)) {
-              vec3 p26 = p - vec3(-2.496, 1.229, 2.43);
+              precise vec3 p26 = p - vec3(-2.496, 1.229, 2.43);
               float d22 = sdfc_ellipsoid(p26, vec3(0.876, 1.229, 0.879));
               d1 = min(d1, d22);
-              vec3 p27 = p - vec3(-5.907, 4.032, 5.67);
+              precise vec3 p27 = p - vec3(-5.907, 4.032, 5.67);
               float d23 = sdfc_capped_cone(p27, 4.032, 0.898, 0.071);
               d1 = min(d1, d23);
             }
@@ -203,37 +203,37 @@ float sceneSDF(vec3 p) {
         if (0.1205962 * sdfc_box_distance(p, vec3(-18.584192, -0.00019184001, 5.104808), vec3(-1.1788081, 7.3801923, 19.184193)) <= max(d1, 0.0)) {
           if (0.1205962 * sdfc_box_distance(p, vec3(-18.584192, -0.00019041002, 9.30481), vec3(-9.363551, 7.380191, 19.041191)) <= max(d1, 0.0)) {
             if (0.1205962 * sdfc_box_distance(p, vec3(-15.125152, -0.00015125002, 9.304849), vec3(-9.36359, 7.3801513, 14.33421)) <= max(d1, 0.0)) {
-              vec3 p28 = p - vec3(-10.399, 3.69, 13.671);
+              precise vec3 p28 = p - vec3(-10.399, 3.69, 13.671);
               vec3 p29 = mat3(0.2419219, 0.0, 0.9702957, 0.0, 1.0, 0.0, -0.9702957, 0.0, 0.2419219) * p28;
               float d24 = sdfc_ellipsoid(p29, vec3(0.445, 3.69, 0.956));
               d1 = min(d1, d24);
-              vec3 p30 = p - vec3(-13.939, 1.659, 10.491);
+              precise vec3 p30 = p - vec3(-13.939, 1.659, 10.491);
               float d25 = sdfc_capped_cylinder(p30, 1.659, 1.186);
               d1 = min(d1, d25);
             }
             if (sdfc_box_distance(p, vec3(-18.584192, -0.00019041, 17.116808), vec3(-13.50281, 3.9561906, 19.041191)) <= max(d1, 0.0)) {
-              vec3 p31 = p - vec3(-14.465, 0.24, 18.079);
+              precise vec3 p31 = p - vec3(-14.465, 0.24, 18.079);
               float d26 = sdfc_torus(p31, 0.722, 0.24);
               d1 = min(d1, d26);
-              vec3 p32 = p - vec3(-17.801, 1.978, 18.169);
+              precise vec3 p32 = p - vec3(-17.801, 1.978, 18.169);
               float d27 = sdfc_capped_cylinder(p32, 1.978, 0.783);
               d1 = min(d1, d27);
             }
           }
           if (sdfc_box_distance(p, vec3(-10.866192, -0.00019184001, 5.104808), vec3(-1.1788081, 5.758192, 19.184193)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(-10.866115, -0.00011367, 5.104886), vec3(-1.1788863, 5.758114, 11.367114)) <= max(d1, 0.0)) {
-              vec3 p33 = p - vec3(-10.123, 2.879, 5.848);
+              precise vec3 p33 = p - vec3(-10.123, 2.879, 5.848);
               float d28 = sdfc_capped_cylinder(p33, 2.879, 0.743);
               d1 = min(d1, d28);
-              vec3 p34 = p - vec3(-2.16, 1.358, 10.386);
+              precise vec3 p34 = p - vec3(-2.16, 1.358, 10.386);
               float d29 = sdfc_capped_cylinder(p34, 1.358, 0.981);
               d1 = min(d1, d29);
             }
             if (sdfc_box_distance(p, vec3(-6.844192, -0.00019184001, 13.290808), vec3(-4.505808, 2.847192, 19.184193)) <= max(d1, 0.0)) {
-              vec3 p35 = p - vec3(-6.187, 1.533, 14.459);
+              precise vec3 p35 = p - vec3(-6.187, 1.533, 14.459);
               float d30 = sdfc_round_box(p35, vec3(0.657, 1.314, 1.168), 0.219);
               d1 = min(d1, d30);
-              vec3 p36 = p - vec3(-5.525, 1.019, 18.165);
+              precise vec3 p36 = p - vec3(-5.525, 1.019, 18.165);
               float d31 = sdfc_octahedron(p36, 1.019);
               d1 = min(d1, d31);
             }
@@ -246,34 +246,34 @@ float sceneSDF(vec3 p) {
         if (sdfc_box_distance(p, vec3(0.5098108, -0.00018915001, -18.91519), vec3(10.52119, 9.140189, -1.2788107)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(0.5098108, -0.00018915001, -18.91519), vec3(10.52119, 3.5261893, -16.66681)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(0.5098108, -0.00018915001, -18.91519), vec3(2.7581892, 2.3841894, -16.66681)) <= max(d1, 0.0)) {
-              vec3 p37 = p - vec3(1.634, 1.192, -17.791);
+              precise vec3 p37 = p - vec3(1.634, 1.192, -17.791);
               float d32 = sdfc_capped_cylinder(p37, 1.192, 1.124);
               d1 = min(d1, d32);
             }
             if (sdfc_box_distance(p, vec3(4.725813, -0.00018689001, -18.689188), vec3(10.521188, 3.526187, -17.100813)) <= max(d1, 0.0)) {
-              vec3 p38 = p - vec3(5.52, 0.794, -17.895);
+              precise vec3 p38 = p - vec3(5.52, 0.794, -17.895);
               float d33 = sdfc_sphere(p38, 0.794);
               d1 = min(d1, d33);
-              vec3 p39 = p - vec3(10.285, 1.763, -17.612);
+              precise vec3 p39 = p - vec3(10.285, 1.763, -17.612);
               float d34 = sdfc_capsule(p39, vec3(0.0, -1.527, 0.0), vec3(0.0, 1.527, 0.0), 0.236);
               d1 = min(d1, d34);
             }
           }
           if (sdfc_box_distance(p, vec3(1.285964, -0.00015061148, -15.061298), vec3(6.945151, 9.140151, -1.2788494)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(1.285964, -0.00015061148, -15.061298), vec3(6.870151, 6.5851507, -9.230849)) <= max(d1, 0.0)) {
-              vec3 p40 = p - vec3(1.661, 0.651, -14.394);
+              precise vec3 p40 = p - vec3(1.661, 0.651, -14.394);
               vec3 p41 = mat3(0.34202015, 0.9396926, 0.0, 0.0, 0.0, -1.0, -0.9396926, 0.34202015, 0.0) * p40;
               float d35 = sdfc_torus(p41, 0.489, 0.162);
               d1 = min(d1, d35);
-              vec3 p42 = p - vec3(6.176, 3.408, -10.039);
+              precise vec3 p42 = p - vec3(6.176, 3.408, -10.039);
               float d36 = sdfc_round_box(p42, vec3(0.694, 3.177, 0.808), 0.231);
               d1 = min(d1, d36);
             }
             if (sdfc_box_distance(p, vec3(5.0469084, -9.1400005e-05, -7.0280914), vec3(6.9450917, 9.140092, -1.2789085)) <= max(d1, 0.0)) {
-              vec3 p43 = p - vec3(6.154, 4.635, -6.281);
+              precise vec3 p43 = p - vec3(6.154, 4.635, -6.281);
               float d37 = sdfc_round_box(p43, vec3(0.392, 4.505, 0.747), 0.13);
               d1 = min(d1, d37);
-              vec3 p44 = p - vec3(5.996, 3.736, -2.228);
+              precise vec3 p44 = p - vec3(5.996, 3.736, -2.228);
               float d38 = sdfc_capped_cylinder(p44, 3.736, 0.949);
               d1 = min(d1, d38);
             }
@@ -282,36 +282,36 @@ float sceneSDF(vec3 p) {
         if (sdfc_box_distance(p, vec3(9.636805, -0.00019479, -18.894196), vec3(19.479197, 6.162195, -1.3528051)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(9.63681, -0.00018898, -18.89419), vec3(18.89819, 6.162189, -9.580811)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(12.85881, -0.00018898, -18.89419), vec3(18.89819, 3.674189, -16.92681)) <= max(d1, 0.0)) {
-              vec3 p45 = p - vec3(13.671, 1.735, -18.082);
+              precise vec3 p45 = p - vec3(13.671, 1.735, -18.082);
               float d39 = sdfc_capped_cylinder(p45, 1.735, 0.812);
               d1 = min(d1, d39);
-              vec3 p46 = p - vec3(18.11, 1.837, -17.715);
+              precise vec3 p46 = p - vec3(18.11, 1.837, -17.715);
               float d40 = sdfc_capped_cylinder(p46, 1.837, 0.788);
               d1 = min(d1, d40);
             }
             if (sdfc_box_distance(p, vec3(9.6368475, -0.00015218, -15.218153), vec3(14.393152, 6.1621523, -9.580848)) <= max(d1, 0.0)) {
-              vec3 p47 = p - vec3(13.541, 0.852, -14.366);
+              precise vec3 p47 = p - vec3(13.541, 0.852, -14.366);
               float d41 = sdfc_sphere(p47, 0.852);
               d1 = min(d1, d41);
-              vec3 p48 = p - vec3(10.472, 3.081, -10.416);
+              precise vec3 p48 = p - vec3(10.472, 3.081, -10.416);
               float d42 = sdfc_capped_cylinder(p48, 3.081, 0.835);
               d1 = min(d1, d42);
             }
           }
           if (sdfc_box_distance(p, vec3(12.717805, -0.00019479, -10.597196), vec3(19.479197, 3.929195, -1.3528051)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(12.717811, -0.00018861, -10.597189), vec3(18.861189, 1.8061887, -8.544811)) <= max(d1, 0.0)) {
-              vec3 p49 = p - vec3(13.744, 0.893, -9.571);
+              precise vec3 p49 = p - vec3(13.744, 0.893, -9.571);
               float d43 = sdfc_capped_cone(p49, 0.893, 1.026, 0.112);
               d1 = min(d1, d43);
-              vec3 p50 = p - vec3(17.958, 0.903, -9.544);
+              precise vec3 p50 = p - vec3(17.958, 0.903, -9.544);
               float d44 = sdfc_octahedron(p50, 0.903);
               d1 = min(d1, d44);
             }
             if (sdfc_box_distance(p, vec3(16.771805, -0.00019479, -6.332195), vec3(19.479197, 3.929195, -1.3528051)) <= max(d1, 0.0)) {
-              vec3 p51 = p - vec3(18.381, 2.038, -5.889);
+              precise vec3 p51 = p - vec3(18.381, 2.038, -5.889);
               float d45 = sdfc_round_box(p51, vec3(1.098, 1.891, 0.443), 0.147);
               d1 = min(d1, d45);
-              vec3 p52 = p - vec3(17.903, 1.131, -2.484);
+              precise vec3 p52 = p - vec3(17.903, 1.131, -2.484);
               float d46 = sdfc_octahedron(p52, 1.131);
               d1 = min(d1, d46);
             }
@@ -322,33 +322,33 @@ float sceneSDF(vec3 p) {
         if (sdfc_box_distance(p, vec3(-2.3671513, -0.00015114, -2.5401514), vec3(15.114152, 11.068151, 6.671151)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(-2.3671148, -0.00011475, -2.4951148), vec3(11.475115, 11.068115, 3.157115)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(-2.3671107, -0.000110680005, -2.4951108), vec3(-1.5008893, 11.068111, -1.6288892)) <= max(d1, 0.0)) {
-              vec3 p53 = p - vec3(-1.934, 5.534, -2.062);
+              precise vec3 p53 = p - vec3(-1.934, 5.534, -2.062);
               float d47 = sdfc_capped_cone(p53, 5.534, 0.433, 0.073);
               d1 = min(d1, d47);
             }
             if (sdfc_box_distance(p, vec3(4.545885, -0.00011475, 0.6288852), vec3(11.475115, 10.530115, 3.157115)) <= max(d1, 0.0)) {
-              vec3 p54 = p - vec3(5.559, 5.265, 2.142);
+              precise vec3 p54 = p - vec3(5.559, 5.265, 2.142);
               float d48 = sdfc_capped_cylinder(p54, 5.265, 1.013);
               d1 = min(d1, d48);
-              vec3 p55 = p - vec3(10.211, 2.531, 1.893);
+              precise vec3 p55 = p - vec3(10.211, 2.531, 1.893);
               float d49 = sdfc_capped_cylinder(p55, 2.531, 1.264);
               d1 = min(d1, d49);
             }
           }
           if (sdfc_box_distance(p, vec3(9.2548485, -0.00015114, -2.5401514), vec3(15.114152, 9.358151, 6.671151)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(13.375849, -0.00015114, -2.5401514), vec3(15.114152, 5.4621515, 2.9641511)) <= max(d1, 0.0)) {
-              vec3 p56 = p - vec3(14.245, 0.869, 2.095);
+              precise vec3 p56 = p - vec3(14.245, 0.869, 2.095);
               float d50 = sdfc_sphere(p56, 0.869);
               d1 = min(d1, d50);
-              vec3 p57 = p - vec3(14.317, 2.731, -1.887);
+              precise vec3 p57 = p - vec3(14.317, 2.731, -1.887);
               float d51 = sdfc_capped_cylinder(p57, 2.731, 0.653);
               d1 = min(d1, d51);
             }
             if (sdfc_box_distance(p, vec3(9.254857, -0.00014253001, 5.109857), vec3(14.253143, 9.358143, 6.6711426)) <= max(d1, 0.0)) {
-              vec3 p58 = p - vec3(13.82, 4.679, 5.543);
+              precise vec3 p58 = p - vec3(13.82, 4.679, 5.543);
               float d52 = sdfc_capsule(p58, vec3(0.0, -4.246, 0.0), vec3(0.0, 4.246, 0.0), 0.433);
               d1 = min(d1, d52);
-              vec3 p59 = p - vec3(10.307, 3.69, 6.118);
+              precise vec3 p59 = p - vec3(10.307, 3.69, 6.118);
               float d53 = sdfc_round_box(p59, vec3(1.052, 3.506, 0.553), 0.184);
               d1 = min(d1, d53);
             }
@@ -357,38 +357,38 @@ float sceneSDF(vec3 p) {
         if (0.3232538 * sdfc_box_distance(p, vec3(0.39280546, -0.00019453991, 5.075805), vec3(19.281195, 4.6961946, 19.454185)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(0.39284804, -0.00015193001, 5.0758476), vec3(7.0561523, 2.410152, 15.193152)) <= max(d1, 0.0)) {
             if (sdfc_box_distance(p, vec3(1.0725113, -7.486001e-05, 5.075925), vec3(7.056075, 2.410075, 7.486075)) <= max(d1, 0.0)) {
-              vec3 p60 = p - vec3(5.851, 1.205, 6.281);
+              precise vec3 p60 = p - vec3(5.851, 1.205, 6.281);
               float d54 = sdfc_octahedron(p60, 1.205);
               d1 = min(d1, d54);
-              vec3 p61 = p - vec3(1.913, 0.6, 6.356);
+              precise vec3 p61 = p - vec3(1.913, 0.6, 6.356);
               vec3 p62 = mat3(0.9563047, 0.0, 0.2923717, 0.0, 1.0, 0.0, -0.2923717, 0.0, 0.9563047) * p61;
               float d55 = sdfc_round_box(p62, vec3(0.622, 0.45, 0.84), 0.15);
               d1 = min(d1, d55);
             }
             if (sdfc_box_distance(p, vec3(0.39284804, -0.00015193001, 8.575848), vec3(3.148152, 2.370152, 15.193152)) <= max(d1, 0.0)) {
-              vec3 p63 = p - vec3(1.578, 1.185, 9.761);
+              precise vec3 p63 = p - vec3(1.578, 1.185, 9.761);
               float d56 = sdfc_octahedron(p63, 1.185);
               d1 = min(d1, d56);
-              vec3 p64 = p - vec3(1.85, 0.324, 13.895);
+              precise vec3 p64 = p - vec3(1.85, 0.324, 13.895);
               float d57 = sdfc_torus(p64, 0.974, 0.324);
               d1 = min(d1, d57);
             }
           }
           if (0.3232538 * sdfc_box_distance(p, vec3(5.7248054, -0.00019453991, 9.420805), vec3(19.281195, 4.6961946, 19.454185)) <= max(d1, 0.0)) {
             if (0.3232538 * sdfc_box_distance(p, vec3(5.7248054, -0.00019453991, 14.036805), vec3(11.246291, 4.6961946, 19.454185)) <= max(d1, 0.0)) {
-              vec3 p65 = p - vec3(6.175, 0.45, 14.487);
+              precise vec3 p65 = p - vec3(6.175, 0.45, 14.487);
               float d58 = sdfc_sphere(p65, 0.45);
               d1 = min(d1, d58);
-              vec3 p66 = p - vec3(10.009, 2.348, 18.205);
+              precise vec3 p66 = p - vec3(10.009, 2.348, 18.205);
               vec3 p67 = mat3(0.6819984, 0.0, 0.7313537, 0.0, 1.0, 0.0, -0.7313537, 0.0, 0.6819984) * p66;
               float d59 = sdfc_ellipsoid(p67, vec3(1.0, 2.348, 0.759));
               d1 = min(d1, d59);
             }
             if (sdfc_box_distance(p, vec3(16.842806, -0.00019281001, 9.420807), vec3(19.281195, 2.4381928, 15.052194)) <= max(d1, 0.0)) {
-              vec3 p68 = p - vec3(18.062, 1.219, 13.833);
+              precise vec3 p68 = p - vec3(18.062, 1.219, 13.833);
               float d60 = sdfc_sphere(p68, 1.219);
               d1 = min(d1, d60);
-              vec3 p69 = p - vec3(18.088, 0.517, 9.938);
+              precise vec3 p69 = p - vec3(18.088, 0.517, 9.938);
               float d61 = sdfc_sphere(p69, 0.517);
               d1 = min(d1, d61);
             }
@@ -406,7 +406,7 @@ float sceneSDF(vec3 p) {
         vec4 row0 = sdfc_table_texel(0 + r0 * 2);
         vec4 row1 = sdfc_table_texel(0 + r0 * 2 + 1);
         vec3 p70 = p;
-        vec3 p71 = p70 - row0.xyz;
+        precise vec3 p71 = p70 - row0.xyz;
         float d62 = sdfc_box(p71, vec3(row0.w, row1.x, row1.y));
         d1 = min(d1, d62);
       }
@@ -424,7 +424,7 @@ float sceneSDF(vec3 p) {
         vec4 row4 = sdfc_table_texel(92 + r1 * 4 + 2);
         vec4 row5 = sdfc_table_texel(92 + r1 * 4 + 3);
         vec3 p72 = p;
-        vec3 p73 = p72 - row2.xyz;
+        precise vec3 p73 = p72 - row2.xyz;
         vec3 p74 = mat3(row2.w, row3.x, row3.y, row3.z, row3.w, row4.x, row4.y, row4.z, row4.w) * p73;
         float d63 = sdfc_box(p74, row5.xyz);
         d1 = min(d1, d63);

@@ -71,14 +71,14 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(-4.2, 0.3, 0.0);
+  precise vec3 p0 = p - vec3(-4.2, 0.3, 0.0);
   vec3 p1 = clamp(p0 / vec3(0.6, 1.3, 0.6), -3.4028235e38, 3.4028235e38);
   float d0 = sdfc_sphere(p1, 1.0);
   float d1 = clamp(d0 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z)), -3.4028235e38, 3.4028235e38);
   float d2 = d1;
   if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.7500175, 1e+30)) <= max(d2, 0.0)) {
     if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.2300124, 1e+30)) <= max(d2, 0.0)) {
-      vec3 p2 = p - vec3(-1.4, 0.2, 0.0);
+      precise vec3 p2 = p - vec3(-1.4, 0.2, 0.0);
       float d3 = sdfc_sphere(p2, 0.95);
       float d4 = d3 + sdfc_displacement(p2, 0.08, 6.0);
       d2 = min(d2, d4);
@@ -86,13 +86,13 @@ float sceneSDF(vec3 p) {
       d2 = min(d2, d5);
     }
     if (sdfc_box_distance(p, vec3(0.8168506, -1.1166067, -0.5831494), vec3(5.416607, 1.7500542, 0.5831494)) <= max(d2, 0.0)) {
-      vec3 p3 = p - vec3(1.4, 0.4, 0.0);
+      precise vec3 p3 = p - vec3(1.4, 0.4, 0.0);
       vec4 t0 = sdfc_twist(p3, u_twist_rate, 0.75);
       vec3 p4 = t0.xyz;
       float d6 = sdfc_box(p4, vec3(0.5, 1.35, 0.3));
       float d7 = clamp(d6 + t0.w, -3.4028235e38, 3.4028235e38);
       d2 = min(d2, d7);
-      vec3 p5 = p - vec3(4.2, 0.1, 0.0);
+      precise vec3 p5 = p - vec3(4.2, 0.1, 0.0);
       vec4 t1 = sdfc_bend(p5, u_bend_rate, 1.4);
       vec3 p6 = t1.xyz;
       float d8 = sdfc_round_box(p6, vec3(1.2, 0.2, 0.3), 0.08);
@@ -103,19 +103,19 @@ float sceneSDF(vec3 p) {
   return d2;
 }
 vec3 sceneColor(vec3 p) {
-  vec3 p7 = p - vec3(-4.2, 0.3, 0.0);
+  precise vec3 p7 = p - vec3(-4.2, 0.3, 0.0);
   vec3 p8 = clamp(p7 / vec3(0.6, 1.3, 0.6), -3.4028235e38, 3.4028235e38);
   float d10 = sdfc_sphere(p8, 1.0);
   float d11 = clamp(d10 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z)), -3.4028235e38, 3.4028235e38);
-  vec3 p9 = p - vec3(-1.4, 0.2, 0.0);
+  precise vec3 p9 = p - vec3(-1.4, 0.2, 0.0);
   float d12 = sdfc_sphere(p9, 0.95);
   float d13 = d12 + sdfc_displacement(p9, 0.08, 6.0);
-  vec3 p10 = p - vec3(1.4, 0.4, 0.0);
+  precise vec3 p10 = p - vec3(1.4, 0.4, 0.0);
   vec4 t2 = sdfc_twist(p10, u_twist_rate, 0.75);
   vec3 p11 = t2.xyz;
   float d14 = sdfc_box(p11, vec3(0.5, 1.35, 0.3));
   float d15 = clamp(d14 + t2.w, -3.4028235e38, 3.4028235e38);
-  vec3 p12 = p - vec3(4.2, 0.1, 0.0);
+  precise vec3 p12 = p - vec3(4.2, 0.1, 0.0);
   vec4 t3 = sdfc_bend(p12, u_bend_rate, 1.4);
   vec3 p13 = t3.xyz;
   float d16 = sdfc_round_box(p13, vec3(1.2, 0.2, 0.3), 0.08);

@@ -22,7 +22,7 @@ vec3 sdfc_repeat(vec3 p, vec3 c) {
   return vec3(sdfc_repeat_axis(p.x, c.x), sdfc_repeat_axis(p.y, c.y), sdfc_repeat_axis(p.z, c.z));
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(0.0, 4.0, 0.0);
+  precise vec3 p0 = p - vec3(0.0, 4.0, 0.0);
   float d0 = sdfc_box(p0, vec3(4.0));
   vec3 p1 = sdfc_repeat(p, vec3(4.0));
   float d1 = sdfc_box(p1, vec3(1.0));

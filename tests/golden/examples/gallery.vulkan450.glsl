@@ -242,7 +242,7 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(0.0, -0.8, -6.2);
+  precise vec3 p0 = p - vec3(0.0, -0.8, -6.2);
   vec3 p1 = mat3(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0) * p0;
   float d0 = sdfc_infinite_cylinder(p1, 0.2);
   float d1 = d0;
@@ -251,30 +251,30 @@ float sceneSDF(vec3 p) {
       if (sdfc_box_distance(p, vec3(-7.400074, -1.000074, -4.800074), vec3(-0.49992597, 0.900074, -0.64992595)) <= max(d1, 0.0)) {
         if (sdfc_box_distance(p, vec3(-7.400074, -1.000074, -4.800074), vec3(-3.149926, 0.900074, -1.149926)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(-4.650047, -1.0000466, -4.650047), vec3(-3.1499534, 0.50004655, -3.1499534)) <= max(d1, 0.0)) {
-            vec3 p2 = p - vec3(-3.9, -0.25, -3.9);
+            precise vec3 p2 = p - vec3(-3.9, -0.25, -3.9);
             float d2 = sdfc_box(p2, vec3(0.75));
             d1 = min(d1, d2);
           }
           if (sdfc_box_distance(p, vec3(-7.400074, -1.000074, -4.800074), vec3(-5.599926, 0.900074, -1.149926)) <= max(d1, 0.0)) {
-            vec3 p3 = p - vec3(-6.5, -0.1, -3.9);
+            precise vec3 p3 = p - vec3(-6.5, -0.1, -3.9);
             float d3 = sdfc_sphere(p3, 0.9);
             d1 = min(d1, d3);
-            vec3 p4 = p - vec3(-6.5, -0.05, -1.3);
+            precise vec3 p4 = p - vec3(-6.5, -0.05, -1.3);
             float d4 = sdfc_link(p4, 0.35, 0.45, 0.15);
             d1 = min(d1, d4);
           }
         }
         if (sdfc_box_distance(p, vec3(-4.3000474, -1.0000471, -4.700047), vec3(-0.49995297, 0.900047, -0.64995295)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(-4.300043, -1.000043, -1.7000431), vec3(-3.4999568, 0.900043, -0.89995694)) <= max(d1, 0.0)) {
-            vec3 p5 = p - vec3(-3.9, -0.05, -1.3);
+            precise vec3 p5 = p - vec3(-3.9, -0.05, -1.3);
             float d5 = sdfc_capsule(p5, vec3(0.0, -0.55, 0.0), vec3(0.0, 0.55, 0.0), 0.4);
             d1 = min(d1, d5);
           }
           if (sdfc_box_distance(p, vec3(-2.100047, -1.0000471, -4.700047), vec3(-0.49995297, 0.700047, -0.64995295)) <= max(d1, 0.0)) {
-            vec3 p6 = p - vec3(-1.3, -0.2, -3.9);
+            precise vec3 p6 = p - vec3(-1.3, -0.2, -3.9);
             float d6 = sdfc_round_box(p6, vec3(0.8), 0.2);
             d1 = min(d1, d6);
-            vec3 p7 = p - vec3(-1.3, -0.15, -1.3);
+            precise vec3 p7 = p - vec3(-1.3, -0.15, -1.3);
             float d7 = sdfc_capped_cylinder(p7, 0.85, 0.65);
             d1 = min(d1, d7);
           }
@@ -283,30 +283,30 @@ float sceneSDF(vec3 p) {
       if (0.57894737 * sdfc_box_distance(p, vec3(-7.4500747, -1.0000745, 0.29992548), vec3(1.0000745, 1.0000745, 4.8600745)) <= max(d1, 0.0)) {
         if (0.57894737 * sdfc_box_distance(p, vec3(-7.4500747, -1.0000745, 0.29992548), vec3(-2.8999255, 1.0000745, 4.8600745)) <= max(d1, 0.0)) {
           if (0.57894737 * sdfc_box_distance(p, vec3(-7.4500747, -1.0000745, 0.59992546), vec3(-5.5499253, 0.10007451, 2.0000746)) <= max(d1, 0.0)) {
-            vec3 p8 = p - vec3(-6.5, -0.45, 1.3);
+            precise vec3 p8 = p - vec3(-6.5, -0.45, 1.3);
             float d8 = sdfc_ellipsoid(p8, vec3(0.95, 0.55, 0.7));
             d1 = min(d1, d8);
           }
           if (sdfc_box_distance(p, vec3(-6.160062, -1.0000616, 0.29993838), vec3(-2.8999383, 1.0000616, 4.8600616)) <= max(d1, 0.0)) {
-            vec3 p9 = p - vec3(-5.2, -0.04, 3.9);
+            precise vec3 p9 = p - vec3(-5.2, -0.04, 3.9);
             float d9 = sdfc_cut_hollow_sphere(p9, 0.9, 0.35, 0.06);
             d1 = min(d1, d9);
-            vec3 p10 = p - vec3(-3.9, 0.0, 1.3);
+            precise vec3 p10 = p - vec3(-3.9, 0.0, 1.3);
             float d10 = sdfc_octahedron(p10, 1.0);
             d1 = min(d1, d10);
           }
         }
         if (sdfc_box_distance(p, vec3(-3.400047, -1.0000471, 0.49166256), vec3(1.0000471, 0.700047, 4.700047)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(-3.400047, -1.0000471, 3.099953), vec3(-1.799953, 0.700047, 4.700047)) <= max(d1, 0.0)) {
-            vec3 p11 = p - vec3(-2.6, -0.15, 3.9);
+            precise vec3 p11 = p - vec3(-2.6, -0.15, 3.9);
             float d11 = sdfc_pyramid(p11, 0.8, 1.7);
             d1 = min(d1, d11);
           }
           if (sdfc_box_distance(p, vec3(-2.108336, -1.0000455, 0.49166405), vec3(1.0000455, 0.7000455, 4.550046)) <= max(d1, 0.0)) {
-            vec3 p12 = p - vec3(-1.3, -0.15, 1.3);
+            precise vec3 p12 = p - vec3(-1.3, -0.15, 1.3);
             float d12 = sdfc_hex_prism(p12, 0.7, 0.85);
             d1 = min(d1, d12);
-            vec3 p13 = p - vec3(0.0, -0.85, 3.9);
+            precise vec3 p13 = p - vec3(0.0, -0.85, 3.9);
             float d13 = sdfc_rhombus(p13, 0.9, 0.55, 0.15, 0.1);
             d1 = min(d1, d13);
           }
@@ -317,15 +317,15 @@ float sceneSDF(vec3 p) {
       if (sdfc_box_distance(p, vec3(0.4999255, -1.0410999, -4.7000747), vec3(7.4500747, 0.94109994, -0.4999255)) <= max(d1, 0.0)) {
         if (sdfc_box_distance(p, vec3(0.49995098, -1.0410745, -4.7000494), vec3(4.900049, 0.94107443, -0.59995097)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(0.49995297, -1.0000471, -4.700047), vec3(2.100047, 0.60004705, -3.099953)) <= max(d1, 0.0)) {
-            vec3 p14 = p - vec3(1.3, -0.2, -3.9);
+            precise vec3 p14 = p - vec3(1.3, -0.2, -3.9);
             float d14 = sdfc_box_frame(p14, vec3(0.8), 0.07);
             d1 = min(d1, d14);
           }
           if (sdfc_box_distance(p, vec3(0.59995097, -1.0410745, -4.6165557), vec3(4.900049, 0.94107443, -0.59995097)) <= max(d1, 0.0)) {
-            vec3 p15 = p - vec3(1.3, -0.15, -1.3);
+            precise vec3 p15 = p - vec3(1.3, -0.15, -1.3);
             float d15 = sdfc_rounded_cylinder(p15, 0.85, 0.7, 0.25);
             d1 = min(d1, d15);
-            vec3 p16 = p - vec3(3.9, -0.05, -3.9);
+            precise vec3 p16 = p - vec3(3.9, -0.05, -3.9);
             vec3 p17 = mat3(1.0, 0.0, 0.0, 0.0, 0.5, -0.8660254, 0.0, 0.8660254, 0.5) * p16;
             float d16 = sdfc_torus(p17, 0.75, 0.25);
             d1 = min(d1, d16);
@@ -333,16 +333,16 @@ float sceneSDF(vec3 p) {
         }
         if (sdfc_box_distance(p, vec3(3.0999253, -1.0000745, -4.54828), vec3(7.4500747, 0.8727987, -0.4999255)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(3.099953, -1.0000471, -2.100047), vec3(4.700047, 0.700047, -0.49995297)) <= max(d1, 0.0)) {
-            vec3 p18 = p - vec3(3.9, -0.15, -1.3);
+            precise vec3 p18 = p - vec3(3.9, -0.15, -1.3);
             float d17 = sdfc_capped_cone(p18, 0.85, 0.8, 0.25);
             d1 = min(d1, d17);
           }
           if (sdfc_box_distance(p, vec3(5.5499253, -1.0000745, -4.54828), vec3(7.4500747, 0.8727987, -0.6999255)) <= max(d1, 0.0)) {
-            vec3 p19 = p - vec3(6.5, -0.05, -3.9);
+            precise vec3 p19 = p - vec3(6.5, -0.05, -3.9);
             vec3 p20 = mat3(1.0, 0.0, 0.0, 0.0, 0.5, -0.8660254, 0.0, 0.8660254, 0.5) * p19;
             float d18 = sdfc_capped_torus(p20, 0.75, 0.2, vec3(0.81915206, -0.57357645, 0.0));
             d1 = min(d1, d18);
-            vec3 p21 = p - vec3(6.5, 0.05, -1.3);
+            precise vec3 p21 = p - vec3(6.5, 0.05, -1.3);
             float d19 = sdfc_round_cone(p21, 0.6, 0.25, 0.45);
             d1 = min(d1, d19);
           }
@@ -355,25 +355,25 @@ float sceneSDF(vec3 p) {
             d1 = min(d1, d20);
           }
           if (sdfc_box_distance(p, vec3(0.5422764, -2.000049, 0.5422764), vec3(3.600049, 0.70004904, 4.900049)) <= max(d1, 0.0)) {
-            vec3 p22 = p - vec3(1.3, -0.15, 1.3);
+            precise vec3 p22 = p - vec3(1.3, -0.15, 1.3);
             float d21 = sdfc_octagon_prism(p22, 0.7, 0.85);
             d1 = min(d1, d21);
-            vec3 p23 = p - vec3(2.6, -1.0, 3.9);
+            precise vec3 p23 = p - vec3(2.6, -1.0, 3.9);
             float d22 = sdfc_solid_angle(p23, 1.0, vec3(0.57357645, 0.81915206, 0.0));
             d1 = min(d1, d22);
           }
         }
         if (0.44 * sdfc_box_distance(p, vec3(2.9999259, -1.000074, 0.39992598), vec3(7.400074, 0.80007404, 3.9500742)) <= max(d1, 0.0)) {
           if (0.44 * sdfc_box_distance(p, vec3(2.9999518, -1.000048, 0.399952), vec3(4.8000484, 0.700048, 2.2000482)) <= max(d1, 0.0)) {
-            vec3 p24 = p - vec3(3.9, -0.15, 1.3);
+            precise vec3 p24 = p - vec3(3.9, -0.15, 1.3);
             float d23 = sdfc_tri_prism(p24, 0.9, 0.85);
             d1 = min(d1, d23);
           }
           if (sdfc_box_distance(p, vec3(4.299926, -1.000074, 0.39992598), vec3(7.400074, 0.80007404, 3.9500742)) <= max(d1, 0.0)) {
-            vec3 p25 = p - vec3(5.2, -0.15, 3.9);
+            precise vec3 p25 = p - vec3(5.2, -0.15, 3.9);
             float d24 = sdfc_triangle(p25, vec3(-0.85, -0.75, 0.0), vec3(0.85, -0.75, 0.0), vec3(0.0, 0.85, 0.0), 0.05);
             d1 = min(d1, d24);
-            vec3 p26 = p - vec3(6.5, -0.1, 1.3);
+            precise vec3 p26 = p - vec3(6.5, -0.1, 1.3);
             float d25 = sdfc_cut_sphere(p26, 0.9, 0.35);
             d1 = min(d1, d25);
           }
@@ -384,55 +384,55 @@ float sceneSDF(vec3 p) {
   return d1;
 }
 vec3 sceneColor(vec3 p) {
-  vec3 p27 = p - vec3(-6.5, -0.1, -3.9);
+  precise vec3 p27 = p - vec3(-6.5, -0.1, -3.9);
   float d26 = sdfc_sphere(p27, 0.9);
-  vec3 p28 = p - vec3(-3.9, -0.25, -3.9);
+  precise vec3 p28 = p - vec3(-3.9, -0.25, -3.9);
   float d27 = sdfc_box(p28, vec3(0.75));
-  vec3 p29 = p - vec3(-1.3, -0.2, -3.9);
+  precise vec3 p29 = p - vec3(-1.3, -0.2, -3.9);
   float d28 = sdfc_round_box(p29, vec3(0.8), 0.2);
-  vec3 p30 = p - vec3(1.3, -0.2, -3.9);
+  precise vec3 p30 = p - vec3(1.3, -0.2, -3.9);
   float d29 = sdfc_box_frame(p30, vec3(0.8), 0.07);
-  vec3 p31 = p - vec3(3.9, -0.05, -3.9);
+  precise vec3 p31 = p - vec3(3.9, -0.05, -3.9);
   vec3 p32 = mat3(1.0, 0.0, 0.0, 0.0, 0.5, -0.8660254, 0.0, 0.8660254, 0.5) * p31;
   float d30 = sdfc_torus(p32, 0.75, 0.25);
-  vec3 p33 = p - vec3(6.5, -0.05, -3.9);
+  precise vec3 p33 = p - vec3(6.5, -0.05, -3.9);
   vec3 p34 = mat3(1.0, 0.0, 0.0, 0.0, 0.5, -0.8660254, 0.0, 0.8660254, 0.5) * p33;
   float d31 = sdfc_capped_torus(p34, 0.75, 0.2, vec3(0.81915206, -0.57357645, 0.0));
-  vec3 p35 = p - vec3(-6.5, -0.05, -1.3);
+  precise vec3 p35 = p - vec3(-6.5, -0.05, -1.3);
   float d32 = sdfc_link(p35, 0.35, 0.45, 0.15);
-  vec3 p36 = p - vec3(-3.9, -0.05, -1.3);
+  precise vec3 p36 = p - vec3(-3.9, -0.05, -1.3);
   float d33 = sdfc_capsule(p36, vec3(0.0, -0.55, 0.0), vec3(0.0, 0.55, 0.0), 0.4);
-  vec3 p37 = p - vec3(-1.3, -0.15, -1.3);
+  precise vec3 p37 = p - vec3(-1.3, -0.15, -1.3);
   float d34 = sdfc_capped_cylinder(p37, 0.85, 0.65);
-  vec3 p38 = p - vec3(1.3, -0.15, -1.3);
+  precise vec3 p38 = p - vec3(1.3, -0.15, -1.3);
   float d35 = sdfc_rounded_cylinder(p38, 0.85, 0.7, 0.25);
-  vec3 p39 = p - vec3(3.9, -0.15, -1.3);
+  precise vec3 p39 = p - vec3(3.9, -0.15, -1.3);
   float d36 = sdfc_capped_cone(p39, 0.85, 0.8, 0.25);
-  vec3 p40 = p - vec3(6.5, 0.05, -1.3);
+  precise vec3 p40 = p - vec3(6.5, 0.05, -1.3);
   float d37 = sdfc_round_cone(p40, 0.6, 0.25, 0.45);
-  vec3 p41 = p - vec3(-6.5, -0.45, 1.3);
+  precise vec3 p41 = p - vec3(-6.5, -0.45, 1.3);
   float d38 = sdfc_ellipsoid(p41, vec3(0.95, 0.55, 0.7));
-  vec3 p42 = p - vec3(-3.9, 0.0, 1.3);
+  precise vec3 p42 = p - vec3(-3.9, 0.0, 1.3);
   float d39 = sdfc_octahedron(p42, 1.0);
-  vec3 p43 = p - vec3(-1.3, -0.15, 1.3);
+  precise vec3 p43 = p - vec3(-1.3, -0.15, 1.3);
   float d40 = sdfc_hex_prism(p43, 0.7, 0.85);
-  vec3 p44 = p - vec3(1.3, -0.15, 1.3);
+  precise vec3 p44 = p - vec3(1.3, -0.15, 1.3);
   float d41 = sdfc_octagon_prism(p44, 0.7, 0.85);
-  vec3 p45 = p - vec3(3.9, -0.15, 1.3);
+  precise vec3 p45 = p - vec3(3.9, -0.15, 1.3);
   float d42 = sdfc_tri_prism(p45, 0.9, 0.85);
-  vec3 p46 = p - vec3(6.5, -0.1, 1.3);
+  precise vec3 p46 = p - vec3(6.5, -0.1, 1.3);
   float d43 = sdfc_cut_sphere(p46, 0.9, 0.35);
-  vec3 p47 = p - vec3(-5.2, -0.04, 3.9);
+  precise vec3 p47 = p - vec3(-5.2, -0.04, 3.9);
   float d44 = sdfc_cut_hollow_sphere(p47, 0.9, 0.35, 0.06);
-  vec3 p48 = p - vec3(-2.6, -0.15, 3.9);
+  precise vec3 p48 = p - vec3(-2.6, -0.15, 3.9);
   float d45 = sdfc_pyramid(p48, 0.8, 1.7);
-  vec3 p49 = p - vec3(0.0, -0.85, 3.9);
+  precise vec3 p49 = p - vec3(0.0, -0.85, 3.9);
   float d46 = sdfc_rhombus(p49, 0.9, 0.55, 0.15, 0.1);
-  vec3 p50 = p - vec3(2.6, -1.0, 3.9);
+  precise vec3 p50 = p - vec3(2.6, -1.0, 3.9);
   float d47 = sdfc_solid_angle(p50, 1.0, vec3(0.57357645, 0.81915206, 0.0));
-  vec3 p51 = p - vec3(5.2, -0.15, 3.9);
+  precise vec3 p51 = p - vec3(5.2, -0.15, 3.9);
   float d48 = sdfc_triangle(p51, vec3(-0.85, -0.75, 0.0), vec3(0.85, -0.75, 0.0), vec3(0.0, 0.85, 0.0), 0.05);
-  vec3 p52 = p - vec3(0.0, -0.8, -6.2);
+  precise vec3 p52 = p - vec3(0.0, -0.8, -6.2);
   vec3 p53 = mat3(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0) * p52;
   float d49 = sdfc_infinite_cylinder(p53, 0.2);
   float d50 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);

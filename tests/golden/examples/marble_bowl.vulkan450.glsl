@@ -30,9 +30,9 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(0.0, -1.0, 0.0);
+  precise vec3 p0 = p - vec3(0.0, -1.0, 0.0);
   float d0 = sdfc_round_box(p0, vec3(2.8, 1.0, 2.8), 0.1);
-  vec3 p1 = p - vec3(0.0, 1.2, 0.0);
+  precise vec3 p1 = p - vec3(0.0, 1.2, 0.0);
   float d1 = sdfc_sphere(p1, 2.6);
   float d2 = max(d0, -d1);
   float d3 = 1e+30;
@@ -57,9 +57,9 @@ float sceneSDF(vec3 p) {
   return d6;
 }
 vec3 sceneColor(vec3 p) {
-  vec3 p4 = p - vec3(0.0, -1.0, 0.0);
+  precise vec3 p4 = p - vec3(0.0, -1.0, 0.0);
   float d7 = sdfc_round_box(p4, vec3(2.8, 1.0, 2.8), 0.1);
-  vec3 p5 = p - vec3(0.0, 1.2, 0.0);
+  precise vec3 p5 = p - vec3(0.0, 1.2, 0.0);
   float d8 = sdfc_sphere(p5, 2.6);
   float d9 = max(d7, -d8);
   float d10 = 1e+30;

@@ -26,7 +26,7 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(-2.5, 0.0, 0.0);
+  precise vec3 p0 = p - vec3(-2.5, 0.0, 0.0);
   float d0 = sdfc_box(p0, vec3(0.8));
   float d1 = d0;
   if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
@@ -37,7 +37,7 @@ float sceneSDF(vec3 p) {
     if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
       float d3 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
       d1 = min(d1, d3);
-      vec3 p1 = p - vec3(2.5, 0.0, 0.0);
+      precise vec3 p1 = p - vec3(2.5, 0.0, 0.0);
       vec3 p2 = mat3(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0) * p1;
       float d4 = sdfc_torus(p2, 0.8, 0.25);
       d1 = min(d1, d4);

@@ -39,11 +39,11 @@ float sdfc_smin_weight_cubic(float a, float b, float k) {
   return a < b ? 1.0 - w : b < a ? w : 0.5;
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(0.0, 0.3, 0.0);
+  precise vec3 p0 = p - vec3(0.0, 0.3, 0.0);
   float d0 = sdfc_ellipsoid(p0, vec3(0.8, 0.5, 0.8));
   vec3 p1 = vec3(abs(p.x), p.y, abs(p.z));
   float d1 = sdfc_capsule(p1, vec3(0.4, 0.2, 0.4), vec3(1.6, 0.9, 1.6), 0.25);
-  vec3 p2 = p1 - vec3(1.6, 0.9, 1.6);
+  precise vec3 p2 = p1 - vec3(1.6, 0.9, 1.6);
   float d2 = sdfc_sphere(p2, 0.4);
   float d3 = min(d1, d2);
   float d4 = sdfc_smin_cubic(d0, d3, u_blend);
@@ -52,11 +52,11 @@ float sceneSDF(vec3 p) {
   return d6;
 }
 vec3 sceneColor(vec3 p) {
-  vec3 p3 = p - vec3(0.0, 0.3, 0.0);
+  precise vec3 p3 = p - vec3(0.0, 0.3, 0.0);
   float d7 = sdfc_ellipsoid(p3, vec3(0.8, 0.5, 0.8));
   vec3 p4 = vec3(abs(p.x), p.y, abs(p.z));
   float d8 = sdfc_capsule(p4, vec3(0.4, 0.2, 0.4), vec3(1.6, 0.9, 1.6), 0.25);
-  vec3 p5 = p4 - vec3(1.6, 0.9, 1.6);
+  precise vec3 p5 = p4 - vec3(1.6, 0.9, 1.6);
   float d9 = sdfc_sphere(p5, 0.4);
   float d10 = min(d8, d9);
   vec3 c0 = mix(vec3(0.3, 0.55, 0.9), vec3(0.95, 0.7, 0.3), sdfc_smin_weight_cubic(d7, d10, u_blend));
