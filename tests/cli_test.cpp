@@ -350,16 +350,15 @@ TEST_CASE("eval takes only finite float coordinates and exits 2 otherwise") {
 }
 
 TEST_CASE("eval reports a non-finite distance on standard error and exits 3") {
-  // p / 1e-18 overflows a float at |p| = 1e21 (and is fine in double); --no-opt keeps the three
-  // scales, so no rewrite can make it finite.
-  std::string scene = temp_file("tiny_scales.json", R"({"version": 1, "root": {"op": "scale", "factor": 1e-6,
-      "child": {"op": "scale", "factor": 1e-6, "child": {"op": "scale", "factor": 1e-6,
-      "child": {"op": "sphere", "radius": 1}}}}})");
-  auto f = run_sdfc("eval " + scene + " 1e21 0 0 --no-opt");
+  // A capsule from -3e38 to 3e38: b - a overflows a float (and is fine in double), and inf / inf is
+  // NaN. (Tiny nested scales once made inf here; since issue 26 they saturate at the largest float.)
+  std::string scene = temp_file("huge_capsule.json", R"({"version": 1, "root": {"op": "capsule", "a": [-3e38, 0, 0],
+      "b": [3e38, 0, 0], "radius": 1}})");
+  auto f = run_sdfc("eval " + scene + " 0 1 0 --no-opt");
   CHECK(f.exit_code == 3);
   CHECK(f.out.empty());
-  CHECK(f.err.find("internal error: the distance (float) at (1e21, 0, 0) is inf, not a finite number") != std::string::npos);
-  auto d = run_sdfc("eval " + scene + " 1e21 0 0 --no-opt --double");
+  CHECK(f.err.find("internal error: the distance (float) at (0, 1, 0) is nan, not a finite number") != std::string::npos);
+  auto d = run_sdfc("eval " + scene + " 0 1 0 --no-opt --double");
   CHECK(d.exit_code == 0);
   CHECK(std::isfinite(std::stod(d.out)));
 }

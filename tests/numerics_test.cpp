@@ -490,8 +490,10 @@ std::vector<glm::dvec3> far_points() {
         p[a] = sign * m;
         pts.push_back(p);
       }
-    pts.push_back({m, -m, m});
-    pts.push_back({-m, m, -m});
+    for (double sign : {1.0, -1.0}) {
+      pts.push_back({sign * m, sign * m, sign * m});
+      pts.push_back({sign * m, -sign * m, sign * m});
+    }
   }
   pts.push_back({3e38, -1e30, 6e36});
   pts.push_back({-1e33, 3e38, -3e38});

@@ -260,8 +260,9 @@ Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) con
     // scale 1e-6 at x = 1e33 made p / s = 1e39, and inf - inf inside a child is NaN), exactly as
     // the shader clamps them: where finite, the same bits. The saturated point is the nearest point
     // of the box of floats, no farther than p / s from any surface inside that box (clamping each
-    // coordinate projects onto the box), so s times the child's value there never overestimates;
-    // a value past the largest float is the largest float, below it (spec/nodes.md, `scale`).
+    // coordinate projects onto the box), so s times the child's value there never overestimates (a
+    // stretch's stays within its factor); a value past the largest float is the largest float, below
+    // it (spec/nodes.md, `scale`).
     case KindId::Scale: {
       T s = a0();
       Points q = mapped([&](const vec3& x) { return cpu::vsaturate(x / s); });

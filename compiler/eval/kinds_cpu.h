@@ -116,7 +116,10 @@ template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
   return s * min_(sqrt_(min_(dot(sa, sa), dot(sb, sb))) * lit<T>(0x1p66), largest<T>());  // as sdf_length past the largest float
 }
 
-template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - offset; }
+// dot(p, n) taken of p halved and doubled back (exact: powers of two), so that its partial sums do not
+// overflow at coordinates near the largest float ((3e38, 3e38, -3e38) on the unit diagonal: inf,
+// where the distance is 1.7e38); saturated where the distance itself is past it (issue 26).
+template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return saturate(dot(p * lit<T>(0.5), n) * T(2) - offset); }
 
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1, exact for spheres. (Quilez's sharper
 // k0*(k0-1)/k1 was measured at gradient norms of 1.08 for radii 1:2 and 28 for 1:10 outside the

@@ -468,7 +468,9 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
     case KindId::Capsule: co_return w.dist(call(w, "sdfc_capsule", p, n), id);
     case KindId::CappedCylinder: co_return w.dist(call(w, "sdfc_capped_cylinder", p, n), id);
     case KindId::CappedCone: co_return w.dist(call(w, "sdfc_capped_cone", p, n), id);
-    case KindId::Plane: co_return w.dist("dot(" + p + ", " + w.value(n.args[0]) + ") - " + w.value(n.args[1]), id);
+    // As cpu::plane: p halved and the dot product doubled (exact), so that no partial sum overflows.
+    case KindId::Plane:
+      co_return w.dist(saturated("dot(" + p + " * 0.5, " + w.value(n.args[0]) + ") * 2.0 - " + w.value(n.args[1])), id);
     case KindId::Ellipsoid: co_return w.dist(call(w, "sdfc_ellipsoid", p, n), id);
     case KindId::Octahedron: co_return w.dist(call(w, "sdfc_octahedron", p, n), id);
     case KindId::BoxFrame: co_return w.dist(call(w, "sdfc_box_frame", p, n), id);

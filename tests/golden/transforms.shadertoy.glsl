@@ -89,7 +89,7 @@ float sceneSDF(vec3 p) {
   mat3 v0 = sdfc_rotation_axis_angle(vec3(0.0, 1.0, 0.0), u_spin);
   mat3 v1 = sdfc_rotation_euler(u_tilt);
   vec3 v2 = vec3(u_shift, 1.0, 0.0);
-  float d0 = dot(p, vec3(0.0, 0.70710677, 0.70710677)) - (-3.0);
+  float d0 = clamp(dot(p * 0.5, vec3(0.0, 0.70710677, 0.70710677)) * 2.0 - (-3.0), -3.4028235e38, 3.4028235e38);
   float d1 = d0;
   if (0.59999996 * sdfc_box_distance(p, vec3(-1.145669, -1.3000251, -1.145669), vec3(2.500025, 1.3000251, 1.145669)) <= max(d1, 0.0)) {
     if (sdfc_box_distance(p, vec3(-1.1456554), vec3(1.1456554)) <= max(d1, 0.0)) {

@@ -288,7 +288,7 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
-  float d0 = dot(p, vec3(0.0, 1.0, 0.0)) - 0.0;
+  float d0 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - 0.0, -3.4028235e38, 3.4028235e38);
   float d1 = d0;
   if (0.1205962 * sdfc_box_distance(p, vec3(-18.975197, -0.0001949608, -19.496275), vec3(19.479197, 11.068195, 19.454185)) <= max(d1, 0.0)) {
     if (0.1205962 * sdfc_box_distance(p, vec3(-18.975197, -0.0001949608, -19.496275), vec3(-0.745805, 9.522196, 19.184196)) <= max(d1, 0.0)) {

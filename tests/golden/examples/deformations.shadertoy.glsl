@@ -80,7 +80,7 @@ float sceneSDF(vec3 p) {
       float d3 = sdfc_sphere(p2, 0.95);
       float d4 = d3 + sdfc_displacement(p2, 0.08, 6.0);
       d2 = min(d2, d4);
-      float d5 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
+      float d5 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
       d2 = min(d2, d5);
     }
     if (sdfc_box_distance(p, vec3(0.8168506, -1.1166067, -0.5831494), vec3(5.416607, 1.7500542, 0.5831494)) <= max(d2, 0.0)) {
@@ -118,7 +118,7 @@ vec3 sceneColor(vec3 p) {
   vec3 p13 = t3.xyz;
   float d16 = sdfc_round_box(p13, vec3(1.2, 0.2, 0.3), 0.08);
   float d17 = clamp(d16 + t3.w, -3.4028235e38, 3.4028235e38);
-  float d18 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
+  float d18 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
   float d19 = d11;
   vec3 c0 = vec3(0.9, 0.35, 0.3);
   if (d13 < d19) { d19 = d13; c0 = vec3(0.95, 0.75, 0.3); }

@@ -42,7 +42,7 @@ float sceneSDF(vec3 p) {
   float d9 = sdfc_box(p7, vec3(1.0));
   float d10 = clamp(d9 * 0.125, -3.4028235e38, 3.4028235e38);
   float d11 = max(d8, -d10);
-  float d12 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.1);
+  float d12 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.1), -3.4028235e38, 3.4028235e38);
   float d13 = min(d11, d12);
   return d13;
 }

@@ -351,7 +351,7 @@ float sceneSDF(vec3 p) {
       if (0.44 * sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 0.80001, 1e+30)) <= max(d1, 0.0)) {
         if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 0.70001, 1e+30)) <= max(d1, 0.0)) {
           if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, -0.99999, 1e+30)) <= max(d1, 0.0)) {
-            float d20 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
+            float d20 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
             d1 = min(d1, d20);
           }
           if (sdfc_box_distance(p, vec3(0.5422764, -2.000049, 0.5422764), vec3(3.600049, 0.70004904, 4.900049)) <= max(d1, 0.0)) {
@@ -435,7 +435,7 @@ vec3 sceneColor(vec3 p) {
   vec3 p52 = p - vec3(0.0, -0.8, -6.2);
   vec3 p53 = mat3(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0) * p52;
   float d49 = sdfc_infinite_cylinder(p53, 0.2);
-  float d50 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
+  float d50 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
   float d51 = d26;
   vec3 c0 = vec3(0.9, 0.315, 0.315);
   if (d27 < d51) { d51 = d27; c0 = vec3(0.9, 0.461, 0.315); }

@@ -35,7 +35,7 @@ float sceneSDF(vec3 p) {
       d1 = min(d1, d2);
     }
     if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.0500106, 1e+30)) <= max(d1, 0.0)) {
-      float d3 = dot(p, vec3(0.0, 1.0, 0.0)) - (-1.0);
+      float d3 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
       d1 = min(d1, d3);
       vec3 p1 = p - vec3(2.5, 0.0, 0.0);
       vec3 p2 = mat3(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0) * p1;

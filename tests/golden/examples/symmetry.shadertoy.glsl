@@ -47,7 +47,7 @@ float sceneSDF(vec3 p) {
   float d2 = sdfc_sphere(p2, 0.4);
   float d3 = min(d1, d2);
   float d4 = sdfc_smin_cubic(d0, d3, u_blend);
-  float d5 = dot(p, vec3(0.0, 1.0, 0.0)) - (-0.4);
+  float d5 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-0.4), -3.4028235e38, 3.4028235e38);
   float d6 = min(d4, d5);
   return d6;
 }
@@ -61,7 +61,7 @@ vec3 sceneColor(vec3 p) {
   float d10 = min(d8, d9);
   vec3 c0 = mix(vec3(0.3, 0.55, 0.9), vec3(0.95, 0.7, 0.3), sdfc_smin_weight_cubic(d7, d10, u_blend));
   float d11 = sdfc_smin_cubic(d7, d10, u_blend);
-  float d12 = dot(p, vec3(0.0, 1.0, 0.0)) - (-0.4);
+  float d12 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-0.4), -3.4028235e38, 3.4028235e38);
   float d13 = d11;
   vec3 c1 = c0;
   if (d12 < d13) { d13 = d12; c1 = vec3(0.75, 0.75, 0.72); }
