@@ -2,6 +2,8 @@
 // CPU implementations of each node kind, one function per kind, spelled to match the GLSL helpers in
 // glsl/kinds_glsl.cpp operation for operation (same order of float operations, GLSL built-in
 // semantics), so float results agree to rounding of the built-ins (length, exp2, log2...).
+#include <limits>
+
 #include "eval/math.h"
 
 namespace sdfc::cpu {
@@ -40,18 +42,29 @@ template <typename T> V3<T> vmax(V3<T> v, T m) { return {max_(v.x, m), max_(v.y,
 template <typename T> V2<T> vmax(V2<T> v, T m) { return {max_(v.x, m), max_(v.y, m)}; }
 template <typename T> V3<T> vabs(V3<T> v) { return {abs_(v.x), abs_(v.y), abs_(v.z)}; }
 
+// The largest finite value of T's precision: 3.4028235e38 for float (and the shader), 1.8e308 for
+// double. Where a float result would overflow, it is this instead (issue 26; spec/nodes.md).
+template <typename T> T largest() { return T(std::numeric_limits<typename ScalarOf<T>::type>::max()); }
+// x, or the largest finite value of its sign where x overflowed: the same x wherever it is finite.
+// A coloured distance keeps its colour and margins (the bound is not a surface).
+template <typename T> T saturate(T x) { return clamp_(x, -largest<T>(), largest<T>()); }
+template <typename S> Coloured<S> saturate(Coloured<S> x) { return with_value(x, saturate(x.v)); }
+template <typename T> V3<T> vsaturate(V3<T> v) { return {saturate(v.x), saturate(v.y), saturate(v.z)}; }
+
 // length() that does not overflow: the squares of components beyond about 1.8e19 overflow a float
 // (three nested scale(1e-6) around a unit sphere gave +inf at |p| >= 18.5). At or past 2^62 the
 // vector is scaled by 2^-66 first and the length by 2^66 after: powers of two, so the scaling itself
-// is exact, and below 2^62 the result is length()'s, bit for bit. The twin of the GLSL helper
-// sdfc_length (glsl/kinds_glsl.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
+// is exact, and below 2^62 the result is length()'s, bit for bit. A length past the largest float
+// (|(3e38, 3e38, 0)| = 4.2e38) is the largest float: the nearest float below the length, so a
+// distance made of it still never overestimates (issue 26). The twin of the GLSL helper sdfc_length
+// (glsl/kinds_glsl.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
 template <typename T> T sdf_length(V3<T> v) {
   T l = length(v);
-  return l < lit<T>(0x1p62) ? l : length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66);
+  return l < lit<T>(0x1p62) ? l : min_(length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66), largest<T>());
 }
 template <typename T> T sdf_length(V2<T> v) {
   T l = length(v);
-  return l < lit<T>(0x1p62) ? l : length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66);
+  return l < lit<T>(0x1p62) ? l : min_(length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66), largest<T>());
 }
 
 constexpr double kMinBlend = 1.17549435e-38;  // below this a blend is hard (catalogue.h)
@@ -100,10 +113,13 @@ template <typename T> T capped_cone(V3<T> p, T h, T r1, T r2) {
   T dd = min_(dot(ca, ca), dot(cb, cb));
   if (dd < lit<T>(0x1p124)) return s * sqrt_(dd);
   V2<T> sa = ca * lit<T>(0x1p-66), sb = cb * lit<T>(0x1p-66);
-  return s * (sqrt_(min_(dot(sa, sa), dot(sb, sb))) * lit<T>(0x1p66));
+  return s * min_(sqrt_(min_(dot(sa, sa), dot(sb, sb))) * lit<T>(0x1p66), largest<T>());  // as sdf_length past the largest float
 }
 
-template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return dot(p, n) - offset; }
+// dot(p, n) taken of p halved and doubled back (exact: powers of two), so that its partial sums do not
+// overflow at coordinates near the largest float ((3e38, 3e38, -3e38) on the unit diagonal: inf,
+// where the distance is 1.7e38); saturated where the distance itself is past it (issue 26).
+template <typename T> T plane(V3<T> p, V3<T> n, T offset) { return saturate(dot(p * lit<T>(0.5), n) * T(2) - offset); }
 
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1, exact for spheres. (Quilez's sharper
 // k0*(k0-1)/k1 was measured at gradient norms of 1.08 for radii 1:2 and 28 for 1:10 outside the
@@ -115,14 +131,20 @@ template <typename T> T ellipsoid(V3<T> p, V3<T> r) {
   return sdf_length(p * (V3<T>(m) / r)) - m;
 }
 
+// The plane sum is taken halved (mh = m / 2: every step scaled by a power of two, so the same bits
+// doubled back), so that p.x + p.y + p.z does not overflow at coordinates up to the largest float
+// (3e38 on each axis was inf, where the distance is 5.2e38 and so the largest float, but so was
+// (2e38, 2e38, 0), whose distance 2.3e38 is a float; issue 26). 1.5 p < mh is 3 p < m, exactly.
 template <typename T> T octahedron(V3<T> p, T s) {
   p = vabs(p);
-  T m = p.x + p.y + p.z - s;
+  const T h = lit<T>(0.5);
+  T mh = p.x * h + p.y * h + p.z * h - s * h;
   V3<T> q;
-  if (T(3) * p.x < m) q = p;
-  else if (T(3) * p.y < m) q = V3<T>(p.y, p.z, p.x);
-  else if (T(3) * p.z < m) q = V3<T>(p.z, p.x, p.y);
-  else return m * lit<T>(0.57735026918962573);  // 1/sqrt(3), rounded down in float: never over 1-Lipschitz
+  if (lit<T>(1.5) * p.x < mh) q = p;
+  else if (lit<T>(1.5) * p.y < mh) q = V3<T>(p.y, p.z, p.x);
+  else if (lit<T>(1.5) * p.z < mh) q = V3<T>(p.z, p.x, p.y);
+  // 1/sqrt(3), rounded down in float: never over 1-Lipschitz.
+  else return saturate(mh * lit<T>(0.57735026918962573) * T(2));
   T k = clamp(lit<T>(0.5) * (q.z - q.y + s), T(0), s);
   return sdf_length(V3<T>(q.x, q.y - s + k, q.z - k));
 }
@@ -161,7 +183,10 @@ template <typename T> T hex_prism(V3<T> p, T r, T h) {
 
 template <typename T> T octagon_prism(V3<T> p, T r, T h) {
   const T nx = lit<T>(-0.9238795325112867), nz = lit<T>(0.3826834323650898), tan22 = lit<T>(0.41421356237309503);
-  T x = abs_(p.x), z = abs_(p.z);
+  // At most 2^126 (8.5e37), so that the two reflections stay finite: at x = 3e38 the first made
+  // -inf and inf, and the second inf - inf (issue 26). Clamping projects the point onto a box that
+  // holds the prism (of radius below 7.8e37), so the value at the clamped point is no larger.
+  T x = min_(abs_(p.x), lit<T>(0x1p126)), z = min_(abs_(p.z), lit<T>(0x1p126));
   T f = T(2) * min_(nx * x + nz * z, T(0));
   x = x - f * nx;
   z = z - f * nz;
@@ -173,8 +198,9 @@ template <typename T> T octagon_prism(V3<T> p, T r, T h) {
 }
 
 // 0.8660254 is below sqrt(3) / 2 in float and double: the side planes' normals are at most unit.
+// Saturated: the side plane's sum overflows only where the distance is past the largest float.
 template <typename T> T tri_prism(V3<T> p, T r, T h) {
-  return max_(abs_(p.y) - h, max_(abs_(p.x) * lit<T>(0.8660254) + p.z * lit<T>(0.5), -p.z) - r * lit<T>(0.5));
+  return saturate(max_(abs_(p.y) - h, max_(abs_(p.x) * lit<T>(0.8660254) + p.z * lit<T>(0.5), -p.z) - r * lit<T>(0.5)));
 }
 
 template <typename T> T link(V3<T> p, T le, T r1, T r2) {
@@ -236,8 +262,11 @@ template <typename T> T cut_hollow_sphere(V3<T> p, T r, T h, T t) {
 template <typename T> T pyramid(V3<T> p, T b, T H) {
   T s = T(2) * b;
   T hu = H / s;
-  T px = abs_(p.x) / s, pz = abs_(p.z) / s, py = (p.y + lit<T>(0.5) * H) / s;
-  if (py < T(0)) return sdf_length(V3<T>(max_(px - lit<T>(0.5), T(0)), py, max_(pz - lit<T>(0.5), T(0)))) * s;
+  // The unit-base coordinates saturate at the largest float (a base of 2e-6 made 5e38 of 1e33, and
+  // then inf - inf), which projects the point onto a box that holds the pyramid: the value there is
+  // no larger; so does the result (issue 26). As sdfc_pyramid spells it.
+  T px = saturate(abs_(p.x) / s), pz = saturate(abs_(p.z) / s), py = saturate((p.y + lit<T>(0.5) * H) / s);
+  if (py < T(0)) return saturate(sdf_length(V3<T>(max_(px - lit<T>(0.5), T(0)), py, max_(pz - lit<T>(0.5), T(0)))) * s);
   if (pz > px) {
     T t = px;
     px = pz;
@@ -254,11 +283,15 @@ template <typename T> T pyramid(V3<T> p, T b, T H) {
   T db = sdf_length(V3<T>(m * (qx + lit<T>(0.5) * t), qy - m2 * t, qz));
   T d = min_(qy, -qx * m2 - qy * lit<T>(0.5)) > T(0) ? abs_(qz) : min_(da, db);
   // At or above the base plane: inside where below every face (qz < 0), the nearer of face and base.
-  return (qz < T(0) ? max_(-(d / m), -py) : d / m) * s;
+  return saturate((qz < T(0) ? max_(-(d / m), -py) : d / m) * s);
 }
 
+// x and z at most 2^100 (1.3e30), so that la (la - 2 x) and the side's products stay finite for
+// half diagonals below 2^24 (x = 3e38 made 2 x inf, and 0 * inf or inf - inf NaN; issue 26): the
+// point projected onto a box that holds the rhombus, where the value is no larger. Below 2^100 the
+// value is as before, bit for bit. As sdfc_rhombus spells it.
 template <typename T> T rhombus(V3<T> p, T la, T lb, T h, T ra) {
-  T x = abs_(p.x), z = abs_(p.z);
+  T x = min_(abs_(p.x), lit<T>(0x1p100)), z = min_(abs_(p.z), lit<T>(0x1p100));
   T bb = la * la + lb * lb;
   T f = bb > T(0) ? clamp((la * (la - T(2) * x) - lb * (lb - T(2) * z)) / bb, T(-1), T(1)) : T(0);
   V2<T> e(x - lit<T>(0.5) * la * (T(1) - f), z - lit<T>(0.5) * lb * (T(1) + f));
@@ -296,7 +329,13 @@ template <typename T> T segment_distance(V3<T> p, V3<T> a, V3<T> b) {
 // opposite the longest edge: cross(ba, ac) = cross(cb, ba) = cross(ac, cb), but of two long, nearly
 // parallel edges the product cancels (a corner at 1e6 and two near the origin: a normal 10% off in
 // float, and the inside test failing 34,000 units from any edge; found by the eval fuzzer).
+// The point is first clamped to +-2^100 (1.3e30) per axis, so that no dot product of an edge and
+// p - a corner overflows for corners within 2^24 (corners at 1000 and p = 1e36: dot(pa, ba) past the
+// largest float, inf - inf, NaN; issue 26): projected onto a box that holds the triangle, where the
+// value is no larger. Below 2^100 the value is as before, bit for bit. As sdfc_triangle spells it.
 template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
+  const T big_p = lit<T>(0x1p100);
+  p = V3<T>(clamp_(p.x, -big_p, big_p), clamp_(p.y, -big_p, big_p), clamp_(p.z, -big_p, big_p));
   V3<T> ba = b - a, cb = c - b, ac = a - c;
   T lab = dot(ba, ba), lbc = dot(cb, cb), lca = dot(ac, ac);
   V3<T> nor = lbc >= lab && lbc >= lca ? cross(ba, ac) : lab >= lca ? cross(ac, cb) : cross(cb, ba);
@@ -316,6 +355,22 @@ template <typename T> T triangle(V3<T> p, V3<T> a, V3<T> b, V3<T> c, T t) {
   return min_(min_(segment_distance(p, a, b), segment_distance(p, b, c)), segment_distance(p, c, a)) - t;
 }
 
+// k * x, an angle in radians (or a sine's argument) that grows with a coordinate, with x first
+// clamped to +-h / max(|k|, 1/2), h half the largest value (float: 1.7e38, about 2^127): rate 3600
+// (k = 62.8 per unit) at y = 6e36 made 3.8e38, past the largest float, and sin(inf) is NaN (issue
+// 26). The clamp binds only where |k x| would pass h (to the division's rounding; never for
+// |k| <= 1/2, whose limit is the largest value, nor in double at a float's coordinates); elsewhere the angle is k * x, bit for bit. Where it binds, a
+// float x cannot resolve the phase: one float step of x turns the angle by |k| ulp(x) >= h 2^-24,
+// about 2^103 radians, so every angle is the exact field's at a point within float's own spacing
+// of x (the tolerance walk allows the twist (1 + |q|) (2^-11 + 8 u (1 + a)) for its turn, far past
+// any value there); the turned point, or the sine, is as good as float can make it, and finite.
+// As sdfc_turn_angle spells it.
+template <typename T> T turn_limit(T k) { return largest<T>() * lit<T>(0.5) / max_(abs_(k), lit<T>(0.5)); }
+template <typename T> T turn_angle(T k, T x) {
+  T limit = turn_limit(k);
+  return k * clamp_(x, -limit, limit);
+}
+
 // twist and bend (spec/nodes.md): the point's (a, b) plane first pulled in to the disc of `radius`
 // (`excess`: by how much, added to the child's value), then turned by -rate * t degrees, t the
 // coordinate `t` of the pulled point: the child's slice at t turns by +rate * t. As sdfc_twist and
@@ -328,7 +383,7 @@ template <typename T> V3<T> turned(V3<T> p, int a, int b, int t, T rate, T radiu
     p[a] = p[a] * f;
     p[b] = p[b] * f;
   }
-  T angle = (rate * lit<T>(0.017453292519943295)) * p[t];
+  T angle = turn_angle(rate * lit<T>(0.017453292519943295), p[t]);
   T c = cos_(angle), s = sin_(angle);
   V3<T> q = p;
   q[a] = c * p[a] + s * p[b];
@@ -340,8 +395,15 @@ template <typename T> V3<T> turned(V3<T> p, int a, int b, int t, T rate, T radiu
 template <typename T> V3<T> twisted(V3<T> p, T rate, T radius, T& excess) { return turned(p, 0, 2, 1, rate, radius, excess); }
 template <typename T> V3<T> bent(V3<T> p, T rate, T radius, T& excess) { return turned(p, 0, 1, 0, rate, radius, excess); }
 
-// displace's offset: a sin(f x) sin(f y) sin(f z), as sdfc_displacement spells it.
-template <typename T> T displacement(V3<T> p, T a, T f) { return a * (sin_(f * p.x) * sin_(f * p.y) * sin_(f * p.z)); }
+// displace's offset: a sin(f x) sin(f y) sin(f z), as sdfc_displacement spells it, with x, y and z
+// clamped as turn_angle clamps them: frequency 1000 at x = 1e36 overflowed to sin(inf) = NaN (issue
+// 26). Any phase gives a sine in [-1, 1], so the offset stays within |a|, the bound spec/nodes.md
+// gives.
+template <typename T> T displacement(V3<T> p, T a, T f) {
+  T limit = turn_limit(f);
+  V3<T> q(clamp_(p.x, -limit, limit), clamp_(p.y, -limit, limit), clamp_(p.z, -limit, limit));
+  return a * (sin_(f * q.x) * sin_(f * q.y) * sin_(f * q.z));
+}
 
 // As the GLSL helpers: branch-free, k below kMinBlend divides by kMinBlend instead (h stays below 1
 // and the correction below k, so the blend is the hard minimum up to less than kMinBlend).

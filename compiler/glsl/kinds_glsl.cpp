@@ -10,14 +10,15 @@ namespace sdfc {
 const std::vector<HelperSource>& helper_sources() {
   // Listed in output order: a helper comes after the helpers it calls.
   static const std::vector<HelperSource> helpers = {
-      {"sdfc_length", {}, R"(// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+      {"sdfc_length", {}, R"(// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 })"},
       {"sdfc_safe_normalize", {}, R"(// Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
 vec3 sdfc_safe_normalize(vec3 v) {
@@ -81,7 +82,7 @@ mat3 sdfc_rotation_axis_angle(vec3 axis, float degrees) {
   if (dd < 2.1267648e37) return s * sqrt(dd);
   vec2 sa = ca * 1.3552527e-20;  // past 2^124 (or inf), as sdfc_length: squares of the vectors times 2^-66
   vec2 sb = cb * 1.3552527e-20;
-  return s * (sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19);
+  return s * min(sqrt(min(dot(sa, sa), dot(sb, sb))) * 7.378698e19, 3.4028235e38);
 })"},
       {"sdfc_ellipsoid", {"sdfc_length"}, R"(// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
@@ -89,14 +90,16 @@ float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
   return sdfc_length(p * (vec3(m) / r)) - m;
 })"},
-      {"sdfc_octahedron", {"sdfc_length"}, R"(float sdfc_octahedron(vec3 p, float s) {
+      {"sdfc_octahedron", {"sdfc_length"}, R"(// The plane sum halved (exactly: powers of two), so that it does not overflow near the largest float.
+float sdfc_octahedron(vec3 p, float s) {
   p = abs(p);
-  float m = p.x + p.y + p.z - s;
+  float mh = p.x * 0.5 + p.y * 0.5 + p.z * 0.5 - s * 0.5;
   vec3 q;
-  if (3.0 * p.x < m) q = p;
-  else if (3.0 * p.y < m) q = p.yzx;
-  else if (3.0 * p.z < m) q = p.zxy;
-  else return m * 0.577350259;  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz)
+  if (1.5 * p.x < mh) q = p;
+  else if (1.5 * p.y < mh) q = p.yzx;
+  else if (1.5 * p.z < mh) q = p.zxy;
+  // 1/sqrt(3) rounded down (0.57735027 would be 1.4e-9 over 1-Lipschitz); past the largest float, it.
+  else return clamp(mh * 0.577350259 * 2.0, -3.4028235e38, 3.4028235e38);
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
 })"},
@@ -122,9 +125,10 @@ float sdfc_hex_prism(vec3 p, float r, float h) {
   vec2 e = vec2(x - clamp(x, -0.57735026 * r, 0.57735026 * r), z - r);
   return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
 })"},
-      {"sdfc_octagon_prism", {"sdfc_capped"}, R"(float sdfc_octagon_prism(vec3 p, float r, float h) {
-  float x = abs(p.x);
-  float z = abs(p.z);
+      {"sdfc_octagon_prism", {"sdfc_capped"}, R"(// x and z at most 2^126, so that the two reflections stay finite.
+float sdfc_octagon_prism(vec3 p, float r, float h) {
+  float x = min(abs(p.x), 8.507059e37);
+  float z = min(abs(p.z), 8.507059e37);
   float f = 2.0 * min(-0.9238795 * x + 0.38268343 * z, 0.0);
   x = x - f * -0.9238795;
   z = z - f * 0.38268343;
@@ -135,7 +139,8 @@ float sdfc_hex_prism(vec3 p, float r, float h) {
   return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
 })"},
       {"sdfc_tri_prism", {}, R"(float sdfc_tri_prism(vec3 p, float r, float h) {
-  return max(abs(p.y) - h, max(abs(p.x) * 0.8660254 + p.z * 0.5, -p.z) - r * 0.5);
+  float d = max(abs(p.y) - h, max(abs(p.x) * 0.8660254 + p.z * 0.5, -p.z) - r * 0.5);
+  return clamp(d, -3.4028235e38, 3.4028235e38);  // the side's sum is inf only past the largest float
 })"},
       {"sdfc_link", {"sdfc_length"}, R"(float sdfc_link(vec3 p, float le, float r1, float r2) {
   vec2 q = vec2(p.x, max(abs(p.y) - le, 0.0));
@@ -182,10 +187,10 @@ float sdfc_cut_sphere(vec3 p, float r, float h) {
 float sdfc_pyramid(vec3 p, float b, float H) {
   float s = 2.0 * b;
   float hu = H / s;
-  float px = abs(p.x) / s;
-  float pz = abs(p.z) / s;
-  float py = (p.y + 0.5 * H) / s;
-  if (py < 0.0) return sdfc_length(vec3(max(px - 0.5, 0.0), py, max(pz - 0.5, 0.0))) * s;
+  float px = clamp(abs(p.x) / s, -3.4028235e38, 3.4028235e38);  // the unit-base point saturated
+  float pz = clamp(abs(p.z) / s, -3.4028235e38, 3.4028235e38);
+  float py = clamp((p.y + 0.5 * H) / s, -3.4028235e38, 3.4028235e38);
+  if (py < 0.0) return clamp(sdfc_length(vec3(max(px - 0.5, 0.0), py, max(pz - 0.5, 0.0))) * s, -3.4028235e38, 3.4028235e38);
   if (pz > px) {
     float t = px;
     px = pz;
@@ -203,11 +208,12 @@ float sdfc_pyramid(vec3 p, float b, float H) {
   float da = sdfc_length(vec3(m * (qx + c), qy, qz));
   float db = sdfc_length(vec3(m * (qx + 0.5 * t), qy - m2 * t, qz));
   float d = min(qy, -qx * m2 - qy * 0.5) > 0.0 ? abs(qz) : min(da, db);
-  return (qz < 0.0 ? max(-(d / m), -py) : d / m) * s;
+  return clamp((qz < 0.0 ? max(-(d / m), -py) : d / m) * s, -3.4028235e38, 3.4028235e38);
 })"},
-      {"sdfc_rhombus", {"sdfc_capped"}, R"(float sdfc_rhombus(vec3 p, float la, float lb, float h, float ra) {
-  float x = abs(p.x);
-  float z = abs(p.z);
+      {"sdfc_rhombus", {"sdfc_capped"}, R"(// x and z at most 2^100, so that the products below stay finite.
+float sdfc_rhombus(vec3 p, float la, float lb, float h, float ra) {
+  float x = min(abs(p.x), 1.2676506e30);
+  float z = min(abs(p.z), 1.2676506e30);
   float bb = la * la + lb * lb;
   float f = bb > 0.0 ? clamp((la * (la - 2.0 * x) - lb * (lb - 2.0 * z)) / bb, -1.0, 1.0) : 0.0;
   vec2 e = vec2(x - 0.5 * la * (1.0 - f), z - 0.5 * lb * (1.0 + f));
@@ -237,7 +243,9 @@ float sdfc_solid_angle(vec3 p, float r, vec3 sc) {
       {"sdfc_triangle", {"sdfc_segment_distance"}, R"(// Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
 // The normal from the corner opposite the longest edge: two long, nearly parallel edges cancel.
 // Each edge's side is measured from its corner nearer p, for the same reason.
+// p clamped to +-2^100 first, so that no dot product of an edge and p - a corner overflows.
 float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
+  p = clamp(p, -1.2676506e30, 1.2676506e30);
   vec3 ba = b - a;
   vec3 cb = c - b;
   vec3 ac = a - c;
@@ -262,7 +270,13 @@ float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
   }
   return min(min(sdfc_segment_distance(p, a, b), sdfc_segment_distance(p, b, c)), sdfc_segment_distance(p, c, a)) - t;
 })"},
-      {"sdfc_twist", {"sdfc_length"}, R"(// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
+      {"sdfc_turn_angle", {}, R"(// k * x with x clamped to +-1.7e38 / max(|k|, 0.5): never inf (sin(inf) is NaN), and k * x
+// itself wherever |k x| stays below 1.7e38, where float's x can resolve the phase at all.
+float sdfc_turn_angle(float k, float x) {
+  float limit = 1.7014117e38 / max(abs(k), 0.5);
+  return k * clamp(x, -limit, limit);
+})"},
+      {"sdfc_twist", {"sdfc_length", "sdfc_turn_angle"}, R"(// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
 vec4 sdfc_twist(vec3 p, float rate, float r) {
   float l = sdfc_length(p.xz);
   float w = max(l - r, 0.0);
@@ -271,12 +285,12 @@ vec4 sdfc_twist(vec3 p, float rate, float r) {
     p.x = p.x * f;
     p.z = p.z * f;
   }
-  float a = (rate * 0.0174532924) * p.y;
+  float a = sdfc_turn_angle(rate * 0.0174532924, p.y);
   float c = cos(a);
   float s = sin(a);
   return vec4(c * p.x + s * p.z, p.y, c * p.z - s * p.x, w);
 })"},
-      {"sdfc_bend", {"sdfc_length"}, R"(// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
+      {"sdfc_bend", {"sdfc_length", "sdfc_turn_angle"}, R"(// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
 vec4 sdfc_bend(vec3 p, float rate, float r) {
   float l = sdfc_length(p.xy);
   float w = max(l - r, 0.0);
@@ -285,13 +299,16 @@ vec4 sdfc_bend(vec3 p, float rate, float r) {
     p.x = p.x * f;
     p.y = p.y * f;
   }
-  float a = (rate * 0.0174532924) * p.x;
+  float a = sdfc_turn_angle(rate * 0.0174532924, p.x);
   float c = cos(a);
   float s = sin(a);
   return vec4(c * p.x + s * p.y, c * p.y - s * p.x, p.z, w);
 })"},
-      {"sdfc_displacement", {}, R"(float sdfc_displacement(vec3 p, float a, float f) {
-  return a * (sin(f * p.x) * sin(f * p.y) * sin(f * p.z));
+      {"sdfc_displacement", {}, R"(// The point clamped as sdfc_turn_angle clamps x, once for the three sines.
+float sdfc_displacement(vec3 p, float a, float f) {
+  float limit = 1.7014117e38 / max(abs(f), 0.5);
+  vec3 q = clamp(p, -limit, limit);
+  return a * (sin(f * q.x) * sin(f * q.y) * sin(f * q.z));
 })"},
       {"sdfc_sincos_degrees", {}, R"(// sin and cos of an angle in degrees, reduced mod 360 first (as the rotations are).
 vec3 sdfc_sincos_degrees(float degrees) {
@@ -428,6 +445,9 @@ Task<std::string> culled_union(GlslWriter& w, NodeId id, std::string p, const Un
   co_return acc;
 }
 
+// x clamped to the largest float: x itself wherever it is finite (GLSL 4.x has signed infinities).
+std::string saturated(const std::string& x) { return "clamp(" + x + ", -3.4028235e38, 3.4028235e38)"; }
+
 std::string call(GlslWriter& w, const std::string& helper, const std::string& p, const Node& n) {
   w.use_helper(helper);
   std::string s = helper + "(" + p;
@@ -448,7 +468,9 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
     case KindId::Capsule: co_return w.dist(call(w, "sdfc_capsule", p, n), id);
     case KindId::CappedCylinder: co_return w.dist(call(w, "sdfc_capped_cylinder", p, n), id);
     case KindId::CappedCone: co_return w.dist(call(w, "sdfc_capped_cone", p, n), id);
-    case KindId::Plane: co_return w.dist("dot(" + p + ", " + w.value(n.args[0]) + ") - " + w.value(n.args[1]), id);
+    // As cpu::plane: p halved and the dot product doubled (exact), so that no partial sum overflows.
+    case KindId::Plane:
+      co_return w.dist(saturated("dot(" + p + " * 0.5, " + w.value(n.args[0]) + ") * 2.0 - " + w.value(n.args[1])), id);
     case KindId::Ellipsoid: co_return w.dist(call(w, "sdfc_ellipsoid", p, n), id);
     case KindId::Octahedron: co_return w.dist(call(w, "sdfc_octahedron", p, n), id);
     case KindId::BoxFrame: co_return w.dist(call(w, "sdfc_box_frame", p, n), id);
@@ -530,17 +552,29 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       w.set_colour(w.value(n.args[0]));  // over the child's colour
       co_return d;
     }
-    case KindId::Translate: co_return co_await w.shape(n.kids[0], w.point(p + " - " + w.value(n.args[0]), id));
+    case KindId::Translate: {
+      // `precise` where the target has it (GLSL 4.00 and up): without it a compiler may fold the
+      // offset into the child's own constants, (p - o) - c as p - (o + c), rounding them at the
+      // offset's magnitude (llvmpipe: a capped torus translated by 5000 on z, 1.5e-4 off at its arc's
+      // end, 18 times its budget; issue 26). GLSL ES 3.00 has no `precise`.
+      const std::string q = p + " - " + w.value(n.args[0]);
+      if (w.target() != Target::Glsl410 && w.target() != Target::Vulkan450) co_return co_await w.shape(n.kids[0], w.point(q, id));
+      const std::string name = w.fresh("p");
+      w.statement("precise vec3 " + name + " = " + q + ";", id);
+      co_return co_await w.shape(n.kids[0], name);
+    }
     case KindId::Rotate: co_return co_await w.shape(n.kids[0], w.point(w.value(n.args[0]) + " * " + p, id));
+    // The point and the value clamped to the largest float, as the evaluator saturates them
+    // (eval/eval.cpp): p / 1e-6 at 1e33 is inf, and inf - inf in the child NaN.
     case KindId::Scale: {
       std::string s = w.value(n.args[0]);
-      std::string d = co_await w.shape(n.kids[0], w.point(p + " / " + s, id));
-      co_return w.dist(d + " * " + s, id);
+      std::string d = co_await w.shape(n.kids[0], w.point(saturated(p + " / " + s), id));
+      co_return w.dist(saturated(d + " * " + s), id);
     }
     case KindId::Stretch: {
       std::string s = w.value(n.args[0]);
-      std::string d = co_await w.shape(n.kids[0], w.point(p + " / " + s, id));
-      co_return w.dist(d + " * max(" + s + ".x, max(" + s + ".y, " + s + ".z))", id);
+      std::string d = co_await w.shape(n.kids[0], w.point(saturated(p + " / " + s), id));
+      co_return w.dist(saturated(d + " * max(" + s + ".x, max(" + s + ".y, " + s + ".z))"), id);
     }
     case KindId::Twist:
     case KindId::Bend: {
@@ -548,7 +582,7 @@ Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p) {
       std::string t = w.fresh("t");
       w.statement("vec4 " + t + " = " + call(w, n.kind() == KindId::Twist ? "sdfc_twist" : "sdfc_bend", p, n) + ";", id);
       std::string d = co_await w.shape(n.kids[0], w.point(t + ".xyz", id));
-      co_return w.dist(d + " + " + t + ".w", id);
+      co_return w.dist(saturated(d + " + " + t + ".w"), id);
     }
     case KindId::Displace: {
       std::string a = w.value(n.args[0]), f = w.value(n.args[1]);

@@ -3,14 +3,15 @@
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   float u_period;
 };
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
@@ -57,7 +58,7 @@ float sceneSDF(vec3 p) {
     float d2 = sdfc_round_box(p1, vec3(0.5), 0.1);
     d1 = min(d1, d2);
     vec3 p2 = vec3(abs(p.x), abs(p.y), abs(p.z));
-    vec3 p3 = p2 - vec3(2.0);
+    precise vec3 p3 = p2 - vec3(2.0);
     float d3 = sdfc_capsule(p3, vec3(0.0, -0.5, 0.0), vec3(0.0, 0.5, 0.0), 0.2);
     d1 = min(d1, d3);
   }

@@ -8,14 +8,15 @@ layout(std140, set = 0, binding = 0) uniform SdfcParams {
   vec3 sdfc_groups_marbles[12];
 };
 const vec3 sdfc_colours0[32] = vec3[32](vec3(0.95, 0.237, 0.237), vec3(0.237, 0.446, 0.95), vec3(0.654, 0.95, 0.237), vec3(0.95, 0.237, 0.862), vec3(0.237, 0.95, 0.83), vec3(0.95, 0.622, 0.237), vec3(0.414, 0.237, 0.95), vec3(0.269, 0.95, 0.237), vec3(0.95, 0.237, 0.477), vec3(0.237, 0.685, 0.95), vec3(0.893, 0.95, 0.237), vec3(0.799, 0.237, 0.95), vec3(0.237, 0.95, 0.591), vec3(0.95, 0.383, 0.237), vec3(0.237, 0.3, 0.95), vec3(0.508, 0.95, 0.237), vec3(0.95, 0.237, 0.716), vec3(0.237, 0.924, 0.95), vec3(0.95, 0.768, 0.237), vec3(0.56, 0.237, 0.95), vec3(0.237, 0.95, 0.351), vec3(0.95, 0.237, 0.332), vec3(0.237, 0.54, 0.95), vec3(0.748, 0.95, 0.237), vec3(0.944, 0.237, 0.95), vec3(0.237, 0.95, 0.736), vec3(0.95, 0.528, 0.237), vec3(0.32, 0.237, 0.95), vec3(0.363, 0.95, 0.237), vec3(0.95, 0.237, 0.571), vec3(0.237, 0.779, 0.95), vec3(0.95, 0.913, 0.237));
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
@@ -29,9 +30,9 @@ float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(0.0, -1.0, 0.0);
+  precise vec3 p0 = p - vec3(0.0, -1.0, 0.0);
   float d0 = sdfc_round_box(p0, vec3(2.8, 1.0, 2.8), 0.1);
-  vec3 p1 = p - vec3(0.0, 1.2, 0.0);
+  precise vec3 p1 = p - vec3(0.0, 1.2, 0.0);
   float d1 = sdfc_sphere(p1, 2.6);
   float d2 = max(d0, -d1);
   float d3 = 1e+30;
@@ -56,9 +57,9 @@ float sceneSDF(vec3 p) {
   return d6;
 }
 vec3 sceneColor(vec3 p) {
-  vec3 p4 = p - vec3(0.0, -1.0, 0.0);
+  precise vec3 p4 = p - vec3(0.0, -1.0, 0.0);
   float d7 = sdfc_round_box(p4, vec3(2.8, 1.0, 2.8), 0.1);
-  vec3 p5 = p - vec3(0.0, 1.2, 0.0);
+  precise vec3 p5 = p - vec3(0.0, 1.2, 0.0);
   float d8 = sdfc_sphere(p5, 2.6);
   float d9 = max(d7, -d8);
   float d10 = 1e+30;

@@ -4,14 +4,15 @@
 layout(std140, set = 0, binding = 0) uniform SdfcParams {
   float u_blend;
 };
-// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact).
+// length() without overflow: at 2^62 and past, scaled by 2^-66 first and by 2^66 after (exact);
+// past the largest float, the largest float.
 float sdfc_length(vec3 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_length(vec2 v) {
   float l = length(v);
-  return l < 4.611686e18 ? l : length(v * 1.3552527e-20) * 7.378698e19;
+  return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
@@ -40,29 +41,29 @@ float sdfc_smin_weight_cubic(float a, float b, float k) {
   return a < b ? 1.0 - w : b < a ? w : 0.5;
 }
 float sceneSDF(vec3 p) {
-  vec3 p0 = p - vec3(0.0, 0.3, 0.0);
+  precise vec3 p0 = p - vec3(0.0, 0.3, 0.0);
   float d0 = sdfc_ellipsoid(p0, vec3(0.8, 0.5, 0.8));
   vec3 p1 = vec3(abs(p.x), p.y, abs(p.z));
   float d1 = sdfc_capsule(p1, vec3(0.4, 0.2, 0.4), vec3(1.6, 0.9, 1.6), 0.25);
-  vec3 p2 = p1 - vec3(1.6, 0.9, 1.6);
+  precise vec3 p2 = p1 - vec3(1.6, 0.9, 1.6);
   float d2 = sdfc_sphere(p2, 0.4);
   float d3 = min(d1, d2);
   float d4 = sdfc_smin_cubic(d0, d3, u_blend);
-  float d5 = dot(p, vec3(0.0, 1.0, 0.0)) - (-0.4);
+  float d5 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-0.4), -3.4028235e38, 3.4028235e38);
   float d6 = min(d4, d5);
   return d6;
 }
 vec3 sceneColor(vec3 p) {
-  vec3 p3 = p - vec3(0.0, 0.3, 0.0);
+  precise vec3 p3 = p - vec3(0.0, 0.3, 0.0);
   float d7 = sdfc_ellipsoid(p3, vec3(0.8, 0.5, 0.8));
   vec3 p4 = vec3(abs(p.x), p.y, abs(p.z));
   float d8 = sdfc_capsule(p4, vec3(0.4, 0.2, 0.4), vec3(1.6, 0.9, 1.6), 0.25);
-  vec3 p5 = p4 - vec3(1.6, 0.9, 1.6);
+  precise vec3 p5 = p4 - vec3(1.6, 0.9, 1.6);
   float d9 = sdfc_sphere(p5, 0.4);
   float d10 = min(d8, d9);
   vec3 c0 = mix(vec3(0.3, 0.55, 0.9), vec3(0.95, 0.7, 0.3), sdfc_smin_weight_cubic(d7, d10, u_blend));
   float d11 = sdfc_smin_cubic(d7, d10, u_blend);
-  float d12 = dot(p, vec3(0.0, 1.0, 0.0)) - (-0.4);
+  float d12 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-0.4), -3.4028235e38, 3.4028235e38);
   float d13 = d11;
   vec3 c1 = c0;
   if (d12 < d13) { d13 = d12; c1 = vec3(0.75, 0.75, 0.72); }
