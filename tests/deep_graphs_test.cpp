@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "check/differential.h"
+#include "check/shrink.h"
 #include "support/test_util.h"
 
 using namespace sdfc;
@@ -438,4 +439,30 @@ TEST_CASE("inline nodes as deep as the JSON nesting limit validate and compile o
     CHECK(glsl.find("float sceneSDF(vec3 p)") != std::string::npos);
     CHECK(failures.empty());
   }
+}
+
+// Issue 26: the shrinker's survey walks a scene with a stack of its own (check/shrink.cpp), and
+// nlohmann's dump() recurses once per JSON level, which the reader bounds at 512 (every document sdfc
+// dumps was read, or generated and shrunk from one no deeper). Both at that depth on the small stack.
+TEST_CASE("the shrinker and dump take a scene as deep as the JSON limit on a small stack") {
+  nlohmann::json node = {{"op", "sphere"}, {"radius", 1}};
+  const std::size_t links = 500;  // 500 inline translates: the root's object and the scene's add 2 levels
+  for (std::size_t i = 0; i < links; ++i) node = {{"op", "translate"}, {"offset", {0.001, 0, 0}}, {"child", node}};
+  const nlohmann::json scene = {{"version", 1}, {"root", node}};
+  std::string text;
+  nlohmann::json shrunk;
+  std::size_t candidates = 0;
+  on_small_stack(kSmallStack, [&] {
+    text = scene.dump();
+    // A predicate that fails on every candidate but the original: the shrinker surveys the scene and
+    // tries its edits (each surveyed again), and gives the scene back.
+    shrunk = shrink_scene(scene, [&](const nlohmann::json& candidate) {
+      ++candidates;
+      return candidate == scene;
+    }, 40);
+  });
+  CHECK(text.size() > links * 40);
+  CHECK(nlohmann::json::parse(text) == scene);
+  CHECK(candidates > 0);
+  CHECK(shrunk == scene);
 }
