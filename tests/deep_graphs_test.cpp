@@ -443,8 +443,12 @@ TEST_CASE("inline nodes as deep as the JSON nesting limit validate and compile o
 
 // Issue 26: the shrinker's survey walks a scene with a stack of its own (check/shrink.cpp), and
 // nlohmann's dump() recurses once per JSON level, which the reader bounds at 512 (every document sdfc
-// dumps was read, or generated and shrunk from one no deeper). Both at that depth on the small stack.
-TEST_CASE("the shrinker and dump take a scene as deep as the JSON limit on a small stack") {
+// dumps was read, or generated and shrunk from one no deeper). Both at that depth on 1 MiB, what
+// other platforms give a thread (Linux's main thread has 8): dump()'s frames are nlohmann's, so this
+// holds the depth bound, not our frames. Under AddressSanitizer each of its frames takes over 2 KiB
+// (500 levels overflowed 1 MiB there): 8 times the size.
+constexpr std::size_t kDumpStack = 1024 * 1024 * (kSanitizerStackScale > 1 ? 8 : 1);
+TEST_CASE("the shrinker and dump take a scene as deep as the JSON limit on a thread's stack") {
   nlohmann::json node = {{"op", "sphere"}, {"radius", 1}};
   const std::size_t links = 500;  // 500 inline translates: the root's object and the scene's add 2 levels
   for (std::size_t i = 0; i < links; ++i) node = {{"op", "translate"}, {"offset", {0.001, 0, 0}}, {"child", node}};
@@ -452,7 +456,7 @@ TEST_CASE("the shrinker and dump take a scene as deep as the JSON limit on a sma
   std::string text;
   nlohmann::json shrunk;
   std::size_t candidates = 0;
-  on_small_stack(kSmallStack, [&] {
+  on_small_stack(kDumpStack, [&] {
     text = scene.dump();
     // A predicate that fails on every candidate but the original: the shrinker surveys the scene and
     // tries its edits (each surveyed again), and gives the scene back.
