@@ -14,7 +14,7 @@ target_link_libraries(sdfc_test_support PUBLIC sdfc_compiler Catch2::Catch2)
 target_compile_definitions(sdfc_test_support PUBLIC
   SDFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SDFC_BINARY="$<TARGET_FILE:sdfc>")
 
-foreach(suite diagnostics ir passes glsl golden examples catalogue support cli lipschitz bounds rules_worst_case random_scene deep_graphs primitives colour)
+foreach(suite diagnostics ir passes glsl golden examples catalogue support cli web_outputs lipschitz bounds rules_worst_case random_scene deep_graphs primitives colour)
   add_executable(test_${suite} ${suite}_test.cpp)
   target_link_libraries(test_${suite} PRIVATE sdfc_test_support)
   # The pass and evaluator tests compare float results: no contraction here either.
