@@ -13,26 +13,15 @@ using namespace sdfc;
 using namespace sdfc::test;
 namespace fs = std::filesystem;
 
-namespace {
-std::string temp_file(const std::string& name, const std::string& content = "") {
-  fs::path dir = fs::temp_directory_path() / ("sdfc-cli-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  fs::path p = dir / name;
-  if (!content.empty()) std::ofstream(p, std::ios::binary) << content;
-  return p.string();
-}
-std::string example(const std::string& name) { return source_dir() + "/examples/" + name; }
-}  // namespace
-
 TEST_CASE("compile prints GLSL and exits 0") {
-  auto r = run_sdfc("compile " + example("fractal.json"));
+  auto r = run_sdfc("compile " + example_file("fractal.json"));
   CHECK(r.exit_code == 0);
   CHECK(r.out.find("float sceneSDF(vec3 p)") != std::string::npos);
   CHECK(r.err.empty());
 }
 
 TEST_CASE("bad input exits 1 with file and pointer") {
-  std::string bad = temp_file("bad.json", R"({"version": 1, "root": {"op": "sphere", "radius": -1}})");
+  std::string bad = scratch_file("bad.json", R"({"version": 1, "root": {"op": "sphere", "radius": -1}})");
   auto r = run_sdfc("compile " + bad);
   CHECK(r.exit_code == 1);
   CHECK(r.err == bad + ":/root/radius: error: radius -1 is out of range (radius must be >= 0)\n");
@@ -47,13 +36,13 @@ TEST_CASE("bad input exits 1 with file and pointer") {
 TEST_CASE("bad usage exits 2") {
   CHECK(run_sdfc("").exit_code == 2);
   CHECK(run_sdfc("compyle x.json").err.find("did you mean 'compile'?") != std::string::npos);
-  CHECK(run_sdfc("compile " + example("fractal.json") + " --target glsl999").exit_code == 2);
-  CHECK(run_sdfc("compile " + example("fractal.json") + " --taget glsl410").err.find("did you mean --target?") != std::string::npos);
-  CHECK(run_sdfc("compile " + example("fractal.json") + " --spirv x.spv").exit_code == 2);  // needs vulkan450
+  CHECK(run_sdfc("compile " + example_file("fractal.json") + " --target glsl999").exit_code == 2);
+  CHECK(run_sdfc("compile " + example_file("fractal.json") + " --taget glsl410").err.find("did you mean --target?") != std::string::npos);
+  CHECK(run_sdfc("compile " + example_file("fractal.json") + " --spirv x.spv").exit_code == 2);  // needs vulkan450
   CHECK(run_sdfc("compile").exit_code == 2);
-  CHECK(run_sdfc("compile " + example("fractal.json") + " --output").exit_code == 2);
-  CHECK(run_sdfc("eval " + example("fractal.json") + " 1 2").exit_code == 2);
-  CHECK(run_sdfc("eval " + example("fractal.json") + " 1 2 nan").exit_code == 2);
+  CHECK(run_sdfc("compile " + example_file("fractal.json") + " --output").exit_code == 2);
+  CHECK(run_sdfc("eval " + example_file("fractal.json") + " 1 2").exit_code == 2);
+  CHECK(run_sdfc("eval " + example_file("fractal.json") + " 1 2 nan").exit_code == 2);
 }
 
 TEST_CASE("COMMAND --help prints that command's help and exits 0") {
@@ -99,8 +88,8 @@ TEST_CASE("help documents every command and option and exit code") {
 }
 
 TEST_CASE("output and uniforms and SPIR-V files are written") {
-  std::string glsl = temp_file("out.glsl"), uniforms = temp_file("u.json"), spv = temp_file("out.spv");
-  auto r = run_sdfc("compile " + example("bouncy_balls.json") + " --target vulkan450 -o " + glsl + " --uniforms " + uniforms +
+  std::string glsl = scratch_file("out.glsl"), uniforms = scratch_file("u.json"), spv = scratch_file("out.spv");
+  auto r = run_sdfc("compile " + example_file("bouncy_balls.json") + " --target vulkan450 -o " + glsl + " --uniforms " + uniforms +
                     " --spirv " + spv);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.empty());
@@ -122,8 +111,8 @@ TEST_CASE("output and uniforms and SPIR-V files are written") {
 
 // Issue 14: placing the Vulkan block, leaving #version out, and the vertex shader for engines.
 TEST_CASE("compile places the vulkan450 block and writes the vertex shader and can leave #version out") {
-  std::string glsl = temp_file("placed.glsl"), uniforms = temp_file("placed.json");
-  auto r = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 --full-shader --set 1 --binding 4 --block SceneUbo -o " +
+  std::string glsl = scratch_file("placed.glsl"), uniforms = scratch_file("placed.json");
+  auto r = run_sdfc("compile " + example_file("primitives.json") + " --target vulkan450 --full-shader --set 1 --binding 4 --block SceneUbo -o " +
                     glsl + " --uniforms " + uniforms);
   REQUIRE(r.exit_code == 0);
   CHECK(read_text(glsl).find("layout(std140, set = 1, binding = 4) uniform SceneUbo {") != std::string::npos);
@@ -134,28 +123,28 @@ TEST_CASE("compile places the vulkan450 block and writes the vertex shader and c
   CHECK(u["block"]["size"].get<int>() > 0);
   for (const auto& e : u["uniforms"]) CHECK(e.contains("offset"));
   // Only vulkan450 has a block; names that could collide or are not identifiers are refused.
-  CHECK(run_sdfc("compile " + example("primitives.json") + " --set 1").exit_code == 2);
+  CHECK(run_sdfc("compile " + example_file("primitives.json") + " --set 1").exit_code == 2);
   for (const char* bad : {"sdfc_params", "lower", "Has_Underscore", "9Lives", "EmitVertex", ""}) {
     INFO(bad);
-    auto b = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 --block '" + std::string(bad) + "'");
+    auto b = run_sdfc("compile " + example_file("primitives.json") + " --target vulkan450 --block '" + std::string(bad) + "'");
     CHECK(b.exit_code == 2);
   }
-  CHECK(run_sdfc("compile " + example("primitives.json") + " --target vulkan450 --binding 65535").exit_code == 2);
+  CHECK(run_sdfc("compile " + example_file("primitives.json") + " --target vulkan450 --binding 65535").exit_code == 2);
 
   for (const char* target : {"glsl410", "glsl300es", "vulkan450"}) {
     INFO(target);
-    std::string vs = temp_file(std::string("vs-") + target + ".glsl");
-    auto v = run_sdfc("compile " + example("primitives.json") + " --full-shader --target " + target + " --vertex-shader " + vs);
+    std::string vs = scratch_file(std::string("vs-") + target + ".glsl");
+    auto v = run_sdfc("compile " + example_file("primitives.json") + " --full-shader --target " + target + " --vertex-shader " + vs);
     REQUIRE(v.exit_code == 0);
     std::string text = read_text(vs);
     CHECK(text.rfind("#version", 0) == 0);
     CHECK(text.find(std::string(target) == "vulkan450" ? "gl_VertexIndex" : "gl_VertexID") != std::string::npos);
-    auto nv = run_sdfc("compile " + example("primitives.json") + " --full-shader --no-version --target " + target);
+    auto nv = run_sdfc("compile " + example_file("primitives.json") + " --full-shader --no-version --target " + target);
     REQUIRE(nv.exit_code == 0);
     CHECK(nv.out.find("#version") == std::string::npos);
     CHECK(nv.out.find("void main()") != std::string::npos);
   }
-  CHECK(run_sdfc("compile " + example("primitives.json") + " --target shadertoy --vertex-shader x.glsl").exit_code == 2);
+  CHECK(run_sdfc("compile " + example_file("primitives.json") + " --target shadertoy --vertex-shader x.glsl").exit_code == 2);
 }
 
 // The browser side is tests/web/check_web.py (headless Chromium); here, what the files hold.
@@ -163,7 +152,7 @@ TEST_CASE("compile writes the web page and the ES module with the WebGL2 shaders
   fs::path dir = fs::temp_directory_path() / ("sdfc-web-cli-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   fs::path scene = dir / "a<b>&c.json";  // a name the page must escape
-  fs::copy_file(example("bouncy_balls.json"), scene, fs::copy_options::overwrite_existing);
+  fs::copy_file(example_file("bouncy_balls.json"), scene, fs::copy_options::overwrite_existing);
   std::string page = (dir / "p.html").string(), module = (dir / "m.mjs").string();
   auto r = run_sdfc("compile '" + scene.string() + "' --target vulkan450 -o /dev/null --html " + page + " --module " + module);
   REQUIRE(r.exit_code == 0);
@@ -183,14 +172,14 @@ TEST_CASE("compile writes the web page and the ES module with the WebGL2 shaders
 }
 
 TEST_CASE("'-' as an output is standard output") {
-  auto glsl = run_sdfc("compile " + example("primitives.json") + " -o -");
+  auto glsl = run_sdfc("compile " + example_file("primitives.json") + " -o -");
   REQUIRE(glsl.exit_code == 0);
   CHECK(glsl.out.find("float sceneSDF(vec3 p)") != std::string::npos);
   CHECK_FALSE(fs::exists("-"));
-  auto u = run_sdfc("compile " + example("primitives.json") + " -o " + temp_file("x.glsl") + " --uniforms -");
+  auto u = run_sdfc("compile " + example_file("primitives.json") + " -o " + scratch_file("x.glsl") + " --uniforms -");
   REQUIRE(u.exit_code == 0);
   CHECK(nlohmann::json::parse(u.out)["target"] == "glsl410");
-  auto png = run_sdfc("render " + example("primitives.json") + " --cpu --width 8 --height 8 -o -");
+  auto png = run_sdfc("render " + example_file("primitives.json") + " --cpu --width 8 --height 8 -o -");
   REQUIRE(png.exit_code == 0);
   CHECK(png.out.substr(1, 3) == "PNG");
 }
@@ -198,8 +187,8 @@ TEST_CASE("'-' as an output is standard output") {
 // Issue 26: every write failure is exit 1 naming the file and the system's reason (not a usage error),
 // standard output included (`sdfc compile F > /dev/full` once exited 0).
 TEST_CASE("a failed write names the file and the reason and exits 1") {
-  const std::string ex = example("primitives.json");
-  for (const std::string& c : {"compile " + ex + " -o /dev/full", "compile " + ex + " -o " + temp_file("y.glsl") + " --uniforms /dev/full",
+  const std::string ex = example_file("primitives.json");
+  for (const std::string& c : {"compile " + ex + " -o /dev/full", "compile " + ex + " -o " + scratch_file("y.glsl") + " --uniforms /dev/full",
                                "render " + ex + " --cpu --width 8 --height 8 -o /dev/full", "compile " + ex + " -o /nonexistent-dir/x.glsl"}) {
     INFO(c);
     auto r = run_sdfc(c);
@@ -211,9 +200,9 @@ TEST_CASE("a failed write names the file and the reason and exits 1") {
   CHECK(run_sdfc("compile " + ex + " -o /nonexistent-dir/x.glsl").err.find(": No such file or directory") != std::string::npos);
   // Standard output through stdio's buffer: the GLSL, the catalogue, an eval, simulate's JSON.
   for (const std::string& c : {"compile " + ex, std::string("catalogue"), "eval " + ex + " 0 0 0", "compile " + ex + " --dump-ir",
-                               "simulate " + example("bouncy_balls.json") + " --steps 2"}) {
+                               "simulate " + example_file("bouncy_balls.json") + " --steps 2"}) {
     INFO(c);
-    const std::string err = temp_file("full.err");
+    const std::string err = scratch_file("full.err");
     const int status = std::system((std::string(SDFC_BINARY) + " " + c + " >/dev/full 2>" + err + " </dev/null").c_str());
     CHECK(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 1);
@@ -222,7 +211,7 @@ TEST_CASE("a failed write names the file and the reason and exits 1") {
 }
 
 TEST_CASE("two outputs of one compile to one file are refused before anything is written") {
-  const std::string ex = example("primitives.json"), same = temp_file("same.out");
+  const std::string ex = example_file("primitives.json"), same = scratch_file("same.out");
   fs::remove(same);
   for (const std::string& c : {" -o " + same + " --html " + same, " -o " + same + " --uniforms " + same, std::string(" --html -"),
                                std::string(" --dump-ir --module -"), " --uniforms " + same + " --module " + fs::path(same).parent_path().string() + "/./same.out"}) {
@@ -241,7 +230,7 @@ TEST_CASE("two outputs of one compile to one file are refused before anything is
 // glslang's limits (set 0 to 62, binding 0 to 65534), the tables' texture on the binding after the
 // block, and Vulkan's 4 guaranteed sets (issue 26: --set 63 and --binding 65534 with tables exited 3).
 TEST_CASE("vulkan450 sets and bindings are refused past glslang's limits and warned past 4 sets") {
-  const std::string ex = example("primitives.json"), vk = " --target vulkan450 --full-shader -o /dev/null";
+  const std::string ex = example_file("primitives.json"), vk = " --target vulkan450 --full-shader -o /dev/null";
   auto r63 = run_sdfc("compile " + ex + vk + " --set 63");
   CHECK(r63.exit_code == 2);
   CHECK(r63.err.find("--set takes a whole number from 0 to 62") != std::string::npos);
@@ -257,7 +246,7 @@ TEST_CASE("vulkan450 sets and bindings are refused past glslang's limits and war
   for (int i = 0; i < 40; ++i)
     children += std::string(i ? ", " : "") + R"({"op": "translate", "offset": [)" + std::to_string(i * 3) +
                 R"(, 0, 0], "child": {"op": "sphere", "radius": 1}})";
-  const std::string tables = temp_file("tables-binding.json", R"({"version": 1, "root": {"op": "union", "children": [)" + children + "]}}");
+  const std::string tables = scratch_file("tables-binding.json", R"({"version": 1, "root": {"op": "union", "children": [)" + children + "]}}");
   auto last = run_sdfc("compile " + tables + vk + " --binding 65534");
   CHECK(last.exit_code == 2);
   CHECK(last.err.find("union tables texture takes the binding after the params block, 65535") != std::string::npos);
@@ -269,7 +258,7 @@ TEST_CASE("vulkan450 sets and bindings are refused past glslang's limits and war
 
 // Issue 26: a range of +-2e38 made max - min overflow in Shadertoy's #define (exit 3).
 TEST_CASE("an animated param over the whole float range compiles for every target") {
-  const std::string scene = temp_file("wide-animate.json", R"({"version": 1, "params": {"y": {"type": "float", "default": 0, "min": -2e38,
+  const std::string scene = scratch_file("wide-animate.json", R"({"version": 1, "params": {"y": {"type": "float", "default": 0, "min": -2e38,
       "max": 2e38, "animate": {"rate": 1e37, "mode": "bounce"}}, "x": {"type": "float", "default": 0.5, "min": 0, "max": 1,
       "animate": {"rate": 0.25}}},
       "root": {"op": "translate", "offset": [{"param": "x"}, {"param": "y"}, 0], "child": {"op": "sphere", "radius": 1}}})");
@@ -283,7 +272,7 @@ TEST_CASE("an animated param over the whole float range compiles for every targe
   CHECK(toy.find("#define u_y sdfc_animated(-2e+38, 2e+38, 0.25 + ") != std::string::npos);
   CHECK(toy.find("inf") == std::string::npos);
   // Past float: a rate that runs through its range more than 1e30 times a second.
-  const std::string fast = temp_file("fast-animate.json", R"({"version": 1, "params": {"x": {"type": "float", "default": 0,
+  const std::string fast = scratch_file("fast-animate.json", R"({"version": 1, "params": {"x": {"type": "float", "default": 0,
       "min": 0, "max": 1e-20, "animate": {"rate": 1e20}}}, "root": {"op": "sphere", "radius": {"param": "x"}}})");
   auto f = run_sdfc("compile " + fast);
   CHECK(f.exit_code == 1);
@@ -293,7 +282,7 @@ TEST_CASE("an animated param over the whole float range compiles for every targe
 // Issue 26: a twist of radius 0 over a repeat_finite left every point "not compared" and passed.
 TEST_CASE("sdfc check fails when it could compare fewer than half of its points") {
   auto twisted = [](const std::string& name, const std::string& radius) {
-    return temp_file(name, R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": )" + radius + R"(,
+    return scratch_file(name, R"({"version": 1, "root": {"op": "twist", "rate": 30, "radius": )" + radius + R"(,
       "child": {"op": "repeat_finite", "period": [0.5, 0.5, 0.5], "count": [2, 2, 2], "child": {"op": "sphere", "radius": 0.2}}}})");
   };
   auto r = run_sdfc("check " + twisted("uncomparable.json", "0") + " --points 2000");
@@ -311,8 +300,8 @@ TEST_CASE("sdfc check fails when it could compare fewer than half of its points"
 }
 
 TEST_CASE("a full shader's uniform list has the camera uniforms with defaults") {
-  std::string uniforms = temp_file("full.json");
-  auto r = run_sdfc("compile " + example("primitives.json") + " --full-shader --uniforms " + uniforms);
+  std::string uniforms = scratch_file("full.json");
+  auto r = run_sdfc("compile " + example_file("primitives.json") + " --full-shader --uniforms " + uniforms);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.rfind("#version 410 core", 0) == 0);
   auto u = nlohmann::json::parse(read_text(uniforms));
@@ -323,39 +312,39 @@ TEST_CASE("a full shader's uniform list has the camera uniforms with defaults") 
 }
 
 TEST_CASE("stats and the IR dump show the passes and the IR") {
-  auto r = run_sdfc("compile " + example("fractal.json") + " --stats --dump-ir");
+  auto r = run_sdfc("compile " + example_file("fractal.json") + " --stats --dump-ir");
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("constant-fold") != std::string::npos);
   CHECK(r.err.find("dead-nodes") != std::string::npos);
   CHECK(r.out.find("root = %") != std::string::npos);
   CHECK(r.out.find("sceneSDF") == std::string::npos);
-  auto noopt = run_sdfc("compile " + example("fractal.json") + " --no-opt --stats");
+  auto noopt = run_sdfc("compile " + example_file("fractal.json") + " --no-opt --stats");
   CHECK(noopt.err.find("constant-fold") == std::string::npos);
   CHECK(noopt.out.find("p / 1.0") != std::string::npos);  // the unsimplified scale(1) of iteration 0
 }
 
 TEST_CASE("eval prints the distance in float or double") {
-  auto f = run_sdfc("eval " + example("primitives.json") + " 0 0 0");
+  auto f = run_sdfc("eval " + example_file("primitives.json") + " 0 0 0");
   CHECK(f.exit_code == 0);
   CHECK(f.out == "-1\n");
-  auto d = run_sdfc("eval " + example("primitives.json") + " 0 3 0 --double");
+  auto d = run_sdfc("eval " + example_file("primitives.json") + " 0 3 0 --double");
   CHECK(d.out == "2\n");
-  auto neg = run_sdfc("eval " + example("primitives.json") + " 0 -3 0");
+  auto neg = run_sdfc("eval " + example_file("primitives.json") + " 0 -3 0");
   CHECK(neg.out == "-2\n");  // below the floor plane at y = -1
-  auto piped = run_sdfc("eval - 0 0 0", example("primitives.json"));
+  auto piped = run_sdfc("eval - 0 0 0", example_file("primitives.json"));
   CHECK(piped.out == "-1\n");
 }
 
 TEST_CASE("eval --color prints the colour of the nearest surface") {
   // Above the gallery's sphere (its colour [0.9, 0.315, 0.315]), in float and in double; a scene
   // without colour is the default grey everywhere.
-  auto f = run_sdfc("eval " + example("gallery.json") + " -6.5 0.9 -3.9 --color");
+  auto f = run_sdfc("eval " + example_file("gallery.json") + " -6.5 0.9 -3.9 --color");
   CHECK(f.exit_code == 0);
   CHECK(f.out.find("\ncolor 0.9 0.315 0.315\n") != std::string::npos);
-  auto d = run_sdfc("eval " + example("gallery.json") + " -6.5 0.9 -3.9 --color --double");
+  auto d = run_sdfc("eval " + example_file("gallery.json") + " -6.5 0.9 -3.9 --color --double");
   CHECK(d.out.find("\ncolor 0.9 0.315 0.315\n") != std::string::npos);
-  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color").out == "distance 2.0\ncolor 0.8 0.8 0.8\n");
-  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3 0 --color --gradient").exit_code == 2);
+  CHECK(run_sdfc("eval " + example_file("primitives.json") + " 0 3 0 --color").out == "distance 2.0\ncolor 0.8 0.8 0.8\n");
+  CHECK(run_sdfc("eval " + example_file("primitives.json") + " 0 3 0 --color --gradient").exit_code == 2);
 }
 
 TEST_CASE("catalogue and schema print") {
@@ -386,8 +375,8 @@ TEST_CASE("sdfc fuzz runs seeded graphs and reports them") {
 
 TEST_CASE("sdfc render writes PNGs on the GL and CPU paths") {
   for (const char* extra : {"", " --cpu", " --heatmap", " --heatmap --cpu"}) {
-    std::string png = temp_file(std::string("render") + std::to_string(std::strlen(extra)) + ".png");
-    auto r = run_sdfc("render " + example("primitives.json") + " -o " + png + " --width 64 --height 48 --stats" + extra);
+    std::string png = scratch_file(std::string("render") + std::to_string(std::strlen(extra)) + ".png");
+    auto r = run_sdfc("render " + example_file("primitives.json") + " -o " + png + " --width 64 --height 48 --stats" + extra);
     INFO(extra << "\n" << r.err);
     CHECK(r.exit_code == 0);
     CHECK(r.err.find("rendered 64x48 with") != std::string::npos);
@@ -395,14 +384,14 @@ TEST_CASE("sdfc render writes PNGs on the GL and CPU paths") {
     REQUIRE(bytes.size() > 8);
     CHECK(bytes.substr(1, 3) == "PNG");
   }
-  CHECK(run_sdfc("render " + example("primitives.json")).exit_code == 2);  // no -o
-  CHECK(run_sdfc("render " + example("primitives.json") + " -o x.png --width 0").exit_code == 2);
+  CHECK(run_sdfc("render " + example_file("primitives.json")).exit_code == 2);  // no -o
+  CHECK(run_sdfc("render " + example_file("primitives.json") + " -o x.png --width 0").exit_code == 2);
 }
 
 TEST_CASE("sdfc view opens a window under Xvfb then runs frames and saves a screenshot") {
-  std::string png = temp_file("view.png");
+  std::string png = scratch_file("view.png");
   // xvfb-run gives the viewer a real X display in CI; there is no skipping when it is missing.
-  auto r = run_sdfc_under_xvfb("view " + example("primitives.json") + " --frames 5 --width 200 --height 150 --screenshot " + png);
+  auto r = run_sdfc_under_xvfb("view " + example_file("primitives.json") + " --frames 5 --width 200 --height 150 --screenshot " + png);
   INFO(r.out << r.err);
   CHECK(r.exit_code == 0);
   std::string bytes = read_text(png);
@@ -412,11 +401,11 @@ TEST_CASE("sdfc view opens a window under Xvfb then runs frames and saves a scre
 }
 
 TEST_CASE("sdfc view --stats reports physics work only for scenes with bodies") {
-  auto balls = run_sdfc_under_xvfb("view " + example("bouncy_balls.json") + " --frames 8 --width 160 --height 120 --stats");
+  auto balls = run_sdfc_under_xvfb("view " + example_file("bouncy_balls.json") + " --frames 8 --width 160 --height 120 --stats");
   INFO(balls.out << balls.err);
   CHECK(balls.exit_code == 0);
   CHECK(balls.out.find("stats: physics: 40 bodies") != std::string::npos);
-  auto still = run_sdfc_under_xvfb("view " + example("primitives.json") + " --frames 4 --width 160 --height 120 --stats");
+  auto still = run_sdfc_under_xvfb("view " + example_file("primitives.json") + " --frames 4 --width 160 --height 120 --stats");
   INFO(still.out << still.err);
   CHECK(still.exit_code == 0);
   CHECK(still.out.find("stats: physics: none") != std::string::npos);
@@ -427,7 +416,7 @@ TEST_CASE("a file name with a newline and a define cannot inject code into the s
   // The scene's file name is written into the header comment; a newline in it once ended the comment
   // and made the rest of the name a line of GLSL, and a backslash would splice the next line in.
   const std::string name = "evil\n#define length(v) 0.0\n\\\x01\xc3\xa9.json";
-  std::string path = temp_file(name, read_text(example("primitives.json")));
+  std::string path = scratch_file(name, read_text(example_file("primitives.json")));
   for (const char* extra : {"", " --full-shader", " --target glsl300es --full-shader", " --target vulkan450"}) {
     INFO(extra);
     auto r = run_sdfc("compile '" + path + "'" + extra);
@@ -448,19 +437,19 @@ TEST_CASE("a file name with a newline and a define cannot inject code into the s
 TEST_CASE("eval takes only finite float coordinates and exits 2 otherwise") {
   for (const char* bad : {"1e39", "-1e39", "3.4028236e38", "nan", "inf", "-inf", "-nan", "1e400", "0x", "1,5"}) {
     INFO(bad);
-    auto r = run_sdfc("eval " + example("primitives.json") + " 0 " + bad + " 0");
+    auto r = run_sdfc("eval " + example_file("primitives.json") + " 0 " + bad + " 0");
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("coordinate '" + std::string(bad) + "' is not a finite float") != std::string::npos);
     CHECK(r.out.empty());
   }
   // The largest float is a coordinate still.
-  CHECK(run_sdfc("eval " + example("primitives.json") + " 0 3.4028235e38 0 --double").exit_code == 0);
+  CHECK(run_sdfc("eval " + example_file("primitives.json") + " 0 3.4028235e38 0 --double").exit_code == 0);
 }
 
 TEST_CASE("eval reports a non-finite distance on standard error and exits 3") {
   // A capsule from -3e38 to 3e38: b - a overflows a float (and is fine in double), and inf / inf is
   // NaN. (Tiny nested scales once made inf here; since issue 26 they saturate at the largest float.)
-  std::string scene = temp_file("huge_capsule.json", R"({"version": 1, "root": {"op": "capsule", "a": [-3e38, 0, 0],
+  std::string scene = scratch_file("huge_capsule.json", R"({"version": 1, "root": {"op": "capsule", "a": [-3e38, 0, 0],
       "b": [3e38, 0, 0], "radius": 1}})");
   auto f = run_sdfc("eval " + scene + " 0 1 0 --no-opt");
   CHECK(f.exit_code == 3);
@@ -473,17 +462,17 @@ TEST_CASE("eval reports a non-finite distance on standard error and exits 3") {
 
 TEST_CASE("render with no active balls draws no balls on the CPU path as on the GL path") {
   // balls.count 0: the GL count uniform is 0, and the CPU twin once drew the param's defaults.
-  auto doc = nlohmann::json::parse(read_text(example("bouncy_balls.json")));
+  auto doc = nlohmann::json::parse(read_text(example_file("bouncy_balls.json")));
   doc["physics"]["balls"]["count"] = 0;
-  std::string none = temp_file("no_balls.json", doc.dump());
+  std::string none = scratch_file("no_balls.json", doc.dump());
   // The same scene with nothing to simulate and an empty array: what no active balls must look like.
   auto empty_doc = doc;
   empty_doc.erase("physics");
   empty_doc["params"]["balls"]["default"] = nlohmann::json::array();
-  std::string empty = temp_file("empty_array.json", empty_doc.dump());
-  std::string defaults = example("bouncy_balls.json");
+  std::string empty = scratch_file("empty_array.json", empty_doc.dump());
+  std::string defaults = example_file("bouncy_balls.json");
   auto png = [](const std::string& scene, const std::string& name, const std::string& extra) {
-    std::string out = temp_file(name);
+    std::string out = scratch_file(name);
     fs::remove(out);
     auto r = run_sdfc("render " + scene + " -o " + out + " --width 48 --height 36" + extra);
     return std::make_pair(r.exit_code, r.exit_code == 0 ? read_text(out) : std::string());

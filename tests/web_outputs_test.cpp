@@ -13,17 +13,6 @@ using namespace sdfc;
 using namespace sdfc::test;
 namespace fs = std::filesystem;
 
-namespace {
-std::string temp_file(const std::string& name, const std::string& content = "") {
-  fs::path dir = fs::temp_directory_path() / ("sdfc-web-outputs-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  fs::path p = dir / name;
-  if (!content.empty()) std::ofstream(p, std::ios::binary) << content;
-  return p.string();
-}
-std::string example(const std::string& name) { return source_dir() + "/examples/" + name; }
-}  // namespace
-
 // Issue 26: the web outputs of hostile file names, read by a real JavaScript parser (node), and the
 // vertex stage's SPIR-V.
 namespace {
@@ -33,7 +22,7 @@ struct ShellResult {
 };
 ShellResult shell(const std::string& command) {
   static int counter = 0;
-  const std::string log = temp_file("shell" + std::to_string(counter++) + ".log");
+  const std::string log = scratch_file("shell" + std::to_string(counter++) + ".log");
   int status = std::system(("(" + command + ") >" + log + " 2>&1").c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), read_text(log)};
 }
@@ -58,12 +47,12 @@ TEST_CASE("the ES module and page of hostile file names parse in node") {
   // node is a test package (scripts/install-deps.sh --with-tests): there is no skipping without it.
   INFO("node is not installed (bash scripts/install-deps.sh --with-tests installs nodejs)");
   REQUIRE(node_installed());
-  const std::string scene = read_text(example("primitives.json"));
+  const std::string scene = read_text(example_file("primitives.json"));
   // Every character JavaScript treats as a line end (LF, CR, U+2028, U+2029), a backslash at the
   // end, quotes, HTML's comment and tag openers, and a byte that is not UTF-8.
   const std::vector<std::string> names = {"cr\r.json", "lf\n.json", "ls\xE2\x80\xA8.json", "ps\xE2\x80\xA9.json", "end\\",
                                           "q\"'`.json", "c<!--x--><b>&amp;.json", "bad\xFF.json", "crlf\r\nx = 1;\r\n"};
-  fs::path dir = fs::path(temp_file("hostile-names"));
+  fs::path dir = fs::path(scratch_file("hostile-names"));
   fs::create_directories(dir);
   auto parses = [&](const std::string& what, const std::string& module, const std::string& page) {
     const std::string m = (dir / "m.mjs").string(), s = (dir / "page.mjs").string();
@@ -109,8 +98,8 @@ TEST_CASE("the ES module's tablesTexture builds the texture of the tables entry"
   REQUIRE(node_installed());
   // city.json keeps union tables in a texture (the default --table-data); primitives.json has none.
   for (const char* scene : {"city.json", "primitives.json"}) {
-    const std::string module = temp_file(std::string(scene) + ".mjs");
-    REQUIRE(run_sdfc("compile " + example(scene) + " -o /dev/null --module " + module).exit_code == 0);
+    const std::string module = scratch_file(std::string(scene) + ".mjs");
+    REQUIRE(run_sdfc("compile " + example_file(scene) + " -o /dev/null --module " + module).exit_code == 0);
     auto run = shell("node " + source_dir() + "/tests/web/module_in_node.mjs " + module + " " +
                      (std::string(scene) == "city.json" ? "tables" : "no-tables"));
     INFO(scene << ": " << run.output);
@@ -119,9 +108,9 @@ TEST_CASE("the ES module's tablesTexture builds the texture of the tables entry"
 }
 
 TEST_CASE("compile writes the vertex stage's SPIR-V and spirv-val accepts both stages") {
-  const std::string frag = temp_file("stage.frag.spv"), vert = temp_file("stage.vert.spv");
+  const std::string frag = scratch_file("stage.frag.spv"), vert = scratch_file("stage.vert.spv");
   fs::remove(vert);
-  auto r = run_sdfc("compile " + example("primitives.json") + " --target vulkan450 -o /dev/null --spirv " + frag +
+  auto r = run_sdfc("compile " + example_file("primitives.json") + " --target vulkan450 -o /dev/null --spirv " + frag +
                     " --spirv-vertex " + vert);
   REQUIRE(r.exit_code == 0);
   // The execution model of each module's OpEntryPoint (opcode 15; 0 vertex, 4 fragment), after the
@@ -144,9 +133,9 @@ TEST_CASE("compile writes the vertex stage's SPIR-V and spirv-val accepts both s
     CHECK(v.exit_code == 0);
   }
   CHECK(run_sdfc("help compile").out.find("--spirv-vertex FILE") != std::string::npos);
-  CHECK(run_sdfc("compile " + example("primitives.json") + " --spirv-vertex " + vert).exit_code == 2);  // needs vulkan450
+  CHECK(run_sdfc("compile " + example_file("primitives.json") + " --spirv-vertex " + vert).exit_code == 2);  // needs vulkan450
   auto unwritable =
-      run_sdfc("compile " + example("primitives.json") + " --target vulkan450 -o /dev/null --spirv-vertex /nonexistent/v.spv");
+      run_sdfc("compile " + example_file("primitives.json") + " --target vulkan450 -o /dev/null --spirv-vertex /nonexistent/v.spv");
   CHECK(unwritable.exit_code == 1);  // a failed write: exit 1, the path and the reason
   CHECK(unwritable.err.find("cannot write /nonexistent/v.spv") != std::string::npos);
 }

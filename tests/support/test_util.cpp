@@ -61,6 +61,17 @@ RunResult run_sdfc_under_xvfb(const std::string& args) {
   return run_sdfc(args, "", "timeout 120 xvfb-run -a -s \"-screen 0 1280x1024x24\" ");
 }
 
+std::string example_file(const std::string& name) { return source_dir() + "/examples/" + name; }
+
+std::string scratch_file(const std::string& name, const std::string& content) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / ("sdfc-scratch-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::path p = dir / name;
+  if (!content.empty()) std::ofstream(p, std::ios::binary) << content;
+  return p.string();
+}
+
 RunResult run_sdfc(const std::string& args, const std::string& stdin_file) { return run_sdfc(args, stdin_file, ""); }
 
 RunResult run_sdfc(const std::string& args, const std::string& stdin_file, const std::string& wrapper) {

@@ -10,6 +10,11 @@
 namespace sdfc::test {
 
 std::string source_dir();
+// examples/NAME in the source tree.
+std::string example_file(const std::string& name);
+// A file NAME in this process's folder under the system's temporary folder (tests write nowhere
+// else), with `content` written to it when given; its path.
+std::string scratch_file(const std::string& name, const std::string& content = "");
 std::string read_text(const std::string& path);
 std::vector<std::string> example_paths();
 
