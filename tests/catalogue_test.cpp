@@ -2,7 +2,11 @@
 // spec/ are exactly what the catalogue generates.
 #include <catch2/catch.hpp>
 
-#include "catalogue/docs.h"
+#include <algorithm>
+#include <map>
+
+#include "glsl/emit.h"
+#include "kinds/docs.h"
 #include "support/scene_samples.h"
 #include "support/test_util.h"
 
@@ -14,6 +18,54 @@ TEST_CASE("the catalogue lists every kind once in id order") {
   for (std::size_t i = 0; i < kKindCount; ++i) {
     CHECK(static_cast<std::size_t>(catalogue()[i].id) == i);
     CHECK(find_kind(catalogue()[i].op) == &catalogue()[i]);
+  }
+}
+
+// One place per kind (issue 27): each kind file gives everything its form needs, and nothing decides
+// for a kind it does not name. This fails for a kind file that leaves a piece out.
+TEST_CASE("every kind has every piece its form needs") {
+  std::map<std::string, std::size_t> helper_at;
+  for (const auto& h : helper_sources()) {
+    INFO("helper " << h.name);
+    CHECK(helper_at.emplace(h.name, helper_at.size()).second);  // one helper of each name
+    for (const auto& dep : h.deps) {
+      INFO("needs " << dep);
+      REQUIRE(helper_at.count(dep));  // written before it (the output keeps this order)
+    }
+  }
+  for (const auto& kind : catalogue()) {
+    INFO(kind.op << " (" << form_name(kind.cpu.form) << ")");
+    CHECK(kind.cpu.complete());
+    CHECK(kind.ir_args == shape_arg_names(kind.id));
+    if (kind.cpu.form == Form::Expanded) {
+      CHECK(kind.id == KindId::Iterate);  // only lowering's own expansion
+      continue;
+    }
+    CHECK(kind.bounds != nullptr);
+    CHECK_FALSE(kind.bounds_doc.empty());
+    CHECK(kind.tolerance != nullptr);
+    CHECK(!kind.lipschitz_rule == kind.lipschitz_doc.empty());
+    for (const auto& h : kind.glsl.helpers) CHECK(h.code.find(h.name + "(") != std::string::npos);
+    if (kind.cpu.form == Form::Instances) {
+      CHECK(kind.glsl.call.empty());
+      CHECK(kind.glsl.emit == nullptr);
+      continue;
+    }
+    // Exactly one of a helper call and the kind's own code.
+    CHECK(kind.glsl.call.empty() == (kind.glsl.emit != nullptr));
+    if (!kind.glsl.call.empty()) {
+      // The helper called takes the point and every arg: its parameter list has one more entry than
+      // the kind has args (a helper and a kind that drift apart by a field fail here).
+      REQUIRE(helper_at.count(kind.glsl.call));
+      const std::string& code = helper_sources()[helper_at[kind.glsl.call]].code;
+      const auto open = code.find(kind.glsl.call + "(vec3 p");
+      REQUIRE(open != std::string::npos);
+      const auto close = code.find(')', open);
+      const std::string params = code.substr(open, close - open);
+      CHECK(static_cast<std::size_t>(std::count(params.begin(), params.end(), ',')) == kind.ir_args.size());
+    }
+    // The kind's fields: every IR arg and attr names something the bodies read by name.
+    for (const auto& a : kind.ir_args) CHECK_FALSE(a.empty());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "support/test_util.h"
+#include "kinds/common.h"
 
 using namespace sdfc;
 using namespace sdfc::test;

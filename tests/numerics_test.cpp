@@ -7,7 +7,7 @@
 #include "check/random_scene.h"
 #include "check/sample_points.h"
 #include "check/tolerance.h"
-#include "eval/value_math.h"
+#include "ir/value_math.h"
 #include "support/gl_fixture.h"
 #include "support/scene_samples.h"
 #include "support/test_util.h"

@@ -79,44 +79,18 @@ using BoundsRule = Bounds (*)(const BoundsInput&);
 // n-ary log-sum-exp). k_max is the largest blend radius the node can have.
 double smooth_reach(int kernel, double k_max, std::size_t n);
 
-// The per-kind rules, attached to the catalogue entries (catalogue.cpp).
+// The building blocks of the kinds' bounds rules (each kind's rule is in its kind file), and the
+// rules several kinds share.
 namespace bounds_rules {
-Bounds sphere(const BoundsInput&);
-Bounds box(const BoundsInput&);
-Bounds torus(const BoundsInput&);
-Bounds capsule(const BoundsInput&);
-Bounds capped_cylinder(const BoundsInput&);
-Bounds capped_cone(const BoundsInput&);
-Bounds plane(const BoundsInput&);
-Bounds ellipsoid(const BoundsInput&);
-Bounds octahedron(const BoundsInput&);
-Bounds hex_prism(const BoundsInput&);
-Bounds octagon_prism(const BoundsInput&);
-Bounds tri_prism(const BoundsInput&);
-Bounds link(const BoundsInput&);
-Bounds round_cone(const BoundsInput&);
-Bounds cut_hollow_sphere(const BoundsInput&);
-Bounds pyramid(const BoundsInput&);
-Bounds rhombus(const BoundsInput&);
-Bounds infinite_cylinder(const BoundsInput&);
-Bounds triangle(const BoundsInput&);
-Bounds stretch(const BoundsInput&);
-Bounds displace(const BoundsInput&);
-Bounds twist(const BoundsInput&);
-Bounds bend(const BoundsInput&);
-Bounds union_(const BoundsInput&);
-Bounds intersection(const BoundsInput&);
-Bounds subtraction(const BoundsInput&);
-Bounds smooth_union(const BoundsInput&);
-Bounds translate(const BoundsInput&);
-Bounds child(const BoundsInput&);  // the child's own box (a colour)
-Bounds rotate(const BoundsInput&);
-Bounds scale(const BoundsInput&);
-Bounds offset(const BoundsInput&);
-Bounds mirror(const BoundsInput&);
-Bounds repeat(const BoundsInput&);
-Bounds repeat_finite(const BoundsInput&);
-Bounds instances(const BoundsInput&);
+double hi_of(const BoundsInput& in, std::size_t arg, std::size_t comp = 0);    // an arg's largest value
+double size_of(const BoundsInput& in, std::size_t arg, std::size_t comp = 0);  // the same, at least 0
+Bounds shifted(const Bounds& b, const std::vector<Interval>& offset);           // moved over the offset's range
+Bounds scaled(const Bounds& c, const std::array<Interval, 3>& factor);         // scaled by both ends per axis
+Bounds smallest(const std::vector<Bounds>& kids);                              // the smallest box
+Bounds sphere(const BoundsInput&);           // [-r, r]^3, r the first arg
+Bounds box(const BoundsInput&);              // [-half_size, half_size], the first arg
+Bounds torus(const BoundsInput&);            // xz: major + minor; y: minor
+Bounds capped_cylinder(const BoundsInput&);  // xz: radius; y: half_height
 }  // namespace bounds_rules
 
 }  // namespace sdfc

@@ -1,7 +1,9 @@
 #pragma once
-// The catalogue of scene node kinds: the one table that the validator, the lowering, the IR printer,
-// the docs table, the JSON Schema and the test generators read. Adding a node kind is one entry here
-// (plus its X-macro line) and its two implementations: CPU in eval/eval.cpp, GLSL in glsl/kinds_glsl.cpp.
+// The catalogue's types: what a node kind is (its fields, ranges, limits, exactness, bounds and
+// Lipschitz rules, and its bodies: catalogue/kind_body.h). The table itself is assembled from the
+// kind files (compiler/kinds/, one per kind or small family; kinds/table.h): the one table that the
+// validator, the lowering, the IR printer, the docs, the JSON Schema, the evaluator, the GLSL emitter,
+// the tolerance walk and the test generators read.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -10,33 +12,20 @@
 #include <vector>
 
 #include "catalogue/bounds.h"
+#include "catalogue/kind_body.h"
 
 namespace sdfc {
 
-// Kind ids are stable: append new kinds, never renumber (golden files and IR dumps name them).
-#define SDFC_NODE_KINDS(X)                                                                        \
-  X(Sphere, "sphere") X(Box, "box") X(RoundBox, "round_box") X(Torus, "torus")                    \
-  X(Capsule, "capsule") X(CappedCylinder, "capped_cylinder") X(CappedCone, "capped_cone")         \
-  X(Plane, "plane") X(Ellipsoid, "ellipsoid") X(Octahedron, "octahedron")                         \
-  X(Union, "union") X(Intersection, "intersection") X(Subtraction, "subtraction")                 \
-  X(SmoothUnion, "smooth_union") X(SmoothIntersection, "smooth_intersection")                     \
-  X(SmoothSubtraction, "smooth_subtraction")                                                      \
-  X(Translate, "translate") X(Rotate, "rotate") X(Scale, "scale") X(Round, "round")               \
-  X(Onion, "onion") X(Mirror, "mirror") X(Repeat, "repeat") X(RepeatFinite, "repeat_finite")      \
-  X(Instances, "instances") X(Iterate, "iterate")                                                 \
-  X(BoxFrame, "box_frame") X(HexPrism, "hex_prism") X(OctagonPrism, "octagon_prism")              \
-  X(TriPrism, "tri_prism") X(Link, "link") X(RoundCone, "round_cone") X(CappedTorus, "capped_torus") \
-  X(CutSphere, "cut_sphere") X(CutHollowSphere, "cut_hollow_sphere") X(Pyramid, "pyramid")         \
-  X(Rhombus, "rhombus") X(RoundedCylinder, "rounded_cylinder") X(SolidAngle, "solid_angle")        \
-  X(InfiniteCylinder, "infinite_cylinder") X(Triangle, "triangle")                                \
-  X(Stretch, "stretch") X(Displace, "displace") X(Color, "color")     \
-  X(Twist, "twist") X(Bend, "bend")
+// Kind ids are stable: append new kinds, never renumber (golden files and IR dumps name them). The
+// list, SDFC_NODE_KINDS(X) with X(Id, "op", number), is generated from the SDFC_KIND lines of the
+// kind files (compiler/kinds/*.cpp) when CMake configures.
+#include "kind_ids.h"
 
 enum class KindId : std::uint16_t {
-#define SDFC_ENUM(id, name) id,
+#define SDFC_ENUM(id, name, number) id = number,
   SDFC_NODE_KINDS(SDFC_ENUM)
 #undef SDFC_ENUM
-  Count
+  Count = kGeneratedKindCount
 };
 constexpr std::size_t kKindCount = static_cast<std::size_t>(KindId::Count);
 
@@ -127,12 +116,10 @@ struct NodeKind {
   Exactness exactness;
   std::string exactness_note;  // when the result stops being an exact distance
   std::vector<FieldSpec> fields;
-  // The node's Lipschitz constant is this times the largest of its children's (1 for leaves);
-  // passes/lipschitz.cpp composes it, spec/nodes.md prints it, tests/lipschitz_test.cpp samples it.
-  double lipschitz_factor = 1.0;
-  // When set, the node's Lipschitz bound instead: from its args' ranges (over every value the params
-  // can take) and the largest of its children's bounds (the deformations, whose factor above 1
-  // comes from their fields). `lipschitz_doc` says the formula, for spec/nodes.md.
+  // When set, the node's Lipschitz bound: from its args' ranges (over every value the params can
+  // take) and the largest of its children's bounds (the deformations, whose factor above 1 comes from
+  // their fields); `lipschitz_doc` says the formula, for spec/nodes.md. Unset: the largest of its
+  // children's (1 for leaves). passes/lipschitz.cpp composes it, tests/lipschitz_test.cpp samples it.
   double (*lipschitz_rule)(const BoundsInput& in, double children) = nullptr;
   std::string lipschitz_doc;
   // The node's conservative box from its args and children's boxes (catalogue/bounds.h);
@@ -143,10 +130,20 @@ struct NodeKind {
   // "angle", or "euler"). The validator enforces it and the JSON Schema states it.
   std::vector<std::vector<std::string>> forms;
   std::vector<FieldLimit> limits;
+  // The node's IR args and attrs by name, in order: what lowering makes of its fields (by default
+  // its number fields, in order; kinds/table.cpp fills it in) and what its bodies read by name.
+  std::vector<std::string> ir_args;
+  std::vector<std::string> ir_attrs;
+  bool ir_args_set = false;  // the kind gave ir_args itself (lowering derives them: rotate, instances)
+  // How the backends run it, and its bodies (catalogue/kind_body.h).
+  CpuBody cpu;
+  GlslBody glsl;
+  ToleranceHook tolerance = nullptr;
   const FieldSpec* field(const std::string& name) const;
   std::string limit_text(const FieldLimit& l) const;  // "radius <= min(half_size)", "|cut_height| <= radius"
 };
 
+// The table (kinds/table.cpp), indexed by KindId.
 const std::vector<NodeKind>& catalogue();
 const NodeKind& kind_info(KindId id);
 const NodeKind* find_kind(const std::string& op);
@@ -156,9 +153,6 @@ std::vector<std::string> kind_names();
 enum class Kernel : std::int32_t { Quadratic = 0, Cubic = 1, Exponential = 2 };
 const std::vector<std::string>& kernel_names();
 
-// Colour (spec/nodes.md, "Colour"): the albedo of every surface no `color` reaches, the lit shading's
-// grey of scenes without colour, and what the other side of a blend mixes with.
-inline constexpr double kDefaultColour[3] = {0.8, 0.8, 0.8};
 // Whether arg `i` of a shape node of kind `k` is a colour (a color node's colour, an instances
 // node's per-instance colours): values that do not shape the distance, which the distance function
 // and the passes about distances (tolerance, physics' without_params) leave out.

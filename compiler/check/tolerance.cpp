@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "eval/eval.h"
-#include "eval/value_math.h"
+#include "ir/value_math.h"
 #include "passes/pass.h"
 
 namespace sdfc {
@@ -237,152 +237,27 @@ class Walker {
     const Node& n = b_.module.node(id);
     const double mq = max_abs(q);
     const double c = b_.largest[id], e = b_.error[id];
-    double m = 1.0 + mq + c;  // M(X, q)
-    double sens = 2.0;
-    double moved_scale = 1.0;  // the children's point is q / s below a scale
-    double extra = 0.0;        // a node's own rounding beyond the 8 ulp of its magnitude (displace)
-    bool maps_point = true;    // false for the nodes that hand their point on as it is
-    bool collapses = false;    // the map sends a neighbourhood of q onto fewer dimensions (a pull)
-    V3d period(0.0), span(INFINITY);  // a fold's periods and how far its borders reach
-    V3d to_locus(INFINITY);  // per axis, how far q is from the fold's plane or nearest cell border
+    // The node's kind says what it does to the point and to its own rounding (its tolerance hook,
+    // in its kind file); the site starts from the defaults of a node that hands its point on.
+    const NodeKind& kind = kind_info(n.kind());
+    std::vector<const std::vector<double>*> arg_values;
+    for (NodeId a : n.args) arg_values.push_back(&val(a));
+    const Args<double> args(kind, std::move(arg_values), n.attrs);
+    ToleranceSite s;
+    s.args = &args;
+    s.q = q;
+    s.mq = mq;
+    s.c = c;
+    s.m = 1.0 + mq + c;  // M(X, q)
+    s.child_orient = orient;
+    if (!kind.tolerance) throw InternalError(kind.op + " has no tolerance hook");
+    kind.tolerance(s, n.kids.size());
+    const double m = s.m, sens = s.sens, moved_scale = s.moved_scale, extra = s.extra;
+    const bool maps_point = s.maps_point, collapses = s.collapses;
+    const V3d period = s.period, span = s.span, to_locus = s.to_locus;
+    const std::uint8_t child_orient = s.child_orient;
     std::size_t begin = branches_.size();
-    std::uint8_t child_orient = orient;  // how the children's point turns against p
-    auto branch = [&](NodeId kid, const V3d& to, double factor = 1.0, double branch_extra = 0.0) {
-      branches_.push_back({kid, to, 0.0, false, factor, branch_extra});
-    };
-    switch (n.kind()) {
-      case KindId::Translate: {
-        V3d to = q - v3(n.args[0]);
-        m = 1.0 + max_abs(to);
-        branch(n.kids[0], to);
-        break;
-      }
-      case KindId::Rotate: {
-        const auto& k = val(n.args[0]);
-        V3d to(k[0] * q.x + k[3] * q.y + k[6] * q.z, k[1] * q.x + k[4] * q.y + k[7] * q.z,
-               k[2] * q.x + k[5] * q.y + k[8] * q.z);
-        m = 1.0 + mq;
-        sens = 6.0 * (1.0 + mq);
-        child_orient |= 8;
-        branch(n.kids[0], to);
-        break;
-      }
-      case KindId::Plane: sens = 6.0 * (1.0 + mq); break;
-      case KindId::Triangle: {
-        // Over the inside the value is dot(n, p - a), n from the edges' cross product: rounding an
-        // edge by e tilts n by about e / h (h the triangle's smallest altitude), which moves the
-        // value by that times |p - a|. A sliver is ill-conditioned in its corners (the eval fuzzer:
-        // corners 1000 out, an altitude of 0.42, 0.005 off at the origin against a budget of 0.001).
-        const V3d a = v3(n.args[0]), ba = v3(n.args[1]) - a, ca = v3(n.args[2]) - a;
-        const V3d cb = v3(n.args[2]) - v3(n.args[1]);
-        const double area2 = cpu::length(cpu::cross(ba, ca));
-        const double longest = std::max({cpu::length(ba), cpu::length(ca), cpu::length(cb)});
-        if (area2 > 0.0) {
-          const double tilt = cpu::length(q - a) * longest / area2;  // |p - a| / h
-          m = 1.0 + mq + c * (1.0 + tilt);
-          sens = 2.0 * (1.0 + tilt);
-        }
-        break;
-      }
-      case KindId::Scale: {
-        double s = val(n.args[0])[0];
-        sens = s != 0.0 ? 3.0 * (1.0 + mq) / std::fabs(s) : 0.0;
-        moved_scale = s != 0.0 ? 1.0 / std::fabs(s) : 0.0;
-        branch(n.kids[0], q / s, std::fabs(s));
-        break;
-      }
-      case KindId::Stretch: {
-        // As scale, per axis: the point divided by each factor, the child's value times the largest.
-        V3d s = v3(n.args[0]);
-        double lo = std::min({std::fabs(s.x), std::fabs(s.y), std::fabs(s.z)});
-        double hi = std::max({std::fabs(s.x), std::fabs(s.y), std::fabs(s.z)});
-        sens = lo != 0.0 ? 3.0 * (1.0 + mq) * hi / lo : 0.0;
-        moved_scale = lo != 0.0 ? 1.0 / lo : 0.0;
-        branch(n.kids[0], V3d(q.x / s.x, q.y / s.y, q.z / s.z), hi);
-        break;
-      }
-      case KindId::Twist:
-      case KindId::Bend: {
-        // The point turned by an angle computed per point: float's sin and cos of it are off by the
-        // GPU's own error (taken as a rotation's, 2^-11) plus a few ulp of the angle, and the turned
-        // point by that times its distance from the axis. Counted in the node's magnitude, so that it
-        // is both its own rounding (times its Lipschitz bound) and how far it moves the child's point.
-        const double rate = val(n.args[0])[0], radius = val(n.args[1])[0];
-        double excess = 0.0;
-        const V3d to = n.kind() == KindId::Twist ? cpu::twisted(q, rate, radius, excess) : cpu::bent(q, rate, radius, excess);
-        const double angle = std::fabs(rate * 0.017453292519943295) * mq;
-        // From the radius out the point is pulled onto the disc's rim (radius 0: onto the axis), where
-        // a neighbour p + delta that moves it radially reaches the child at the same point: as after
-        // a fold, no neighbour shows the other side of a cell border below (the eval fuzzer: a twist
-        // of radius 0 over a repeat_finite of even counts, whose child sees the axis, a border, only).
-        collapses = std::hypot(q.x, n.kind() == KindId::Twist ? q.z : q.y) >= radius;
-        m = 1.0 + mq + c + (1.0 + mq) * (std::ldexp(1.0, -11) + 8.0 * kUlp * (1.0 + angle)) / (8.0 * kUlp);
-        sens = 3.0 * (1.0 + angle);
-        child_orient |= 8;
-        branch(n.kids[0], to);
-        break;
-      }
-      case KindId::Displace: {
-        // Three sines of f q, each a few ulp of its argument off in float plus the GPU's own error
-        // (taken as a rotation's, 2^-11), times |a|.
-        double a = std::fabs(val(n.args[0])[0]), f = std::fabs(val(n.args[1])[0]);
-        extra = 3.0 * a * (std::ldexp(1.0, -11) + 4.0 * kUlp * (1.0 + f * mq));
-        sens = 3.0 * (1.0 + f * mq);
-        branch(n.kids[0], q);
-        maps_point = false;
-        break;
-      }
-      case KindId::Mirror: {
-        V3d o = v3(n.args[0]), to = q;
-        int axes = n.attrs[attr::kAxes];
-        for (int a = 0; a < 3; ++a)
-          if (axes & (1 << a)) {
-            to_locus[a] = std::fabs(to[a] - o[a]);
-            if (to[a] - o[a] < 0.0) child_orient ^= static_cast<std::uint8_t>(1 << a);
-            to[a] = std::fabs(to[a] - o[a]) + o[a];
-          }
-        branch(n.kids[0], to);
-        break;
-      }
-      case KindId::Repeat: {
-        V3d p = v3(n.args[0]);
-        period = p;
-        for (int a = 0; a < 3; ++a)
-          if (p[a] > 0.0) to_locus[a] = 0.5 * p[a] - std::fabs(cpu::repeat_axis(q[a], p[a]));
-        branch(n.kids[0], V3d(cpu::repeat_axis(q.x, p.x), cpu::repeat_axis(q.y, p.y), cpu::repeat_axis(q.z, p.z)));
-        break;
-      }
-      case KindId::RepeatFinite: {
-        V3d s = v3(n.args[0]), k = v3(n.args[1]);
-        // Borders between the k cells lie within (k - 1) s / 2 of 0; past them the fold is a shift.
-        for (int a = 0; a < 3; ++a) {
-          period[a] = k[a] >= 2.0 ? s[a] : 0.0;
-          span[a] = 0.5 * (k[a] - 1.0) * s[a];
-          if (period[a] > 0.0) {  // the borders: x = (j - 1/2) s, j = 1 .. k - 1, x = q + s (k - 1) / 2
-            double x = q[a] + span[a];
-            double j = std::clamp(std::round(x / s[a] + 0.5), 1.0, k[a] - 1.0);
-            to_locus[a] = std::fabs(x - (j - 0.5) * s[a]);
-          }
-        }
-        branch(n.kids[0], V3d(cpu::repeat_finite_axis(q.x, s.x, k.x), cpu::repeat_finite_axis(q.y, s.y, k.y),
-                              cpu::repeat_finite_axis(q.z, s.z, k.z)));
-        break;
-      }
-      case KindId::Instances: {
-        // Each position is a branch: a translate to it, then the blend into the value so far.
-        const auto& pos = val(n.args[0]);
-        double k = n.attrs[attr::kCombine] == 1 ? std::fabs(val(n.args[1])[0]) : 0.0;
-        m = 1.0 + mq;
-        for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
-          V3d to = q - V3d(pos[j], pos[j + 1], pos[j + 2]);
-          branch(n.kids[0], to, 1.0, 8.0 * kUlp * (1.0 + max_abs(to) + k));
-        }
-        break;
-      }
-      default:
-        maps_point = false;
-        for (NodeId kid : n.kids) branch(kid, q);  // booleans, blends, round, onion; leaves have none
-    }
+    for (const auto& br : s.branches) branches_.push_back({n.kids[br.child], br.to, 0.0, false, br.factor, br.extra});
     const double rounding = 8.0 * kUlp * m + sens * e + std::ldexp(1.0, -11) * static_cast<double>(b_.rotations[id]) * (1.0 + mq);
     const double own = b_.lipschitz[id] * rounding + extra;
     // A node that maps the point moves its children's point by at most its own rounding (the

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "catalogue/docs.h"
+#include "kinds/docs.h"
 #include "driver.h"
 #include "eval/eval.h"
 #include "support/float_format.h"

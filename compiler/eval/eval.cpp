@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <thread>
 
-#include "eval/value_math.h"
+#include "ir/value_math.h"
+#include "kinds/common.h"
+#include "support/diagnostics.h"
 
 namespace sdfc {
 
@@ -107,268 +109,88 @@ Task<> Evaluator<T>::shared(Run& run, NodeId id, const Points& pts, T* out) cons
 }
 
 template <typename T>
+Args<T> Evaluator<T>::args_of(const Node& n) const {
+  std::vector<const std::vector<S>*> values;
+  values.reserve(n.args.size());
+  for (NodeId a : n.args) values.push_back(&values_[a]);
+  return Args<T>(kind_info(n.kind()), std::move(values), n.attrs);
+}
+
+// Each form of kind (catalogue/kind_body.h) is walked here once; the kind's own code is its hooks.
+template <typename T>
 Task<> Evaluator<T>::compute(Run& run, NodeId id, const Points& pts, T* out) const {
   const Node& n = module_.node(id);
+  const NodeKind& kind = kind_info(n.kind());
+  const CpuHooks<T>& hooks = kind.cpu.hooks<T>();
   const std::size_t count = pts.p.size();
-  const auto& p = pts.p;
-  auto lift = [](cpu::V3<S> v) { return vec3(T(v.x), T(v.y), T(v.z)); };
-  auto a0 = [&] { return T(f1(n.args[0])); };
-  auto a1 = [&] { return T(f1(n.args[1])); };
-  auto a2 = [&] { return T(f1(n.args[2])); };
-  // The points a child is evaluated at: `map` of each point (co_await shape(run, kid, q, out) then).
-  auto mapped = [&](auto map) {
-    Points q = derive(run, count);
-    for (std::size_t i = 0; i < count; ++i) q.p[i] = map(p[i]);
-    return q;
-  };
-  switch (n.kind()) {
-    case KindId::Sphere: { T r = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::sphere(p[i], r); co_return; }
-    case KindId::Box: { vec3 b = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::box(p[i], b); co_return; }
-    case KindId::RoundBox: {
-      vec3 b = lift(v3(n.args[0]));
-      T r = a1();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::round_box(p[i], b, r);
+  switch (kind.cpu.form) {
+    case Form::Leaf:
+      hooks.leaf(args_of(n), pts.p.data(), count, out);
+      co_return;
+    case Form::Map: {
+      const Args<T> args = args_of(n);
+      std::vector<T> carry;
+      if (!hooks.to_child) {
+        co_await shape(run, n.kids[0], pts, out);
+      } else {
+        if (hooks.from_child) carry.resize(count);
+        Points q = derive(run, count);
+        hooks.to_child(args, pts.p.data(), count, q.p.data(), carry.data());
+        co_await shape(run, n.kids[0], q, out);
+      }
+      if (hooks.from_child) hooks.from_child(args, pts.p.data(), count, carry.data(), out);
       co_return;
     }
-    case KindId::Torus: { T R = a0(), r = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::torus(p[i], R, r); co_return; }
-    case KindId::Capsule: {
-      vec3 a = lift(v3(n.args[0])), b = lift(v3(n.args[1]));
-      T r = a2();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capsule(p[i], a, b, r);
-      co_return;
-    }
-    case KindId::CappedCylinder: { T h = a0(), r = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capped_cylinder(p[i], h, r); co_return; }
-    case KindId::CappedCone: {
-      T h = a0(), r1 = a1(), r2 = a2();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capped_cone(p[i], h, r1, r2);
-      co_return;
-    }
-    case KindId::Plane: {
-      vec3 nn = lift(v3(n.args[0]));
-      T o = a1();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::plane(p[i], nn, o);
-      co_return;
-    }
-    case KindId::Ellipsoid: { vec3 r = lift(v3(n.args[0])); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::ellipsoid(p[i], r); co_return; }
-    case KindId::Octahedron: { T s = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::octahedron(p[i], s); co_return; }
-    case KindId::BoxFrame: {
-      vec3 b = lift(v3(n.args[0]));
-      T e = a1();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::box_frame(p[i], b, e);
-      co_return;
-    }
-    case KindId::HexPrism: { T r = a0(), h = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::hex_prism(p[i], r, h); co_return; }
-    case KindId::OctagonPrism: { T r = a0(), h = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::octagon_prism(p[i], r, h); co_return; }
-    case KindId::TriPrism: { T r = a0(), h = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::tri_prism(p[i], r, h); co_return; }
-    case KindId::Link: {
-      T le = a0(), r1 = a1(), r2 = a2();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::link(p[i], le, r1, r2);
-      co_return;
-    }
-    case KindId::RoundCone: {
-      T r1 = a0(), r2 = a1(), h = a2();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::round_cone(p[i], r1, r2, h);
-      co_return;
-    }
-    case KindId::CappedTorus: {
-      T R = a0(), r = a1();
-      vec3 sc = lift(v3(n.args[2]));
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::capped_torus(p[i], R, r, sc);
-      co_return;
-    }
-    case KindId::CutSphere: { T r = a0(), h = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::cut_sphere(p[i], r, h); co_return; }
-    case KindId::CutHollowSphere: {
-      T r = a0(), h = a1(), t = a2();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::cut_hollow_sphere(p[i], r, h, t);
-      co_return;
-    }
-    case KindId::Pyramid: { T b = a0(), h = a1(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::pyramid(p[i], b, h); co_return; }
-    case KindId::Rhombus: {
-      T la = a0(), lb = a1(), h = a2(), ra = T(f1(n.args[3]));
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::rhombus(p[i], la, lb, h, ra);
-      co_return;
-    }
-    case KindId::RoundedCylinder: {
-      T h = a0(), r = a1(), rr = a2();
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::rounded_cylinder(p[i], h, r, rr);
-      co_return;
-    }
-    case KindId::SolidAngle: {
-      T r = a0();
-      vec3 sc = lift(v3(n.args[1]));
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::solid_angle(p[i], r, sc);
-      co_return;
-    }
-    case KindId::InfiniteCylinder: { T r = a0(); for (std::size_t i = 0; i < count; ++i) out[i] = cpu::infinite_cylinder(p[i], r); co_return; }
-    case KindId::Triangle: {
-      vec3 a = lift(v3(n.args[0])), b = lift(v3(n.args[1])), c = lift(v3(n.args[2]));
-      T t = T(f1(n.args[3]));
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::triangle(p[i], a, b, c, t);
-      co_return;
-    }
-    case KindId::Union:
-    case KindId::SmoothUnion:
+    case Form::Fold: {
       if (const UnionCulling* plan = cull_.find(id)) {
         co_await culled_union(run, n, *plan, pts, out);
         co_return;
       }
-      [[fallthrough]];
-    case KindId::Intersection:
-    case KindId::Subtraction:
-    case KindId::SmoothIntersection:
-    case KindId::SmoothSubtraction: {
+      const Args<T> args = args_of(n);
       co_await shape(run, n.kids[0], pts, out);
       std::vector<T> di(count);
-      KindId k = n.kind();
-      T blend = n.args.empty() ? T(0) : a0();
-      int kernel = n.attrs.empty() ? 0 : n.attrs[attr::kKernel];
       for (std::size_t c = 1; c < n.kids.size(); ++c) {
         co_await shape(run, n.kids[c], pts, di.data());
-        for (std::size_t i = 0; i < count; ++i) {
-          T& d = out[i];
-          switch (k) {
-            case KindId::Union: d = cpu::min_(d, di[i]); break;
-            case KindId::Intersection: d = cpu::max_(d, di[i]); break;
-            case KindId::Subtraction: d = cpu::max_(d, -di[i]); break;
-            case KindId::SmoothUnion: d = cpu::smin(kernel, d, di[i], blend); break;
-            case KindId::SmoothIntersection: d = -cpu::smin(kernel, -d, -di[i], blend); break;
-            default: d = -cpu::smin(kernel, -d, di[i], blend); break;
-          }
-        }
+        hooks.combine(args, count, nullptr, di.data(), out);
       }
       co_return;
     }
-    case KindId::Translate: {
-      vec3 o = lift(v3(n.args[0]));
-      Points q = mapped([&](const vec3& x) { return x - o; });
-      co_await shape(run, n.kids[0], q, out);
+    case Form::Instances:
+      co_await instances(run, id, n, pts, out);
       co_return;
-    }
-    case KindId::Rotate: {
-      const auto& m = values_[n.args[0]];
-      T c[9];
-      for (int i = 0; i < 9; ++i) c[i] = T(m[static_cast<std::size_t>(i)]);
-      // Column-major, as GLSL: (M * q).x = c[0]*q.x + c[3]*q.y + c[6]*q.z.
-      Points q = mapped([&](const vec3& x) {
-        return vec3(c[0] * x.x + c[3] * x.y + c[6] * x.z, c[1] * x.x + c[4] * x.y + c[7] * x.z,
-                    c[2] * x.x + c[5] * x.y + c[8] * x.z);
-      });
-      co_await shape(run, n.kids[0], q, out);
-      co_return;
-    }
-    // The child's point and the value saturate at the largest float where they overflow (issue 26:
-    // scale 1e-6 at x = 1e33 made p / s = 1e39, and inf - inf inside a child is NaN), exactly as
-    // the shader clamps them: where finite, the same bits. The saturated point is the nearest point
-    // of the box of floats, no farther than p / s from any surface inside that box (clamping each
-    // coordinate projects onto the box), so s times the child's value there never overestimates (a
-    // stretch's stays within its factor); a value past the largest float is the largest float, below
-    // it (spec/nodes.md, `scale`).
-    case KindId::Scale: {
-      T s = a0();
-      Points q = mapped([&](const vec3& x) { return cpu::vsaturate(x / s); });
-      co_await shape(run, n.kids[0], q, out);
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::saturate(out[i] * s);
-      co_return;
-    }
-    case KindId::Stretch: {
-      vec3 s = lift(v3(n.args[0]));
-      T largest = cpu::max_(s.x, cpu::max_(s.y, s.z));
-      Points q = mapped([&](const vec3& x) { return cpu::vsaturate(x / s); });
-      co_await shape(run, n.kids[0], q, out);
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::saturate(out[i] * largest);
-      co_return;
-    }
-    case KindId::Twist:
-    case KindId::Bend: {
-      T rate = a0(), radius = a1();
-      const bool twist = n.kind() == KindId::Twist;
-      std::vector<T> excess(count);
-      Points q = derive(run, count);
-      for (std::size_t i = 0; i < count; ++i)
-        q.p[i] = twist ? cpu::twisted(p[i], rate, radius, excess[i]) : cpu::bent(p[i], rate, radius, excess[i]);
-      co_await shape(run, n.kids[0], q, out);
-      // Saturated: a point past the largest float from the axis is pulled in by about that much.
-      for (std::size_t i = 0; i < count; ++i) out[i] = cpu::saturate(out[i] + excess[i]);
-      co_return;
-    }
-    case KindId::Displace: {
-      T a = a0(), f = a1();
-      co_await shape(run, n.kids[0], pts, out);
-      for (std::size_t i = 0; i < count; ++i) out[i] = out[i] + cpu::displacement(p[i], a, f);
-      co_return;
-    }
-    case KindId::Color: {
-      co_await shape(run, n.kids[0], pts, out);
-      const auto& rgb = values_[n.args[0]];
-      for (std::size_t i = 0; i < count; ++i) cpu::paint(out[i], rgb.data());
-      co_return;
-    }
-    case KindId::Round:
-    case KindId::Onion: {
-      T r = a0();
-      co_await shape(run, n.kids[0], pts, out);
-      bool onion = n.kind() == KindId::Onion;
-      for (std::size_t i = 0; i < count; ++i) out[i] = (onion ? cpu::abs_(out[i]) : out[i]) - r;
-      co_return;
-    }
-    case KindId::Mirror: {
-      vec3 o = lift(v3(n.args[0]));
-      int axes = n.attrs[attr::kAxes];
-      Points q = mapped([&](const vec3& x) {
-        vec3 r = x;
-        for (int a = 0; a < 3; ++a)
-          if (axes & (1 << a)) r[a] = cpu::abs_(r[a] - o[a]) + o[a];
-        return r;
-      });
-      co_await shape(run, n.kids[0], q, out);
-      co_return;
-    }
-    case KindId::Repeat: {
-      vec3 c = lift(v3(n.args[0]));
-      Points q = mapped([&](const vec3& x) {
-        return vec3(cpu::repeat_axis(x.x, c.x), cpu::repeat_axis(x.y, c.y), cpu::repeat_axis(x.z, c.z));
-      });
-      co_await shape(run, n.kids[0], q, out);
-      co_return;
-    }
-    case KindId::RepeatFinite: {
-      vec3 s = lift(v3(n.args[0])), c = lift(v3(n.args[1]));
-      Points q = mapped([&](const vec3& x) {
-        return vec3(cpu::repeat_finite_axis(x.x, s.x, c.x), cpu::repeat_finite_axis(x.y, s.y, c.y),
-                    cpu::repeat_finite_axis(x.z, s.z, c.z));
-      });
-      co_await shape(run, n.kids[0], q, out);
-      co_return;
-    }
-    case KindId::Instances: {
-      if (const InstancesCulling* plan = cull_.find_instances(id)) {
-        co_await culled_instances(run, n, *plan, instance_groups_.at(id), pts, out);
-        co_return;
-      }
-      const auto& pos = values_[n.args[0]];
-      T k = a1();
-      bool smooth = n.attrs[attr::kCombine] == 1;
-      int kernel = n.attrs[attr::kInstancesKernel];
-      const auto colours = instance_colours(n);
-      // As the GLSL: the first instance seeds the result, the rest are combined into it in order.
-      std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
-      std::vector<T> di(count);
-      for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
-        vec3 o{T(pos[j]), T(pos[j + 1]), T(pos[j + 2])};  // braces: clang reads the parenthesized form as a function declaration
-        Points q = mapped([&](const vec3& x) { return x - o; });
-        T* copy = j == 0 ? out : di.data();
-        co_await shape(run, n.kids[0], q, copy);
-        if (!colours.empty())
-          for (std::size_t i = 0; i < count; ++i) cpu::paint(copy[i], colours.data() + j);
-        if (j == 0) continue;
-        for (std::size_t i = 0; i < count; ++i) out[i] = smooth ? cpu::smin(kernel, out[i], di[i], k) : cpu::min_(out[i], di[i]);
-      }
-      co_return;
-    }
-    case KindId::Iterate:
-    case KindId::Count: break;
+    case Form::Expanded: break;
   }
-  throw InternalError("the evaluator has no implementation of " + kind_info(n.kind()).op);
+  throw InternalError("the evaluator reached " + kind.op + ", which lowering expands");
+}
+
+// One child at every position: the first seeds the result, the rest are combined into it in order,
+// as the GLSL writes it.
+template <typename T>
+Task<> Evaluator<T>::instances(Run& run, NodeId id, const Node& n, const Points& pts, T* out) const {
+  if (const InstancesCulling* plan = cull_.find_instances(id)) {
+    co_await culled_instances(run, n, *plan, instance_groups_.at(id), pts, out);
+    co_return;
+  }
+  const std::size_t count = pts.p.size();
+  const auto& p = pts.p;
+  const auto& pos = values_[n.args[0]];
+  T k = T(f1(n.args[1]));
+  bool smooth = n.attrs[attr::kCombine] == 1;
+  int kernel = n.attrs[attr::kInstancesKernel];
+  const auto colours = instance_colours(n);
+  std::fill(out, out + count, T(static_cast<S>(kFarDistance)));
+  std::vector<T> di(count);
+  for (std::size_t j = 0; j + 2 < pos.size(); j += 3) {
+    vec3 o{T(pos[j]), T(pos[j + 1]), T(pos[j + 2])};  // braces: clang reads the parenthesized form as a function declaration
+    Points q = derive(run, count);
+    for (std::size_t i = 0; i < count; ++i) q.p[i] = p[i] - o;
+    T* copy = j == 0 ? out : di.data();
+    co_await shape(run, n.kids[0], q, copy);
+    if (!colours.empty())
+      for (std::size_t i = 0; i < count; ++i) cpu::paint(copy[i], colours.data() + j);
+    if (j == 0) continue;
+    for (std::size_t i = 0; i < count; ++i) out[i] = smooth ? cpu::smin(kernel, out[i], di[i], k) : cpu::min_(out[i], di[i]);
+  }
 }
 
 // The culled union, as glsl/kinds_glsl.cpp writes it: the first child in the plan's order seeds the
@@ -378,9 +200,8 @@ template <typename T>
 Task<> Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const {
   const std::size_t count = pts.p.size();
   co_await shape(run, n.kids[plan.order[0]], pts, out);
-  const bool smooth = n.kind() == KindId::SmoothUnion;
-  const T blend = smooth ? T(f1(n.args[0])) : T(0);
-  const int kernel = smooth ? n.attrs[attr::kKernel] : 0;
+  const Args<T> args = args_of(n);
+  const auto combine = kind_info(n.kind()).cpu.hooks<T>().combine;
   const T reach = T(static_cast<S>(plan.reach));
   std::vector<std::uint32_t> all(count);
   for (std::size_t i = 0; i < count; ++i) all[i] = static_cast<std::uint32_t>(i);
@@ -420,10 +241,7 @@ Task<> Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& p
     di.resize(v.points.size());
     for (std::uint32_t c = g.begin; c < g.end; ++c) {
       co_await shape(run, n.kids[plan.order[c]], whole ? pts : sub, di.data());
-      for (std::size_t j = 0; j < v.points.size(); ++j) {
-        T& d = out[v.points[j]];
-        d = smooth ? cpu::smin(kernel, d, di[j], blend) : cpu::min_(d, di[j]);
-      }
+      combine(args, v.points.size(), v.points.data(), di.data(), out);
     }
   }
 }

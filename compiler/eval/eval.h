@@ -12,8 +12,9 @@
 #include <map>
 #include <vector>
 
-#include "eval/dual.h"
-#include "eval/kinds_cpu.h"
+#include "catalogue/catalogue.h"
+#include "math/dual.h"
+#include "math/vec.h"
 #include "ir/ir.h"
 #include "passes/culling.h"
 #include "support/task.h"
@@ -66,6 +67,9 @@ class Evaluator {
                           const Points& pts, T* out) const;
 
   Task<> culled_union(Run& run, const Node& n, const UnionCulling& plan, const Points& pts, T* out) const;
+
+  Task<> instances(Run& run, NodeId id, const Node& n, const Points& pts, T* out) const;
+  Args<T> args_of(const Node& n) const;  // the node's args by name, for its kind's hooks
 
   Task<> shape(Run& run, NodeId id, const Points& pts, T* out) const;
   Task<> shared(Run& run, NodeId id, const Points& pts, T* out) const;

@@ -285,12 +285,7 @@ Task<void> emit_union_table(GlslWriter& w, NodeId union_id, std::string p, const
 // Per-kind GLSL: appends the code for shape node `id` at point `p`, returns its distance variable.
 // A coroutine (support/task.h): it reaches its children with `co_await w.shape(kid, q)`.
 Task<std::string> emit_shape_kind(GlslWriter& w, NodeId id, std::string p);
-// The source of a helper and the helpers it calls (which come first in the output).
-struct HelperSource {
-  std::string name;
-  std::vector<std::string> deps;
-  std::string code;
-};
+// Every helper the output may hold (HelperSource: catalogue/kind_body.h), in output order.
 const std::vector<HelperSource>& helper_sources();
 
 }  // namespace sdfc

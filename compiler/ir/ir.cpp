@@ -108,24 +108,8 @@ void Module::reserve(std::size_t n) {
   index_.reserve(n);
 }
 
-const std::vector<std::string>& shape_arg_names(KindId k) {
-  static const std::vector<std::vector<std::string>> table = [] {
-    std::vector<std::vector<std::string>> t(kKindCount);
-    for (const auto& kind : catalogue()) {
-      auto& names = t[static_cast<std::size_t>(kind.id)];
-      for (const auto& f : kind.fields)
-        if (f.type == FieldType::Float || f.type == FieldType::Vec3 || f.type == FieldType::CountVec3 ||
-            f.type == FieldType::Count)
-          names.push_back(f.name);
-    }
-    // Lowering replaces these kinds' fields with derived values.
-    t[static_cast<std::size_t>(KindId::Rotate)] = {"matrix"};
-    t[static_cast<std::size_t>(KindId::Instances)] = {"positions", "k", "colors"};
-    t[static_cast<std::size_t>(KindId::Iterate)] = {};
-    return t;
-  }();
-  return table[static_cast<std::size_t>(k)];
-}
+// The kind's IR args (NodeKind::ir_args: its number fields unless lowering derives others).
+const std::vector<std::string>& shape_arg_names(KindId k) { return kind_info(k).ir_args; }
 
 namespace {
 std::size_t value_arity(ValueOp op) {

@@ -1,6 +1,6 @@
 // Constant folding: a value node whose operands are all constants becomes a constant, computed in
 // double by the same formulas the evaluator and the shader use (eval/value_math.h).
-#include "eval/value_math.h"
+#include "ir/value_math.h"
 #include "passes/pass.h"
 
 namespace sdfc {

@@ -1,6 +1,6 @@
 // Lipschitz analysis: an upper bound L on the gradient norm of every shape node's field, so a
 // sphere tracer can step d / L and never pass through a surface. Each kind multiplies the largest
-// bound of its children by its catalogue factor (NodeKind::lipschitz_factor); every kind in the
+// bound of its children by its catalogue factor (NodeKind::lipschitz_rule, 1 where unset); every kind in the
 // catalogue has factor 1 but the deformations, whose rules (NodeKind::lipschitz_rule) compute theirs
 // from their args' ranges:
 //  - exact primitives are distances (L = 1); the ellipsoid's bound is built to be 1-Lipschitz;
@@ -35,7 +35,7 @@ std::vector<double> lipschitz_bounds(const Module& m) {
       if (!ranges) ranges = std::make_unique<BoundsAnalysis>(analyze_bounds(m));
       bound[id] = kind.lipschitz_rule(ranges->input(m, id), kids);
     } else {
-      bound[id] = kind.lipschitz_factor * kids;
+      bound[id] = kids;
     }
   }
   return bound;

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "eval/eval.h"
+#include "kinds/common.h"
 #include "passes/pass.h"
 
 namespace sdfc::render {

@@ -10,7 +10,7 @@
 #include <set>
 
 #include "catalogue/catalogue.h"
-#include "catalogue/docs.h"
+#include "kinds/docs.h"
 #include "fuzz_entries.h"
 #include "support/test_util.h"
 

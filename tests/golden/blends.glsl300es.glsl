@@ -11,17 +11,6 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
-float sdfc_sphere(vec3 p, float r) {
-  return sdfc_length(p) - r;
-}
-float sdfc_box(vec3 p, vec3 b) {
-  vec3 q = abs(p) - b;
-  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
-}
-float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
-  vec2 q = vec2(sdfc_length(p.xz) - major_radius, p.y);
-  return sdfc_length(q) - minor_radius;
-}
 float sdfc_smin_quadratic(float a, float b, float k) {
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   return min(a, b) - h * h * k * 0.25;
@@ -39,6 +28,17 @@ float sdfc_smin_exponential(float a, float b, float k) {
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
+float sdfc_sphere(vec3 p, float r) {
+  return sdfc_length(p) - r;
+}
+float sdfc_box(vec3 p, vec3 b) {
+  vec3 q = abs(p) - b;
+  return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
+}
+float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
+  vec2 q = vec2(sdfc_length(p.xz) - major_radius, p.y);
+  return sdfc_length(q) - minor_radius;
 }
 float sceneSDF(vec3 p) {
   float d0 = sdfc_sphere(p, 1.0);

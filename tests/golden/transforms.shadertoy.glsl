@@ -13,6 +13,10 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
 // Scaled by the largest component first, so tiny vectors do not underflow; 0 gives +y.
 vec3 sdfc_safe_normalize(vec3 v) {
   float m = max(abs(v.x), max(abs(v.y), abs(v.z)));
@@ -80,10 +84,6 @@ float sdfc_octahedron(vec3 p, float s) {
   else return clamp(mh * 0.577350259 * 2.0, -3.4028235e38, 3.4028235e38);
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
-}
-// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
-float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   mat3 v0 = sdfc_rotation_axis_angle(vec3(0.0, 1.0, 0.0), u_spin);

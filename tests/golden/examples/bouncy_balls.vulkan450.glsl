@@ -17,9 +17,6 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
-float sdfc_sphere(vec3 p, float r) {
-  return sdfc_length(p) - r;
-}
 float sdfc_smin_quadratic(float a, float b, float k) {
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   return min(a, b) - h * h * k * 0.25;
@@ -27,6 +24,9 @@ float sdfc_smin_quadratic(float a, float b, float k) {
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
+float sdfc_sphere(vec3 p, float r) {
+  return sdfc_length(p) - r;
 }
 float sceneSDF(vec3 p) {
   float d0 = 1e+30;

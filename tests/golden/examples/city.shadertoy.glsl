@@ -224,6 +224,10 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
@@ -282,10 +286,6 @@ float sdfc_octahedron(vec3 p, float s) {
   else return clamp(mh * 0.577350259 * 2.0, -3.4028235e38, 3.4028235e38);
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
-}
-// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
-float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   float d0 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - 0.0, -3.4028235e38, 3.4028235e38);

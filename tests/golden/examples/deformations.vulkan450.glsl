@@ -15,6 +15,16 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+// k * x with x clamped to +-1.7e38 / max(|k|, 0.5): never inf (sin(inf) is NaN), and k * x
+// itself wherever |k x| stays below 1.7e38, where float's x can resolve the phase at all.
+float sdfc_turn_angle(float k, float x) {
+  float limit = 1.7014117e38 / max(abs(k), 0.5);
+  return k * clamp(x, -limit, limit);
+}
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
@@ -26,49 +36,38 @@ float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
   return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 }
-// k * x with x clamped to +-1.7e38 / max(|k|, 0.5): never inf (sin(inf) is NaN), and k * x
-// itself wherever |k x| stays below 1.7e38, where float's x can resolve the phase at all.
-float sdfc_turn_angle(float k, float x) {
-  float limit = 1.7014117e38 / max(abs(k), 0.5);
-  return k * clamp(x, -limit, limit);
-}
-// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
-vec4 sdfc_twist(vec3 p, float rate, float r) {
-  float l = sdfc_length(p.xz);
-  float w = max(l - r, 0.0);
-  if (l > r) {
-    float f = r / l;
-    p.x = p.x * f;
-    p.z = p.z * f;
-  }
-  float a = sdfc_turn_angle(rate * 0.0174532924, p.y);
-  float c = cos(a);
-  float s = sin(a);
-  return vec4(c * p.x + s * p.z, p.y, c * p.z - s * p.x, w);
-}
-// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
-vec4 sdfc_bend(vec3 p, float rate, float r) {
-  float l = sdfc_length(p.xy);
-  float w = max(l - r, 0.0);
-  if (l > r) {
-    float f = r / l;
-    p.x = p.x * f;
-    p.y = p.y * f;
-  }
-  float a = sdfc_turn_angle(rate * 0.0174532924, p.x);
-  float c = cos(a);
-  float s = sin(a);
-  return vec4(c * p.x + s * p.y, c * p.y - s * p.x, p.z, w);
-}
 // The point clamped as sdfc_turn_angle clamps x, once for the three sines.
 float sdfc_displacement(vec3 p, float a, float f) {
   float limit = 1.7014117e38 / max(abs(f), 0.5);
   vec3 q = clamp(p, -limit, limit);
   return a * (sin(f * q.x) * sin(f * q.y) * sin(f * q.z));
 }
-// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
-float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+// q pulled in to the disc of radius r; z: by how much.
+vec3 sdfc_pull_in(vec2 q, float r) {
+  float l = sdfc_length(q);
+  float w = max(l - r, 0.0);
+  if (l > r) {
+    float f = r / l;
+    q.x = q.x * f;
+    q.y = q.y * f;
+  }
+  return vec3(q, w);
+}
+vec2 sdfc_turned(vec2 q, float a) {
+  float c = cos(a);
+  float s = sin(a);
+  return vec2(c * q.x + s * q.y, c * q.y - s * q.x);
+}
+// p.xz pulled in to the disc of radius r (w: by how much), then turned by -rate * y degrees.
+vec4 sdfc_twist(vec3 p, float rate, float r) {
+  vec3 q = sdfc_pull_in(p.xz, r);
+  vec2 t = sdfc_turned(q.xy, sdfc_turn_angle(rate * 0.0174532924, p.y));
+  return vec4(t.x, p.y, t.y, q.z);
+}
+// p.xy pulled in to the disc of radius r (w: by how much), then turned by -rate * x degrees.
+vec4 sdfc_bend(vec3 p, float rate, float r) {
+  vec3 q = sdfc_pull_in(p.xy, r);
+  return vec4(sdfc_turned(q.xy, sdfc_turn_angle(rate * 0.0174532924, q.x)), p.z, q.z);
 }
 float sceneSDF(vec3 p) {
   precise vec3 p0 = p - vec3(-4.2, 0.3, 0.0);

@@ -11,6 +11,14 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+// A prism's or slab's distance from its section's (d.x) and its caps' (d.y).
+float sdfc_capped(vec2 d) {
+  return min(max(d.x, d.y), 0.0) + sdfc_length(max(d, 0.0));
+}
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
@@ -69,10 +77,6 @@ float sdfc_octahedron(vec3 p, float s) {
   else return clamp(mh * 0.577350259 * 2.0, -3.4028235e38, 3.4028235e38);
   float k = clamp(0.5 * (q.z - q.y + s), 0.0, s);
   return sdfc_length(vec3(q.x, q.y - s + k, q.z - k));
-}
-// A prism's or slab's distance from its section's (d.x) and its caps' (d.y).
-float sdfc_capped(vec2 d) {
-  return min(max(d.x, d.y), 0.0) + sdfc_length(max(d, 0.0));
 }
 float sdfc_box_frame(vec3 p, vec3 b, float e) {
   vec3 q = abs(p) - b;
@@ -236,10 +240,6 @@ float sdfc_triangle(vec3 p, vec3 a, vec3 b, vec3 c, float t) {
     if (s >= 2.0) return abs(dot(n, p - a)) - t;
   }
   return min(min(sdfc_segment_distance(p, a, b), sdfc_segment_distance(p, b, c)), sdfc_segment_distance(p, c, a)) - t;
-}
-// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
-float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   precise vec3 p0 = p - vec3(0.0, -0.8, -6.2);

@@ -16,16 +16,16 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
 float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
   return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
-}
-// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
-float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   precise vec3 p0 = p - vec3(0.0, -1.0, 0.0);

@@ -10,6 +10,10 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
+float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
+  return sdfc_length(max(max(lo - p, p - hi), 0.0));
+}
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
@@ -20,10 +24,6 @@ float sdfc_box(vec3 p, vec3 b) {
 float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
   vec2 q = vec2(sdfc_length(p.xz) - major_radius, p.y);
   return sdfc_length(q) - minor_radius;
-}
-// Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
-float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
-  return sdfc_length(max(max(lo - p, p - hi), 0.0));
 }
 float sceneSDF(vec3 p) {
   precise vec3 p0 = p - vec3(-2.5, 0.0, 0.0);

@@ -12,6 +12,16 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+float sdfc_smin_cubic(float a, float b, float k) {
+  float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
+  return min(a, b) - h * h * h * k * 0.166666672;
+}
+float sdfc_smin_weight_cubic(float a, float b, float k) {
+  if (k < 1.17549435e-38) return b < a ? 0.0 : 1.0;  // the hard operation, as min picks
+  float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
+  float w = h * h * 0.5;
+  return a < b ? 1.0 - w : b < a ? w : 0.5;
+}
 float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
@@ -27,16 +37,6 @@ float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
 float sdfc_ellipsoid(vec3 p, vec3 r) {
   float m = min(r.x, min(r.y, r.z));
   return sdfc_length(p * (vec3(m) / r)) - m;
-}
-float sdfc_smin_cubic(float a, float b, float k) {
-  float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
-  return min(a, b) - h * h * h * k * 0.166666672;
-}
-float sdfc_smin_weight_cubic(float a, float b, float k) {
-  if (k < 1.17549435e-38) return b < a ? 0.0 : 1.0;  // the hard operation, as min picks
-  float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
-  float w = h * h * 0.5;
-  return a < b ? 1.0 - w : b < a ? w : 0.5;
 }
 float sceneSDF(vec3 p) {
   vec3 p0 = p - vec3(0.0, 0.3, 0.0);

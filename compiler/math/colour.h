@@ -16,10 +16,13 @@
 #include <cmath>
 #include <limits>
 
-#include "catalogue/catalogue.h"
-#include "eval/dual.h"
+#include "math/dual.h"
 
 namespace sdfc {
+
+// Colour (spec/nodes.md, "Colour"): the albedo of every surface no `color` reaches, the lit shading's
+// grey of scenes without colour, and what the other side of a blend mixes with.
+inline constexpr double kDefaultColour[3] = {0.8, 0.8, 0.8};
 
 // The colour error a blend's weight may add in the differential check (about one 8-bit step).
 inline constexpr double kBlendColourStep = 1.0 / 256.0;

@@ -3,8 +3,8 @@
 // differ: min(x, y) = y < x ? y : x, max(x, y) = x < y ? y : x, mod(x, y) = x - y*floor(x/y).
 #include <cmath>
 
-#include "eval/colour.h"
-#include "eval/dual.h"
+#include "math/colour.h"
+#include "math/dual.h"
 
 namespace sdfc::cpu {
 

@@ -1,4 +1,4 @@
-#include "catalogue/docs.h"
+#include "kinds/docs.h"
 
 #include "catalogue/catalogue.h"
 #include "support/float_format.h"
@@ -60,7 +60,7 @@ std::string catalogue_markdown() {
     if (!k.exactness_note.empty()) exact += ": " + k.exactness_note;
     bool has_children = false;
     for (const auto& f : k.fields) has_children |= f.type == FieldType::Node || f.type == FieldType::NodeList;
-    std::string lipschitz = k.lipschitz_rule ? k.lipschitz_doc : shortest_double(k.lipschitz_factor) + (has_children ? " × children's" : "");
+    std::string lipschitz = k.lipschitz_rule ? k.lipschitz_doc : std::string("1") + (has_children ? " × children's" : "");
     out += "| `" + k.op + "` | " + category_name(k.category) + " | " + fields + " | " + escape_cell(k.summary) +
            ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " | " + lipschitz + " | " +
            escape_cell(k.bounds_doc.empty() ? "expanded before bounds are computed" : k.bounds_doc) + " |\n";
