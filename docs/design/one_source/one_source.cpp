@@ -36,6 +36,8 @@ struct Kind {
   std::function<Expr()> paths, structured;
   // The structured copy against the original on float, double and Dual<double>, at p.
   std::function<bool(const glm::dvec3&)> same_on_cpu;
+  // The original (false) or the structured copy (true) in float at p: what the CPU evaluator pays.
+  std::function<float(bool, const V3<float>&)> cpu_float;
 };
 
 template <typename T> V3<T> v3(const glm::dvec3& p) { return {T(p.x), T(p.y), T(p.z)}; }
@@ -57,7 +59,8 @@ std::vector<Kind> kinds() {
                [] { return cpu::sphere(vec_param("p"), param("r")); }, [] { return st::sphere(vec_param("p"), param("r")); },
                [](const glm::dvec3& p) {
                  return on_each_type(p, [](auto q, auto t) { using T = decltype(t); return same_bits(cpu::sphere(q, T(0.6)), st::sphere(q, T(0.6))); });
-               }});
+               },
+               [](bool st_, const V3<float>& q) { return st_ ? st::sphere(q, 0.6f) : cpu::sphere(q, 0.6f); }});
   k.push_back({"sdfc_box", "float sdfc_box(vec3 p, vec3 b)", R"({"version":1,"root":{"op":"box","half_size":[0.4,0.5,0.3]}})",
                [] { return cpu::box(vec_param("p"), vec_param("b")); }, [] { return st::box(vec_param("p"), vec_param("b")); },
                [](const glm::dvec3& p) {
@@ -66,7 +69,8 @@ std::vector<Kind> kinds() {
                    V3<T> b(T(0.4), T(0.5), T(0.3));
                    return same_bits(cpu::box(q, b), st::box(q, b));
                  });
-               }});
+               },
+               [](bool st_, const V3<float>& q) { V3<float> b(0.4f, 0.5f, 0.3f); return st_ ? st::box(q, b) : cpu::box(q, b); }});
   k.push_back({"sdfc_capped_cone", "float sdfc_capped_cone(vec3 p, float h, float r1, float r2)",
                R"({"version":1,"root":{"op":"capped_cone","half_height":0.893,"bottom_radius":1.026,"top_radius":0.112}})",
                [] { return cpu::capped_cone(vec_param("p"), param("h"), param("r1"), param("r2")); },
@@ -76,12 +80,14 @@ std::vector<Kind> kinds() {
                    using T = decltype(t);
                    return same_bits(cpu::capped_cone(q, T(0.893), T(1.026), T(0.112)), st::capped_cone(q, T(0.893), T(1.026), T(0.112)));
                  });
-               }});
+               },
+               [](bool st_, const V3<float>& q) { return st_ ? st::capped_cone(q, 0.893f, 1.026f, 0.112f) : cpu::capped_cone(q, 0.893f, 1.026f, 0.112f); }});
   k.push_back({"sdfc_octahedron", "float sdfc_octahedron(vec3 p, float s)", R"({"version":1,"root":{"op":"octahedron","size":0.903}})",
                [] { return cpu::octahedron(vec_param("p"), param("s")); }, [] { return st::octahedron(vec_param("p"), param("s")); },
                [](const glm::dvec3& p) {
                  return on_each_type(p, [](auto q, auto t) { using T = decltype(t); return same_bits(cpu::octahedron(q, T(0.903)), st::octahedron(q, T(0.903))); });
-               }});
+               },
+               [](bool st_, const V3<float>& q) { return st_ ? st::octahedron(q, 0.903f) : cpu::octahedron(q, 0.903f); }});
   return k;
 }
 
@@ -222,6 +228,23 @@ int main(int argc, char** argv) {
       for (const auto& p : pts.points) cpu_same += k.same_on_cpu(p) ? 1 : 0;
       std::printf("\n%s: structured copy = original on the CPU (float, double, Dual<double>) at %zu of %zu points (%zu far)\n",
                   k.helper.c_str(), cpu_same, pts.points.size(), pts.far);
+      std::vector<V3<float>> cpts;
+      for (const auto& p : pts.points) cpts.push_back(v3<float>(p));
+      double cpu_ms[2] = {0, 0};
+      for (int form = 0; form < 2; ++form) {
+        std::vector<double> t;
+        for (int round = 0; round < 5; ++round) {
+          auto a = std::chrono::steady_clock::now();
+          float sum = 0;
+          for (const auto& q : cpts) sum += k.cpu_float(form == 1, q);
+          t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          volatile float keep = sum;
+          (void)keep;
+        }
+        std::sort(t.begin(), t.end());
+        cpu_ms[form] = t[2] * 1e3;
+      }
+      std::printf("  CPU float body, median of 5 over those points: original %.1f ms, structured copy %.1f ms\n", cpu_ms[0], cpu_ms[1]);
     } else {
       std::printf("\n%s:\n", k.helper.c_str());
     }
