@@ -11,6 +11,11 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# The test command builds with warnings as errors (scripts/test.sh): a warning fails CI.
+option(SDFC_WERROR "Treat compiler warnings as errors" OFF)
+if(SDFC_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # Sanitizers for the whole build, tests included (docs/fuzzing.md): -DSDFC_SANITIZE=address,undefined.
 # Undefined behaviour stops the program (no recovery), so a test that hits it fails.
@@ -43,7 +48,10 @@ add_subdirectory(runtime)
 # The CLI fronts both layers: it compiles (compiler/) and runs shaders headless (runtime/).
 add_executable(sdfc compiler/cli/main.cpp compiler/cli/cli_args.cpp compiler/cli/compile_command.cpp
   compiler/cli/inspect_commands.cpp compiler/cli/check_commands.cpp compiler/cli/run_commands.cpp)
-target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_gl sdfc_render sdfc_viewer sdfc_physics sdfc_bench)
+target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_check sdfc_gl sdfc_render sdfc_viewer sdfc_physics sdfc_bench)
+# The CLI's own headers ("cli/commands.h"), as each compiler layer sees its own (compiler/CMakeLists.txt).
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/compiler/cli ${SDFC_LAYER_ROOT}/cli/cli SYMBOLIC)
+target_include_directories(sdfc PRIVATE ${SDFC_LAYER_ROOT}/cli)
 # `sdfc bench` reads the example scenes from the checkout unless --examples says otherwise.
 target_compile_definitions(sdfc PRIVATE SDFC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 install(TARGETS sdfc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

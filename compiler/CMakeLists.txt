@@ -1,5 +1,5 @@
-# The compiler library: one folder per layer (support → catalogue → scene → ir → passes → glsl),
-# the CPU reference evaluator beside it, and the CLI on top.
+# The compiler: one folder per layer, one target per layer (support → math → catalogue → kinds →
+# scene → ir → passes → eval → glsl → driver → web → check), and the CLI on top (../CMakeLists.txt).
 # The node kinds: one file per kind or small family (kinds/README.md). Their SDFC_KIND(Id, "op", number)
 # lines become the KindId enum (kind_ids.h, in the build tree), so a new kind file is all a new kind
 # needs: no list to edit, here or in the code.
@@ -43,57 +43,73 @@ ${sdfc_kind_body}
 inline constexpr unsigned kGeneratedKindCount = ${sdfc_kind_count};
 " @ONLY)
 
-add_library(sdfc_compiler STATIC
-  support/diagnostics.cpp
-  support/float_format.cpp
-  catalogue/catalogue.cpp
-  catalogue/bounds.cpp
-  ${SDFC_KIND_SOURCES}
-  scene/read_json.cpp
-  scene/validate.cpp
-  scene/render_settings.cpp
-  scene/physics_settings.cpp
-  scene/json_checks.cpp
-  ir/ir.cpp
-  ir/print.cpp
-  ir/lower.cpp
-  passes/constant_fold.cpp
-  passes/simplify.cpp
-  passes/dead_nodes.cpp
-  passes/lipschitz.cpp
-  passes/bounds.cpp
-  passes/culling.cpp
-  passes/without_params.cpp
-  passes/without_colour.cpp
-  passes/turn_reach.cpp
-  passes/pipeline.cpp
-  web/web_export.cpp
-  eval/eval.cpp
-  check/tolerance.cpp
-  check/sample_points.cpp
-  check/differential.cpp
-  check/random_scene.cpp
-  check/shrink.cpp
-  glsl/emit.cpp
-  glsl/shape_glsl.cpp
-  glsl/union_tables.cpp
-  glsl/loop_bound.cpp
-  glsl/full_shader.cpp
-  glsl/targets.cpp
-  glsl/validate_glslang.cpp
-  driver.cpp
-)
-# Installed, the headers keep this folder's layout under include/sdfc: consumers write
-# #include <sdfc/driver.h>, and the headers' own includes ("glsl/emit.h") resolve in include/sdfc.
-target_include_directories(sdfc_compiler PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${SDFC_KIND_IDS_DIR}>
-                                                $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/sdfc>)
+# The layers, bottom to top, each a target that links only the layers below it. Each layer's include
+# directory (build/compiler/layers/NAME) holds one link, NAME -> its folder, so a file sees the headers
+# of the layers its target links and no others: an upward #include does not compile (the ctest
+# "source_tree.an upward include fails the build" shows it; tests/source_tree/layers.py checks every
+# #include against the LINKS below).
+set(SDFC_LAYER_ROOT ${CMAKE_CURRENT_BINARY_DIR}/layers CACHE INTERNAL "the layers' include directories")
+set_property(GLOBAL PROPERTY SDFC_COMPILER_SOURCES "")
+set_property(GLOBAL PROPERTY SDFC_COMPILER_INCLUDE_DIRS "${SDFC_KIND_IDS_DIR}")
+function(sdfc_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;LINKS;PRIVATE_LINKS;ENTRIES" ${ARGN})
+  set(dir ${SDFC_LAYER_ROOT}/${name})
+  file(MAKE_DIRECTORY ${dir})
+  if(NOT L_ENTRIES)
+    set(L_ENTRIES ${name})
+  endif()
+  foreach(entry IN LISTS L_ENTRIES)
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${entry} ${dir}/${entry} SYMBOLIC)
+  endforeach()
+  if(L_SOURCES)
+    add_library(sdfc_${name} STATIC ${L_SOURCES})
+    target_include_directories(sdfc_${name} PUBLIC $<BUILD_INTERFACE:${dir}>)
+    target_link_libraries(sdfc_${name} PUBLIC ${L_LINKS} PRIVATE ${L_PRIVATE_LINKS})
+    foreach(src IN LISTS L_SOURCES)
+      cmake_path(ABSOLUTE_PATH src BASE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} OUTPUT_VARIABLE abs)
+      set_property(GLOBAL APPEND PROPERTY SDFC_COMPILER_SOURCES ${abs})
+    endforeach()
+  else()
+    add_library(sdfc_${name} INTERFACE)
+    target_include_directories(sdfc_${name} INTERFACE $<BUILD_INTERFACE:${dir}>)
+    target_link_libraries(sdfc_${name} INTERFACE ${L_LINKS})
+  endif()
+  set_target_properties(sdfc_${name} PROPERTIES EXPORT_NAME layer_${name})
+  set_property(GLOBAL APPEND PROPERTY SDFC_COMPILER_INCLUDE_DIRS ${dir})
+endfunction()
+
+sdfc_layer(support SOURCES support/diagnostics.cpp support/float_format.cpp)
+target_compile_definitions(sdfc_support PUBLIC SDFC_VERSION="${PROJECT_VERSION}")
+sdfc_layer(math LINKS glm::glm)
+sdfc_layer(catalogue SOURCES catalogue/catalogue.cpp catalogue/bounds.cpp LINKS sdfc_support sdfc_math)
+target_include_directories(sdfc_catalogue PUBLIC $<BUILD_INTERFACE:${SDFC_KIND_IDS_DIR}>)
+sdfc_layer(kinds SOURCES ${SDFC_KIND_SOURCES} LINKS sdfc_catalogue nlohmann_json::nlohmann_json)
+sdfc_layer(scene SOURCES scene/read_json.cpp scene/validate.cpp scene/render_settings.cpp scene/physics_settings.cpp
+  scene/json_checks.cpp LINKS sdfc_kinds nlohmann_json::nlohmann_json)
+sdfc_layer(ir SOURCES ir/ir.cpp ir/print.cpp ir/lower.cpp LINKS sdfc_scene)
+sdfc_layer(passes SOURCES passes/constant_fold.cpp passes/simplify.cpp passes/dead_nodes.cpp passes/lipschitz.cpp
+  passes/bounds.cpp passes/culling.cpp passes/without_params.cpp passes/without_colour.cpp passes/turn_reach.cpp
+  passes/pipeline.cpp LINKS sdfc_ir)
+sdfc_layer(eval SOURCES eval/eval.cpp LINKS sdfc_passes)
+sdfc_layer(glsl SOURCES glsl/emit.cpp glsl/shape_glsl.cpp glsl/union_tables.cpp glsl/loop_bound.cpp glsl/full_shader.cpp
+  glsl/targets.cpp glsl/validate_glslang.cpp LINKS sdfc_eval
+  PRIVATE_LINKS glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads)
+sdfc_layer(driver SOURCES driver.cpp LINKS sdfc_glsl ENTRIES driver.h)
+sdfc_layer(web SOURCES web/web_export.cpp LINKS sdfc_driver)
+# The differential check and the fuzzing support (random scenes, shrinking, the tolerance policy):
+# for the CLI, the runtime's shader check and the tests; not part of the installed package.
+sdfc_layer(check SOURCES check/tolerance.cpp check/sample_points.cpp check/differential.cpp check/random_scene.cpp
+  check/shrink.cpp LINKS sdfc_web)
+
+# The compiler's public API, for engines: everything but the check layer.
+add_library(sdfc_compiler INTERFACE)
+target_link_libraries(sdfc_compiler INTERFACE sdfc_web)
+target_include_directories(sdfc_compiler INTERFACE $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/sdfc>)
 set_target_properties(sdfc_compiler PROPERTIES EXPORT_NAME compiler)
 add_library(sdfc::compiler ALIAS sdfc_compiler)
-target_compile_definitions(sdfc_compiler PUBLIC SDFC_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sdfc_compiler PUBLIC nlohmann_json::nlohmann_json glm::glm
-  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads)
 # The CPU evaluator is the oracle the shaders are tested against: no fast-math, no fused
-# multiply-add contraction, so it computes exactly the float operations it spells out.
+# multiply-add contraction, so it computes exactly the float operations it spells out (the kinds'
+# CPU bodies are part of it).
 set_source_files_properties(eval/eval.cpp passes/constant_fold.cpp ${SDFC_KIND_SOURCES} PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-fast-math")
 
@@ -101,9 +117,10 @@ set_source_files_properties(eval/eval.cpp passes/constant_fold.cpp ${SDFC_KIND_S
 # finds it with find_package(sdfc) and links sdfc::compiler (README, "Use it from C++").
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS sdfc_compiler EXPORT sdfcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS sdfc_support sdfc_math sdfc_catalogue sdfc_kinds sdfc_scene sdfc_ir sdfc_passes sdfc_eval sdfc_glsl sdfc_driver
+                sdfc_web sdfc_compiler EXPORT sdfcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sdfc
-        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "check" EXCLUDE)
 install(FILES ${SDFC_KIND_IDS_DIR}/kind_ids.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sdfc)
 install(EXPORT sdfcTargets NAMESPACE sdfc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfc)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/sdfcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sdfcConfig.cmake

@@ -54,7 +54,11 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
   const Module distance = uses_colour(out.module)
                               ? (options.optimize ? optimize(without_colour(out.lowered)) : without_colour(out.lowered))
                               : Module{};
-  SceneGlsl parts = emit_scene(out.module, options.target, render.cull, options.tables, options.table_data,
+  // The culling stage: planned once, here, of the module sceneSDF is written from; the emitter
+  // writes it as code (the CPU evaluator's culled path plans its own, without tables: eval/eval.h).
+  const Module& sdf_module = distance.root == kNoNode ? out.module : distance;
+  if (render.cull) out.culling = plan_culling(sdf_module, options.tables);
+  SceneGlsl parts = emit_scene(out.module, options.target, render.cull ? &out.culling : nullptr, options.table_data,
                                distance.root == kNoNode ? nullptr : &distance);
   parts.vulkan = options.vulkan;
   if (options.target == Target::Vulkan450)

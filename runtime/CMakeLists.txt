@@ -6,7 +6,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 add_library(sdfc_gl STATIC gl/context.cpp gl/gl_calls.cpp gl/distance_evaluator.cpp gl/image_renderer.cpp
   gl/shader_check.cpp gl/table_texture.cpp)
 target_include_directories(sdfc_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sdfc_gl PUBLIC sdfc_compiler PkgConfig::EPOXY)
+target_link_libraries(sdfc_gl PUBLIC sdfc_compiler sdfc_check PkgConfig::EPOXY)  # shader_check.cpp runs the check
 
 # Headless images: the CPU twin of the full shader, and PNG output (stb_image_write, from libstb).
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)

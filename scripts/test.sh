@@ -12,7 +12,7 @@ bash scripts/install-deps.sh --with-tests
 jobs=$(nproc)
 failed=()
 
-if bash scripts/build.sh -DSDFC_BUILD_TESTS=ON; then
+if bash scripts/build.sh -DSDFC_BUILD_TESTS=ON -DSDFC_WERROR=ON; then
   (cd build && ctest --output-on-failure -j"$jobs") || failed+=("test suite")
 else
   failed+=("build")
@@ -27,7 +27,7 @@ sanitized_regex="^($(IFS='|'; echo "${sanitized_suites[*]}"))[.]"
 
 if [[ "${SDFC_SANITIZED:-1}" == 1 ]]; then
   echo "test.sh: the test suite under ASan + UBSan (build-asan)"
-  if cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSDFC_BUILD_TESTS=ON -DSDFC_SANITIZE=address,undefined &&
+  if cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSDFC_BUILD_TESTS=ON -DSDFC_WERROR=ON -DSDFC_SANITIZE=address,undefined &&
     cmake --build build-asan -j"$jobs" --target "${sanitized_targets[@]}"; then
     # The suites that run only sdfc's code (compiler, interpreter, physics, CPU renderer, the fuzz
     # regressions): the GL suites and the CLI and bench tests that draw run Mesa's llvmpipe inside

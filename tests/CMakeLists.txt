@@ -10,7 +10,7 @@ set(SDFC_TREE_FIXTURE FIXTURES_REQUIRED source_tree)
 
 add_library(sdfc_test_support STATIC support/test_main.cpp support/scene_samples.cpp support/test_util.cpp)
 target_include_directories(sdfc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sdfc_test_support PUBLIC sdfc_compiler Catch2::Catch2)
+target_link_libraries(sdfc_test_support PUBLIC sdfc_compiler sdfc_check Catch2::Catch2)
 target_compile_definitions(sdfc_test_support PUBLIC
   SDFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SDFC_BINARY="$<TARGET_FILE:sdfc>")
 
@@ -111,6 +111,18 @@ catch_discover_tests(test_host_uniforms TEST_PREFIX "host." EXTRA_ARGS --warn=No
 add_test(NAME host.draws_what_render_draws COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host/check_host.py)
 set_tests_properties(host.draws_what_render_draws PROPERTIES TIMEOUT 900 ENVIRONMENT
   "SDFC_BINARY=$<TARGET_FILE:sdfc>;SDFC_TEST_HOST=$<TARGET_FILE:sdfc_test_host>;SDFC_HOST_WORK=${CMAKE_CURRENT_BINARY_DIR}/host-out")
+
+# The layers (issue 27): every #include of compiler/ against the sdfc_layer links of
+# compiler/CMakeLists.txt, and a probe of the passes layer that includes eval/eval.h, which the build
+# must refuse (each layer sees only the headers of what it links).
+add_test(NAME layers.includes_follow_the_layer_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/source_tree/layers.py
+  --source-dir=${PROJECT_SOURCE_DIR})
+add_test(NAME layers.layers_script_finds_an_upward_include COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/source_tree/layers.py
+  --source-dir=${PROJECT_SOURCE_DIR} --self-test)
+add_library(sdfc_layering_probe OBJECT EXCLUDE_FROM_ALL source_tree/upward_include_probe.cpp)
+target_link_libraries(sdfc_layering_probe PRIVATE sdfc_passes)
+add_test(NAME layers.an_upward_include_fails_the_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/source_tree/upward_include.py
+  --build-dir=${PROJECT_BINARY_DIR})
 
 # The source tree before and after the suite (tests/source_tree/guard.py): every entry above requires
 # the fixture, so ctest runs the snapshot first and the comparison after the last of them. Keep this

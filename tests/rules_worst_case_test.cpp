@@ -135,7 +135,7 @@ std::vector<BoundsCase> primitive_cases() {
       {"octagon_prism", j(R"({"op": "octagon_prism", "radius": 1, "half_height": 0.5})"),
        {{{0, -0.5 - d, 0}}, {{1.0823923 + d, 0, 0}, (1.0823923 - 1 + d) / d * kExact}}},
       // The largest plane value rises slowest from the vertex at +z and the cap: along
-      // (0, sin a, cos a) with tan a = 1/2 it is t / sqrt(5) at distance t (bounds_rules.cpp); growth
+      // (0, sin a, cos a) with tan a = 1/2 it is t / sqrt(5) at distance t (tri_prism's bounds rule, kinds/prisms.cpp); growth
       // 0.44 leaves 1 / (0.44 sqrt(5)) = 1.0164 there.
       {"tri_prism at its corner", j(R"({"op": "tri_prism", "radius": 1, "half_height": 0.5})"),
        {{{0, 0.5 + d / r5, 1 + 2 * d / r5}, 1 / (0.44 * r5) * kExact}}},

@@ -1,7 +1,7 @@
 #pragma once
 // The catalogue's types: what a node kind is (its fields, ranges, limits, exactness, bounds and
 // Lipschitz rules, and its bodies: catalogue/kind_body.h). The table itself is assembled from the
-// kind files (compiler/kinds/, one per kind or small family; kinds/table.h): the one table that the
+// kind files (compiler/kinds/, one per kind or small family; kinds/table.cpp): the one table that the
 // validator, the lowering, the IR printer, the docs, the JSON Schema, the evaluator, the GLSL emitter,
 // the tolerance walk and the test generators read.
 #include <cmath>

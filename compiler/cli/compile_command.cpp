@@ -79,8 +79,8 @@ int cmd_compile(int argc, char** argv) {
       std::fprintf(stderr, "%-14s %8zu %8zu %8zu %8zu\n", s.pass.c_str(), s.nodes_before, s.nodes_after, s.shapes_before, s.shapes_after);
     std::fprintf(stderr, "Lipschitz bound of the scene: %s\n", shortest_double(scene_lipschitz(out.module)).c_str());
     std::fprintf(stderr, "bounds of the scene: %s\n", describe_bounds(scene_bounds(out.module)).c_str());
-    bool cull = opt.cull && scene.render_settings.cull;
-    CullPlan plan = cull ? plan_culling(out.module, opt.tables) : CullPlan{};
+    const bool cull = opt.cull && scene.render_settings.cull;
+    const CullPlan& plan = out.culling;  // the compile's own plan stage
     std::size_t groups = 0, rows = 0;
     for (const auto& u : plan.unions) {
       groups += u.groups.size();

@@ -351,17 +351,31 @@ SceneGlsl GlslWriter::declarations() const {
   return out;
 }
 
+const Module& distance_module(const Module& coloured, const Module* distance, Module& stripped) {
+  if (!uses_colour(coloured)) return coloured;
+  if (distance) return *distance;
+  stripped = without_colour(coloured);
+  return stripped;
+}
+
 SceneGlsl emit_scene(const Module& coloured, Target target, bool cull, bool tables, TableData table_data,
+                     const Module* distance) {
+  Module stripped;
+  const CullPlan plan = cull ? plan_culling(distance_module(coloured, distance, stripped), tables) : CullPlan{};
+  return emit_scene(coloured, target, cull ? &plan : nullptr, table_data, distance);
+}
+
+SceneGlsl emit_scene(const Module& coloured, Target target, const CullPlan* cull_plan, TableData table_data,
                      const Module* distance) {
   // sceneSDF from the field without colours (`distance`, or the module with its colours stripped),
   // so that it is the code the same scene without colour gets; sceneColor, when the scene has
   // colour, from the module itself.
   const bool colour = uses_colour(coloured);
-  const Module stripped = colour && !distance ? without_colour(coloured) : Module{};
-  const Module& m = !colour ? coloured : distance ? *distance : stripped;
-  CullPlan plan;
-  if (cull) plan = plan_culling(m, tables);
-  GlslWriter w(m, target, cull ? &plan : nullptr, table_data);
+  Module stripped;
+  const Module& m = distance_module(coloured, distance, stripped);
+  const bool cull = cull_plan != nullptr;
+  const CullPlan& plan = cull ? *cull_plan : CullPlan{};
+  GlslWriter w(m, target, cull_plan, table_data);
   SceneGlsl out = colour ? w.finish(m.root, coloured) : w.finish(m.root);
   // Every line's owner names a node of the module sceneSDF was written from (driver.h,
   // validate_generated): the colour function's, of the other module, name none.

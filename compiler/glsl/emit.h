@@ -112,6 +112,14 @@ constexpr double kLlvmpipeLoopLimit = 65535;
 // compiles to), else from `m` with its colours stripped.
 SceneGlsl emit_scene(const Module& m, Target target, bool cull = true, bool tables = true,
                      TableData table_data = TableData::Texture, const Module* distance = nullptr);
+// The same from a culling plan made beforehand (the driver's plan stage, CompileOutput::culling), of
+// the module sceneSDF is written from (`distance` when given, else `m` without its colours); null:
+// without culling. The emitter reads the plan as data and plans nothing itself.
+SceneGlsl emit_scene(const Module& m, Target target, const CullPlan* plan, TableData table_data = TableData::Texture,
+                     const Module* distance = nullptr);
+// The module sceneSDF is written from: `m` itself without colour, else `distance` when given, else
+// `stripped`, filled with `m` without its colours.
+const Module& distance_module(const Module& m, const Module* distance, Module& stripped);
 
 // Uniform declarations for the target: plain uniforms (with defaults on glsl410) or, for Vulkan, one
 // std140 block where `vulkan` says (set 0, binding 0 by default).

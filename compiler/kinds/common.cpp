@@ -17,6 +17,12 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 })"},
+      {"sdfc_segment_distance", {"sdfc_length"}, R"(float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
+  vec3 pa = p - a;
+  vec3 ba = b - a;
+  float dd = dot(ba, ba);
+  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
+})"},
       {"sdfc_capped", {"sdfc_length"}, R"(// A prism's or slab's distance from its section's (d.x) and its caps' (d.y).
 float sdfc_capped(vec2 d) {
   return min(max(d.x, d.y), 0.0) + sdfc_length(max(d, 0.0));

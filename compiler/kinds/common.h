@@ -32,6 +32,13 @@ template <typename T> V3<T> cross(V3<T> a, V3<T> b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+// The distance to a segment's points a + t (b - a); a == b: to a (capsule, triangle's edges).
+template <typename T> T segment_distance(V3<T> p, V3<T> a, V3<T> b) {
+  V3<T> pa = p - a, ba = b - a;
+  T dd = dot(ba, ba);
+  return sdf_length(pa - ba * (dd > T(0) ? clamp(dot(pa, ba) / dd, T(0), T(1)) : T(0)));
+}
+
 // The capped 2D distance of a prism or slab: d.x the section's signed distance, d.y the cap's.
 template <typename T> T capped(V2<T> d) { return min_(max_(d.x, d.y), T(0)) + sdf_length(vmax(d, T(0))); }
 

@@ -158,12 +158,6 @@ float sdfc_rhombus(vec3 p, float la, float lb, float h, float ra) {
 // ---- triangle
 namespace {
 
-// The distance to a segment's points a + t (b - a); a == b: to a.
-template <typename T> T segment_distance(V3<T> p, V3<T> a, V3<T> b) {
-  V3<T> pa = p - a, ba = b - a;
-  T dd = dot(ba, ba);
-  return sdf_length(pa - ba * (dd > T(0) ? clamp(dot(pa, ba) / dd, T(0), T(1)) : T(0)));
-}
 
 // Over the inside (the three edge tests agree, as Quilez's sign sum >= 2 says), the distance to the
 // plane; elsewhere, and for corners on one line (no normal), the nearest edge. The normal is
@@ -243,13 +237,7 @@ template <> NodeKind define_kind<KindId::Triangle>() {
   k.bounds_doc = "the corners' hull grown by the thickness";
   k.tolerance = triangle_tolerance;
   k.cpu = cpu_body<TriangleBody>(Form::Leaf);
-  k.glsl = glsl_call("sdfc_triangle", {{"sdfc_segment_distance", {"sdfc_length"}, R"(float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
-})"},
-                      {"sdfc_triangle", {"sdfc_segment_distance"}, R"(// Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
+  k.glsl = glsl_call("sdfc_triangle", {{"sdfc_triangle", {"sdfc_segment_distance"}, R"(// Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
 // The normal from the corner opposite the longest edge: two long, nearly parallel edges cancel.
 // Each edge's side is measured from its corner nearer p, for the same reason.
 // p clamped to +-2^100 first, so that no dot product of an edge and p - a corner overflows.

@@ -135,12 +135,7 @@ template <> NodeKind define_kind<KindId::Torus>() {
 // ---- capsule
 namespace {
 
-template <typename T> T capsule(V3<T> p, V3<T> a, V3<T> b, T r) {
-  V3<T> pa = p - a, ba = b - a;
-  T dd = dot(ba, ba);
-  T h = dd > T(0) ? clamp(dot(pa, ba) / dd, T(0), T(1)) : T(0);
-  return sdf_length(pa - ba * h) - r;
-}
+template <typename T> T capsule(V3<T> p, V3<T> a, V3<T> b, T r) { return segment_distance(p, a, b) - r; }
 struct CapsuleBody {
   static constexpr std::array<const char*, 3> fields{"a", "b", "radius"};
   template <typename T> static constexpr auto fn = &capsule<T>;
@@ -171,12 +166,8 @@ template <> NodeKind define_kind<KindId::Capsule>() {
   k.bounds_doc = "the hull of a and b, grown by the radius";
   k.tolerance = tolerance_keeps_point;
   k.cpu = cpu_body<CapsuleBody>(Form::Leaf);
-  k.glsl = glsl_call("sdfc_capsule", {{"sdfc_capsule", {"sdfc_length"}, R"(float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return sdfc_length(pa - ba * h) - r;
+  k.glsl = glsl_call("sdfc_capsule", {{"sdfc_capsule", {"sdfc_segment_distance"}, R"(float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
+  return sdfc_segment_distance(p, a, b) - r;
 })"}});
   return k;
 }

@@ -6,7 +6,7 @@
 # --no-sanitizers), for the eval target's long campaigns, whose findings are numbers outside the
 # tolerance policy rather than memory errors (docs/fuzzing.md). The rest of the build stays as
 # configured: the fuzzers link their own instrumented copy of the compiler library, made from
-# sdfc_compiler's own source list (with its per-file options), so nothing here repeats that list.
+# the compiler layers' own source lists (with their per-file options), so nothing here repeats them.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SDFC_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++-14")
 endif()
@@ -23,11 +23,11 @@ else()
   set(SDFC_FUZZ_LINK_FLAGS)
 endif()
 
-get_target_property(sdfc_compiler_dir sdfc_compiler SOURCE_DIR)
-get_target_property(sdfc_compiler_sources sdfc_compiler SOURCES)
+get_target_property(sdfc_compiler_dir sdfc_support SOURCE_DIR)
+get_property(sdfc_compiler_sources GLOBAL PROPERTY SDFC_COMPILER_SOURCES)        # every layer's, check's too
+get_property(sdfc_compiler_include_dirs GLOBAL PROPERTY SDFC_COMPILER_INCLUDE_DIRS)
 set(fuzz_compiler_sources)
-foreach(src IN LISTS sdfc_compiler_sources)
-  cmake_path(ABSOLUTE_PATH src BASE_DIRECTORY ${sdfc_compiler_dir} OUTPUT_VARIABLE abs)
+foreach(abs IN LISTS sdfc_compiler_sources)
   get_source_file_property(opts ${abs} DIRECTORY ${sdfc_compiler_dir} COMPILE_OPTIONS)
   if(NOT opts)
     set(opts)
@@ -43,7 +43,7 @@ foreach(src IN LISTS sdfc_compiler_sources)
 endforeach()
 
 add_library(sdfc_compiler_fuzz STATIC ${fuzz_compiler_sources} fuzz_entries.cpp)
-target_include_directories(sdfc_compiler_fuzz PUBLIC ${sdfc_compiler_dir} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sdfc_compiler_fuzz PUBLIC ${sdfc_compiler_include_dirs} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sdfc_compiler_fuzz PUBLIC SDFC_VERSION="${PROJECT_VERSION}")
 target_compile_options(sdfc_compiler_fuzz PUBLIC ${SDFC_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
 target_link_options(sdfc_compiler_fuzz PUBLIC ${SDFC_FUZZ_LINK_FLAGS})

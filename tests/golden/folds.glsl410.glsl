@@ -11,6 +11,12 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
+  vec3 pa = p - a;
+  vec3 ba = b - a;
+  float dd = dot(ba, ba);
+  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
+}
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
@@ -23,11 +29,7 @@ float sdfc_round_box(vec3 p, vec3 b, float r) {
   return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 }
 float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return sdfc_length(pa - ba * h) - r;
+  return sdfc_segment_distance(p, a, b) - r;
 }
 // Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {

@@ -11,6 +11,12 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
+  vec3 pa = p - a;
+  vec3 ba = b - a;
+  float dd = dot(ba, ba);
+  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
+}
 // Distance from p to the box [lo, hi], 0 inside: the test before a union's group of children.
 float sdfc_box_distance(vec3 p, vec3 lo, vec3 hi) {
   return sdfc_length(max(max(lo - p, p - hi), 0.0));
@@ -35,11 +41,7 @@ float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
   return sdfc_length(q) - minor_radius;
 }
 float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return sdfc_length(pa - ba * h) - r;
+  return sdfc_segment_distance(p, a, b) - r;
 }
 float sdfc_capped_cylinder(vec3 p, float half_height, float r) {
   vec2 d = abs(vec2(sdfc_length(p.xz), p.y)) - vec2(r, half_height);

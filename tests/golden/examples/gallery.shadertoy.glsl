@@ -11,6 +11,12 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
+  vec3 pa = p - a;
+  vec3 ba = b - a;
+  float dd = dot(ba, ba);
+  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
+}
 // A prism's or slab's distance from its section's (d.x) and its caps' (d.y).
 float sdfc_capped(vec2 d) {
   return min(max(d.x, d.y), 0.0) + sdfc_length(max(d, 0.0));
@@ -35,11 +41,7 @@ float sdfc_torus(vec3 p, float major_radius, float minor_radius) {
   return sdfc_length(q) - minor_radius;
 }
 float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return sdfc_length(pa - ba * h) - r;
+  return sdfc_segment_distance(p, a, b) - r;
 }
 float sdfc_capped_cylinder(vec3 p, float half_height, float r) {
   vec2 d = abs(vec2(sdfc_length(p.xz), p.y)) - vec2(r, half_height);
@@ -204,12 +206,6 @@ float sdfc_solid_angle(vec3 p, float r, vec3 sc) {
 }
 float sdfc_infinite_cylinder(vec3 p, float r) {
   return sdfc_length(p.xz) - r;
-}
-float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
 }
 // Over the inside the plane's distance, elsewhere (and for corners on one line) the nearest edge's.
 // The normal from the corner opposite the longest edge: two long, nearly parallel edges cancel.

@@ -12,6 +12,12 @@ float sdfc_length(vec2 v) {
   float l = length(v);
   return l < 4.611686e18 ? l : min(length(v * 1.3552527e-20) * 7.378698e19, 3.4028235e38);
 }
+float sdfc_segment_distance(vec3 p, vec3 a, vec3 b) {
+  vec3 pa = p - a;
+  vec3 ba = b - a;
+  float dd = dot(ba, ba);
+  return sdfc_length(pa - ba * (dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0));
+}
 float sdfc_smin_cubic(float a, float b, float k) {
   float h = max(k - abs(a - b), 0.0) / max(k, 1.17549435e-38);
   return min(a, b) - h * h * h * k * 0.166666672;
@@ -26,11 +32,7 @@ float sdfc_sphere(vec3 p, float r) {
   return sdfc_length(p) - r;
 }
 float sdfc_capsule(vec3 p, vec3 a, vec3 b, float r) {
-  vec3 pa = p - a;
-  vec3 ba = b - a;
-  float dd = dot(ba, ba);
-  float h = dd > 0.0 ? clamp(dot(pa, ba) / dd, 0.0, 1.0) : 0.0;
-  return sdfc_length(pa - ba * h) - r;
+  return sdfc_segment_distance(p, a, b) - r;
 }
 // (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
 // that nothing overflows for tiny radii.
