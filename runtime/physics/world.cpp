@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include <btBulletDynamicsCommon.h>
 
@@ -51,6 +52,30 @@ void reset_body(btDiscreteDynamicsWorld& world, btRigidBody& body, const Vec3d& 
   world.updateSingleAabb(&body);
 }
 
+void set_velocity(btRigidBody& body, const Vec3d& v) {
+  body.setLinearVelocity(bt(v));
+  body.setInterpolationLinearVelocity(bt(v));
+}
+
+// Continuous collision detection: a body moving more than half its radius in a step is swept.
+void set_ccd(btRigidBody& body, double radius) {
+  body.setCcdMotionThreshold(static_cast<btScalar>(0.5 * radius));
+  body.setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * radius));
+}
+
+// Why a body must be reset (its state went non-finite, or it left the box), or nullptr.
+const char* fault(const btRigidBody& body, const PhysicsBox& box) {
+  const btVector3& p = body.getWorldTransform().getOrigin();
+  const btMatrix3x3& basis = body.getWorldTransform().getBasis();
+  if (!finite(p) || !finite(body.getLinearVelocity()) || !finite(body.getAngularVelocity()) || !finite(basis.getRow(0)) ||
+      !finite(basis.getRow(1)) || !finite(basis.getRow(2)))
+    return "non-finite state";
+  for (int a = 0; a < 3; ++a)
+    if (double(p[a]) < box.min[static_cast<std::size_t>(a)] || double(p[a]) > box.max[static_cast<std::size_t>(a)])
+      return "left the box";
+  return nullptr;
+}
+
 // The scene as Bullet sees it (physics.collide_with_scene): one static box per surface a body
 // touches, its top face the surface's plane (the tangent plane at the nearest point for the first),
 // re-placed before every step from the batched distance, gradient and probes (scene_collider.h). A
@@ -93,7 +118,57 @@ struct ScenePatch {
   }
 };
 
+// Puts `patch` below the plane with unit normal `nrm` at signed distance `d` from the centre p: a
+// box whose top face is the plane, centred under the point nearest p, c = p - n d. A centre inside
+// the geometry (d < 0) gets a box deep and wide enough that its top face is the nearest one, so
+// Bullet pushes the body out along n (split impulse: out, not launched).
+void place(btDiscreteDynamicsWorld& world, ScenePatch& patch, const Vec3d& p, const Vec3d& nrm, double d, double radius,
+           double motion) {
+  double depth = std::max(0.0, -d);
+  double half_thickness = radius + depth;
+  double half_width = 2.0 * radius + depth + motion;
+  Vec3d centre;
+  for (int a = 0; a < 3; ++a) centre[a] = p[a] - nrm[a] * d - nrm[a] * half_thickness;
+  // A basis whose second axis is n (the box's local +y, its top face).
+  btVector3 y = bt(nrm);
+  btVector3 x = std::fabs(nrm[0]) < 0.9 ? btVector3(1, 0, 0).cross(y) : btVector3(0, 0, 1).cross(y);
+  x.normalize();
+  btVector3 z = x.cross(y);
+  btTransform t;
+  t.setBasis(btMatrix3x3(x.x(), y.x(), z.x(), x.y(), y.y(), z.y(), x.z(), y.z(), z.z()));
+  t.setOrigin(bt(centre));
+  patch.shape->setLocalScaling(btVector3(static_cast<btScalar>(half_width), static_cast<btScalar>(half_thickness),
+                                         static_cast<btScalar>(half_width)));
+  patch.body->setWorldTransform(t);
+  patch.body->setInterpolationWorldTransform(t);
+  if (!patch.in_world) {
+    world.addRigidBody(patch.body.get());
+    patch.in_world = true;
+  } else {
+    world.updateSingleAabb(patch.body.get());
+  }
+}
+
 }  // namespace
+
+using Patches = std::vector<std::unique_ptr<ScenePatch>>;
+
+// A body Bullet simulates: a ball (one of the vec3_array param's instances) or a bound body (one
+// vec3 param). Both are this record, made, checked, reset, collided with the scene and shown by the
+// same code; `kind` and `index` say where its settings are (the balls' shared ones, or
+// settings().bodies[index]).
+struct World::Body {
+  enum class Kind { Ball, Bound };
+  Kind kind = Kind::Ball;
+  std::size_t index = 0;                     // the ball's, or the bound body's
+  btSphereShape* shape = nullptr;            // the balls' shared sphere (its radius is live), or own_shape
+  std::unique_ptr<btSphereShape> own_shape;  // a bound body's, of its own radius
+  std::unique_ptr<btRigidBody> rigid;        // null in a ball slot at or past ball_count()
+  // Its scene patches, one per surface it touches (at most SceneCollider::kMaxSurfaces), the nearest
+  // first; those not in use are out of the world. A removed ball's slot keeps them, last normals
+  // and all, for the ball added there next, as it always has.
+  Patches patches;
+};
 
 struct World::Impl {
   btDefaultCollisionConfiguration config;
@@ -101,29 +176,32 @@ struct World::Impl {
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  std::unique_ptr<btSphereShape> sphere;
+  std::unique_ptr<btSphereShape> ball_shape;
   std::vector<std::unique_ptr<btBoxShape>> wall_shapes;
   std::vector<std::unique_ptr<btRigidBody>> walls;
-  std::vector<std::unique_ptr<btRigidBody>> balls;
-  std::vector<std::unique_ptr<btSphereShape>> body_shapes;  // bound bodies: one shape each (own radius)
-  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<Body> balls;  // slots: the first ball_count hold a ball
+  std::size_t ball_count = 0;
+  std::vector<Body> bound;
   // Collision with the scene; none of it exists unless the scene asks for it.
   std::unique_ptr<SceneCollider> collider;
   PatchFilter filter;
-  // Each body's patches, one per surface it touches (at most SceneCollider::kMaxSurfaces), the
-  // nearest first; those not in use are out of the world.
-  using Patches = std::vector<std::unique_ptr<ScenePatch>>;
-  std::vector<Patches> ball_patches, body_patches;
   // collide_with_scene's scratch, kept so that a step allocates nothing.
-  struct Near {
-    btRigidBody* body;
-    Patches* patches;
-    int ball;  // the ball's index, or -1 - the bound body's index
-  };
-  std::vector<Near> near;
+  std::vector<Body*> near;
   std::vector<SceneCollider::Body> queried;
   std::vector<SceneCollider::Touch> touches;
   std::vector<const void*> touching;  // the bodies with a scene patch in contact
+
+  // Every body in the world, the balls first: the order Bullet got them in, and the reports' order.
+  template <class F>
+  void each_body(F&& f) {
+    for (std::size_t i = 0; i < ball_count; ++i) f(balls[i]);
+    for (Body& b : bound) f(b);
+  }
+  Body& ball(int i) {
+    if (i < 0 || static_cast<std::size_t>(i) >= ball_count)
+      throw std::out_of_range("sdfc::physics: no ball " + std::to_string(i) + " of " + std::to_string(ball_count));
+    return balls[static_cast<std::size_t>(i)];
+  }
 
   void park(ScenePatch& patch) {
     if (!patch.in_world) return;
@@ -172,25 +250,16 @@ World::World(const Scene& scene, std::uint64_t seed)
       impl_->wall_shapes.push_back(std::move(shape));
       impl_->walls.push_back(std::move(body));
     }
-  impl_->sphere = std::make_unique<btSphereShape>(static_cast<btScalar>(b.radius));
-  for (int i = 0; i < b.count; ++i) add_ball(i);
-  for (const BodySettings& s : settings_.bodies) {
-    auto shape = std::make_unique<btSphereShape>(static_cast<btScalar>(s.radius));
-    auto m = static_cast<btScalar>(s.mass);
-    btVector3 inertia(0, 0, 0);
-    shape->calculateLocalInertia(m, inertia);
-    btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, shape.get(), inertia);
-    info.m_startWorldTransform.setIdentity();
-    info.m_startWorldTransform.setOrigin(bt(Vec3d{s.start[0], s.start[1], s.start[2]}));
-    info.m_restitution = static_cast<btScalar>(s.restitution);
-    info.m_friction = static_cast<btScalar>(s.friction);
-    auto body = std::make_unique<btRigidBody>(info);
-    body->setActivationState(DISABLE_DEACTIVATION);
-    body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * s.radius));
-    body->setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * s.radius));
-    impl_->world.addRigidBody(body.get());
-    impl_->body_shapes.push_back(std::move(shape));
-    impl_->bodies.push_back(std::move(body));
+  impl_->ball_shape = std::make_unique<btSphereShape>(static_cast<btScalar>(b.radius));
+  for (int i = 0; i < b.count; ++i) add_ball(static_cast<std::size_t>(i));
+  impl_->bound.resize(settings_.bodies.size());
+  for (std::size_t i = 0; i < settings_.bodies.size(); ++i) {
+    Body& body = impl_->bound[i];
+    body.kind = Body::Kind::Bound;
+    body.index = i;
+    body.own_shape = std::make_unique<btSphereShape>(static_cast<btScalar>(settings_.bodies[i].radius));
+    body.shape = body.own_shape.get();
+    add_body(body, home(body));
   }
   if (settings_.collide_with_scene) {
     std::vector<int> driven;
@@ -203,10 +272,9 @@ World::World(const Scene& scene, std::uint64_t seed)
 
 World::~World() {
   if (!impl_) return;
-  for (auto& patches : impl_->ball_patches) impl_->park(patches);
-  for (auto& patches : impl_->body_patches) impl_->park(patches);
-  for (auto& body : impl_->balls) impl_->world.removeRigidBody(body.get());
-  for (auto& body : impl_->bodies) impl_->world.removeRigidBody(body.get());
+  for (Body& ball : impl_->balls) impl_->park(ball.patches);
+  for (Body& body : impl_->bound) impl_->park(body.patches);
+  impl_->each_body([&](Body& body) { impl_->world.removeRigidBody(body.rigid.get()); });
   for (auto& body : impl_->walls) impl_->world.removeRigidBody(body.get());
 }
 
@@ -220,122 +288,111 @@ Vec3d World::spawn_position(int i) const {
   return p;
 }
 
-void World::add_ball(int i) {
-  const auto& b = settings_.balls;
-  Vec3d p;
-  if (static_cast<std::size_t>(3 * i + 2) < defaults_.size()) {
-    for (int a = 0; a < 3; ++a)
-      p[a] = std::clamp(defaults_[static_cast<std::size_t>(3 * i + a)], settings_.box.min[a] + b.radius,
-                        settings_.box.max[a] - b.radius);
-  } else {
-    p = spawn_position(i);
-  }
-  auto m = static_cast<btScalar>(b.mass);
-  btVector3 inertia(0, 0, 0);
-  impl_->sphere->calculateLocalInertia(m, inertia);
-  btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, impl_->sphere.get(), inertia);
-  info.m_startWorldTransform.setIdentity();
-  info.m_startWorldTransform.setOrigin(bt(p));
-  info.m_restitution = static_cast<btScalar>(b.restitution);
-  info.m_friction = static_cast<btScalar>(b.friction);
-  auto body = std::make_unique<btRigidBody>(info);
-  body->setActivationState(DISABLE_DEACTIVATION);
-  // Continuous collision detection: a ball moving more than half its radius in a step is swept.
-  body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * b.radius));
-  body->setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * b.radius));
-  impl_->world.addRigidBody(body.get());
-  impl_->balls.push_back(std::move(body));
+double World::radius(const Body& body) const {
+  return body.kind == Body::Kind::Ball ? settings_.balls.radius : settings_.bodies[body.index].radius;
 }
 
-int World::ball_count() const { return static_cast<int>(impl_->balls.size()); }
+Vec3d World::home(const Body& body) const {
+  if (body.kind == Body::Kind::Ball) return spawn_position(static_cast<int>(body.index));
+  const auto& start = settings_.bodies[body.index].start;
+  return {start[0], start[1], start[2]};
+}
+
+Vec3d World::shown_position(const Body& body) const {
+  Vec3d p = vd(body.rigid->getWorldTransform().getOrigin());
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) ? p : home(body);
+}
+
+void World::add_body(Body& body, const Vec3d& at) {
+  const bool ball = body.kind == Body::Kind::Ball;
+  const BodySettings* own = ball ? nullptr : &settings_.bodies[body.index];
+  const BallSettings& balls = settings_.balls;
+  auto m = static_cast<btScalar>(ball ? balls.mass : own->mass);
+  btVector3 inertia(0, 0, 0);
+  body.shape->calculateLocalInertia(m, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, body.shape, inertia);
+  info.m_startWorldTransform.setIdentity();
+  info.m_startWorldTransform.setOrigin(bt(at));
+  info.m_restitution = static_cast<btScalar>(ball ? balls.restitution : own->restitution);
+  info.m_friction = static_cast<btScalar>(ball ? balls.friction : own->friction);
+  body.rigid = std::make_unique<btRigidBody>(info);
+  body.rigid->setActivationState(DISABLE_DEACTIVATION);
+  set_ccd(*body.rigid, radius(body));
+  impl_->world.addRigidBody(body.rigid.get());
+}
+
+void World::add_ball(std::size_t i) {
+  if (impl_->balls.size() <= i) {
+    impl_->balls.resize(i + 1);
+    impl_->balls[i].index = i;
+    impl_->balls[i].shape = impl_->ball_shape.get();
+  }
+  const double r = settings_.balls.radius;
+  Vec3d p;
+  if (3 * i + 2 < defaults_.size()) {
+    for (std::size_t a = 0; a < 3; ++a)
+      p[a] = std::clamp(defaults_[3 * i + a], settings_.box.min[a] + r, settings_.box.max[a] - r);
+  } else {
+    p = spawn_position(static_cast<int>(i));
+  }
+  add_body(impl_->balls[i], p);
+  impl_->ball_count = i + 1;
+}
+
+int World::ball_count() const { return static_cast<int>(impl_->ball_count); }
 
 void World::set_ball_count(int n) {
   n = std::clamp(n, 0, settings_.balls.max_count);
-  while (ball_count() < n) add_ball(ball_count());
+  while (ball_count() < n) add_ball(impl_->ball_count);
   while (ball_count() > n) {
-    if (impl_->ball_patches.size() >= impl_->balls.size()) impl_->park(impl_->ball_patches[impl_->balls.size() - 1]);
-    impl_->world.removeRigidBody(impl_->balls.back().get());
-    impl_->balls.pop_back();
+    Body& ball = impl_->balls[--impl_->ball_count];
+    impl_->park(ball.patches);
+    impl_->world.removeRigidBody(ball.rigid.get());
+    ball.rigid.reset();
   }
 }
 
-Vec3d World::ball_position(int i) const { return vd(impl_->balls.at(static_cast<std::size_t>(i))->getWorldTransform().getOrigin()); }
-Vec3d World::ball_velocity(int i) const { return vd(impl_->balls.at(static_cast<std::size_t>(i))->getLinearVelocity()); }
+Vec3d World::ball_position(int i) const { return vd(impl_->ball(i).rigid->getWorldTransform().getOrigin()); }
+Vec3d World::ball_velocity(int i) const { return vd(impl_->ball(i).rigid->getLinearVelocity()); }
 
 void World::set_ball_position(int i, const Vec3d& p) {
-  auto& body = *impl_->balls.at(static_cast<std::size_t>(i));
+  btRigidBody& body = *impl_->ball(i).rigid;
   btTransform t = body.getWorldTransform();
   t.setOrigin(bt(p));
   body.setWorldTransform(t);
   body.setInterpolationWorldTransform(t);
 }
 
-void World::set_ball_velocity(int i, const Vec3d& v) {
-  auto& body = *impl_->balls.at(static_cast<std::size_t>(i));
-  body.setLinearVelocity(bt(v));
-  body.setInterpolationLinearVelocity(bt(v));
+void World::set_ball_velocity(int i, const Vec3d& v) { set_velocity(*impl_->ball(i).rigid, v); }
+
+int World::body_count() const { return static_cast<int>(impl_->bound.size()); }
+
+void World::set_body_velocity(int i, const Vec3d& v) { set_velocity(*impl_->bound.at(static_cast<std::size_t>(i)).rigid, v); }
+
+void World::reset(Body& body, const std::string& what) {
+  const Vec3d to = home(body);
+  reset_body(impl_->world, *body.rigid, to);
+  ++resets_;
+  if (reports_.size() >= 1000) return;
+  std::string who = body.kind == Body::Kind::Ball
+                        ? "ball " + std::to_string(body.index)
+                        : "body " + std::to_string(body.index) + " (" + settings_.bodies[body.index].drives + ")";
+  reports_.push_back(who + ": " + what + "; reset to " + vec(to));
 }
 
+// Bodies that went non-finite or left the box go back home: a ball to its seeded spot, a bound
+// body to its start.
 void World::check_bodies(const char* when) {
-  const auto& lo = settings_.box.min;
-  const auto& hi = settings_.box.max;
-  for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
-    auto& body = *impl_->balls[i];
-    const btVector3& p = body.getWorldTransform().getOrigin();
-    const char* why = nullptr;
-    if (!finite(p) || !finite(body.getLinearVelocity()) || !finite(body.getAngularVelocity()) ||
-        !finite(body.getWorldTransform().getBasis().getRow(0)) || !finite(body.getWorldTransform().getBasis().getRow(1)) ||
-        !finite(body.getWorldTransform().getBasis().getRow(2)))
-      why = "non-finite state";
-    else
-      for (int a = 0; a < 3; ++a)
-        if (double(p[a]) < lo[a] || double(p[a]) > hi[a]) why = "left the box";
-    if (!why) continue;
-    Vec3d s = spawn_position(static_cast<int>(i));
-    reset_body(impl_->world, body, s);
-    ++resets_;
-    if (reports_.size() < 1000)
-      reports_.push_back("ball " + std::to_string(i) + ": " + why + " " + when + " step " + std::to_string(steps_) +
-                         "; reset to " + vec(s));
-  }
-}
-
-int World::body_count() const { return static_cast<int>(impl_->bodies.size()); }
-
-void World::set_body_velocity(int i, const Vec3d& v) {
-  auto& body = *impl_->bodies.at(static_cast<std::size_t>(i));
-  body.setLinearVelocity(bt(v));
-  body.setInterpolationLinearVelocity(bt(v));
+  impl_->each_body([&](Body& body) {
+    if (const char* why = fault(*body.rigid, settings_.box))
+      reset(body, std::string(why) + " " + when + " step " + std::to_string(steps_));
+  });
 }
 
 std::vector<std::pair<int, Vec3d>> World::driven_params() const {
   std::vector<std::pair<int, Vec3d>> out;
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
-    Vec3d p = vd(impl_->bodies[i]->getWorldTransform().getOrigin());
-    const auto& start = settings_.bodies[i].start;
-    for (int a = 0; a < 3; ++a)
-      if (!std::isfinite(p[a])) p[a] = start[static_cast<std::size_t>(a)];  // never NaN to the shader
-    out.push_back({settings_.bodies[i].param, p});
-  }
+  for (const Body& body : impl_->bound) out.push_back({settings_.bodies[body.index].param, shown_position(body)});
   return out;
-}
-
-// Bound bodies that went non-finite or left the box go back to their start, like balls do.
-void World::check_bound_bodies(const char* when) {
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
-    auto& body = *impl_->bodies[i];
-    const btVector3& p = body.getWorldTransform().getOrigin();
-    bool bad = !finite(p) || !finite(body.getLinearVelocity()) || !finite(body.getAngularVelocity());
-    for (int a = 0; a < 3 && !bad; ++a)
-      bad = double(p[a]) < settings_.box.min[static_cast<std::size_t>(a)] || double(p[a]) > settings_.box.max[static_cast<std::size_t>(a)];
-    if (!bad) continue;
-    const auto& st = settings_.bodies[i].start;
-    reset_body(impl_->world, body, Vec3d{st[0], st[1], st[2]});
-    ++resets_;
-    if (reports_.size() < 1000)
-      reports_.push_back("body " + std::to_string(i) + " (" + settings_.bodies[i].drives + "): reset " + when + " step " +
-                         std::to_string(steps_));
-  }
 }
 
 bool World::collides_with_scene() const { return impl_->collider != nullptr; }
@@ -350,41 +407,6 @@ void World::set_time(double t) {
 
 double World::scene_time() const { return clock_offset_ + simulated_time(); }
 
-namespace {
-
-// Puts `patch` below the plane with unit normal `nrm` at signed distance `d` from the centre p: a
-// box whose top face is the plane, centred under the point nearest p, c = p - n d. A centre inside
-// the geometry (d < 0) gets a box deep and wide enough that its top face is the nearest one, so
-// Bullet pushes the body out along n (split impulse: out, not launched).
-void place(btDiscreteDynamicsWorld& world, ScenePatch& patch, const Vec3d& p, const Vec3d& nrm, double d, double radius,
-           double motion) {
-  double depth = std::max(0.0, -d);
-  double half_thickness = radius + depth;
-  double half_width = 2.0 * radius + depth + motion;
-  Vec3d centre;
-  for (int a = 0; a < 3; ++a) centre[a] = p[a] - nrm[a] * d - nrm[a] * half_thickness;
-  // A basis whose second axis is n (the box's local +y, its top face).
-  btVector3 y = bt(nrm);
-  btVector3 x = std::fabs(nrm[0]) < 0.9 ? btVector3(1, 0, 0).cross(y) : btVector3(0, 0, 1).cross(y);
-  x.normalize();
-  btVector3 z = x.cross(y);
-  btTransform t;
-  t.setBasis(btMatrix3x3(x.x(), y.x(), z.x(), x.y(), y.y(), z.y(), x.z(), y.z(), z.z()));
-  t.setOrigin(bt(centre));
-  patch.shape->setLocalScaling(btVector3(static_cast<btScalar>(half_width), static_cast<btScalar>(half_thickness),
-                                         static_cast<btScalar>(half_width)));
-  patch.body->setWorldTransform(t);
-  patch.body->setInterpolationWorldTransform(t);
-  if (!patch.in_world) {
-    world.addRigidBody(patch.body.get());
-    patch.in_world = true;
-  } else {
-    world.updateSingleAabb(patch.body.get());
-  }
-}
-
-}  // namespace
-
 void World::collide_with_scene() {
   SceneCollider& scene = *impl_->collider;
   scene.set_time(scene_time());  // the obstacle as it is now: animated params at the world's clock
@@ -393,33 +415,28 @@ void World::collide_with_scene() {
   auto& queried = impl_->queried;
   near.clear();
   queried.clear();
-  // Every body's patch list exists before the loop below keeps pointers to them (`near`): growing
-  // the vectors there moved the lists of earlier bodies (bench's 64 balls: a crash).
-  if (impl_->ball_patches.size() < impl_->balls.size()) impl_->ball_patches.resize(impl_->balls.size());
-  if (impl_->body_patches.size() < impl_->bodies.size()) impl_->body_patches.resize(impl_->bodies.size());
-  auto consider = [&](btRigidBody& body, std::vector<Impl::Patches>& all, std::size_t i, double r, int tag) {
-    Impl::Patches& patches = all.at(i);
-    while (patches.size() < SceneCollider::kMaxSurfaces) patches.push_back(std::make_unique<ScenePatch>(&body));
-    for (auto& patch : patches) patch->body->setUserPointer(&body);
+  // `near` points at the body records: nothing below adds or removes one.
+  impl_->each_body([&](Body& body) {
+    btRigidBody& rigid = *body.rigid;
+    Patches& patches = body.patches;
+    while (patches.size() < SceneCollider::kMaxSurfaces) patches.push_back(std::make_unique<ScenePatch>(&rigid));
+    for (auto& patch : patches) patch->body->setUserPointer(&rigid);
     // How far the surface may be and still matter this step: the step's motion, twice (the sweep
     // and the solver's look-ahead), and half a radius of slack for resting contact.
-    double reach = 0.5 * r + 2.0 * h * double(body.getLinearVelocity().length());
-    Vec3d p = vd(body.getWorldTransform().getOrigin());
+    const double r = radius(body);
+    double reach = 0.5 * r + 2.0 * h * double(rigid.getLinearVelocity().length());
+    Vec3d p = vd(rigid.getWorldTransform().getOrigin());
     if (!std::isfinite(reach) || !scene.may_touch(p, r, reach)) {
       impl_->park(patches);
       return;
     }
-    near.push_back({&body, &patches, tag});
+    near.push_back(&body);
     SceneCollider::Body b{p, r, reach};
     b.last[0] = patches[0]->normal;
     b.last_count = 1;
     for (std::size_t j = 1; j < patches.size() && patches[j]->in_world; ++j) b.last[b.last_count++] = patches[j]->normal;
     queried.push_back(b);
-  };
-  for (std::size_t i = 0; i < impl_->balls.size(); ++i)
-    consider(*impl_->balls[i], impl_->ball_patches, i, settings_.balls.radius, static_cast<int>(i));
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
-    consider(*impl_->bodies[i], impl_->body_patches, i, settings_.bodies[i].radius, -1 - static_cast<int>(i));
+  });
   auto& touches = impl_->touches;
   const long long probes_before = scene.probes();
   scene.touching(queried, touches);
@@ -429,23 +446,15 @@ void World::collide_with_scene() {
   total_probes_ += last_probes_;
   last_patches_ = 0;
   for (std::size_t k = 0; k < near.size(); ++k) {
-    const Impl::Near& n = near[k];
+    Body& body = *near[k];
     const SceneCollider::Touch& touch = touches[k];
-    Impl::Patches& patches = *n.patches;
+    Patches& patches = body.patches;
     if (!touch.finite) {
       impl_->park(patches);
-      Vec3d to = n.ball >= 0 ? spawn_position(n.ball) : Vec3d{settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[0],
-                                                              settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[1],
-                                                              settings_.bodies[static_cast<std::size_t>(-1 - n.ball)].start[2]};
-      std::string who = n.ball >= 0 ? "ball " + std::to_string(n.ball) : "body " + std::to_string(-1 - n.ball);
-      reset_body(impl_->world, *n.body, to);
-      ++resets_;
-      if (reports_.size() < 1000)
-        reports_.push_back(who + ": non-finite scene distance or gradient at " + vec(queried[k].centre) + " before step " +
-                           std::to_string(steps_) + "; reset to " + vec(to));
+      reset(body, "non-finite scene distance or gradient at " + vec(queried[k].centre) + " before step " + std::to_string(steps_));
       continue;
     }
-    const double motion = 2.0 * h * double(n.body->getLinearVelocity().length());
+    const double motion = 2.0 * h * double(body.rigid->getLinearVelocity().length());
     for (std::size_t j = 0; j < touch.count; ++j) {
       const SceneCollider::Surface& s = touch.surfaces[j];
       patches[j]->normal = s.normal;
@@ -458,12 +467,10 @@ void World::collide_with_scene() {
 
 void World::step() {
   check_bodies("before");
-  check_bound_bodies("before");
   if (impl_->collider) collide_with_scene();
   impl_->world.stepSimulation(static_cast<btScalar>(settings_.time_step), 0);
   ++steps_;
   check_bodies("after");
-  check_bound_bodies("after");
   int contacts = 0;
   auto& touching = impl_->touching;
   touching.clear();
@@ -501,11 +508,11 @@ AdvanceReport World::advance(double seconds) {
 }
 
 void World::apply_random_impulses(double strength) {
-  for (auto& body : impl_->balls) {
-    double m = settings_.balls.mass;
+  const double m = settings_.balls.mass;
+  for (std::size_t i = 0; i < impl_->ball_count; ++i) {
     Vec3d j{m * impulse_rng_.uniform(-strength, strength), m * impulse_rng_.uniform(0, strength),
             m * impulse_rng_.uniform(-strength, strength)};
-    body->applyCentralImpulse(bt(j));
+    impl_->balls[i].rigid->applyCentralImpulse(bt(j));
   }
 }
 
@@ -518,10 +525,9 @@ void World::run_steps(int n, int impulse_every) {
 
 std::vector<double> World::positions_doubles() const {
   std::vector<double> body_order;
-  body_order.reserve(impl_->balls.size() * 3);
-  for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
-    Vec3d p = vd(impl_->balls[i]->getWorldTransform().getOrigin());
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) p = spawn_position(static_cast<int>(i));
+  body_order.reserve(impl_->ball_count * 3);
+  for (std::size_t i = 0; i < impl_->ball_count; ++i) {
+    Vec3d p = shown_position(impl_->balls[i]);
     body_order.insert(body_order.end(), p.begin(), p.end());
   }
   // In spatial order, so that culled instances' groups of consecutive positions are compact
@@ -541,21 +547,23 @@ std::string World::state_json() const {
   std::string s = "{\n  \"time\": " + num(simulated_time()) + ",\n  \"steps\": " + std::to_string(steps_) +
                   ",\n  \"seed\": " + std::to_string(seed_) + ",\n  \"resets\": " + std::to_string(resets_) +
                   ",\n  \"dropped_time\": " + num(dropped_) + ",\n  \"balls\": [";
-  for (std::size_t i = 0; i < impl_->balls.size(); ++i) {
-    s += i ? ",\n" : "\n";
-    s += "    {\"position\": " + vec(ball_position(static_cast<int>(i))) + ", \"velocity\": " +
-         vec(ball_velocity(static_cast<int>(i))) + "}";
-  }
-  s += impl_->balls.empty() ? "]" : "\n  ]";
+  // Each kind's list: a ball is its position and velocity, a bound body says first what it drives.
+  auto list = [&](Body::Kind kind) {
+    bool any = false;
+    impl_->each_body([&](const Body& body) {
+      if (body.kind != kind) return;
+      s += any ? ",\n    {" : "\n    {";
+      any = true;
+      if (kind == Body::Kind::Bound) s += "\"drives\": \"" + settings_.bodies[body.index].drives + "\", ";
+      s += "\"position\": " + vec(vd(body.rigid->getWorldTransform().getOrigin())) + ", \"velocity\": " +
+           vec(vd(body.rigid->getLinearVelocity())) + "}";
+    });
+    s += any ? "\n  ]" : "]";
+  };
+  list(Body::Kind::Ball);
   s += ",\n  \"bodies\": [";
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
-    s += i ? ",\n" : "\n";
-    s += "    {\"drives\": \"" + settings_.bodies[i].drives + "\", \"position\": " +
-         vec(vd(impl_->bodies[i]->getWorldTransform().getOrigin())) + ", \"velocity\": " +
-         vec(vd(impl_->bodies[i]->getLinearVelocity())) + "}";
-  }
-  s += impl_->bodies.empty() ? "]\n}\n" : "\n  ]\n}\n";
-  return s;
+  list(Body::Kind::Bound);
+  return s + "\n}\n";
 }
 
 void World::set_collision_radius(double radius) {
@@ -564,12 +572,12 @@ void World::set_collision_radius(double radius) {
   radius = std::clamp(radius, 1e-3, 0.999 * room);
   if (radius == settings_.balls.radius) return;
   settings_.balls.radius = radius;
-  impl_->sphere->setUnscaledRadius(static_cast<btScalar>(radius));
-  for (auto& body : impl_->balls) {
-    body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * radius));
-    body->setCcdSweptSphereRadius(static_cast<btScalar>(0.9 * radius));
-    body->activate(true);
-    impl_->world.updateSingleAabb(body.get());
+  impl_->ball_shape->setUnscaledRadius(static_cast<btScalar>(radius));
+  for (std::size_t i = 0; i < impl_->ball_count; ++i) {
+    btRigidBody& body = *impl_->balls[i].rigid;
+    set_ccd(body, radius);
+    body.activate(true);
+    impl_->world.updateSingleAabb(&body);
   }
 }
 

@@ -113,10 +113,15 @@ class World {
 
  private:
   struct Impl;
+  struct Body;  // a ball or a bound body: one record for both (world.cpp)
   World(const Scene& scene, std::uint64_t seed);
-  void add_ball(int i);
+  void add_ball(std::size_t i);
+  void add_body(Body& body, const Vec3d& at);  // the one creation path: into Bullet at `at`
+  double radius(const Body& body) const;
+  Vec3d home(const Body& body) const;  // where a reset puts it
+  Vec3d shown_position(const Body& body) const;  // its centre, or home where that is not finite
+  void reset(Body& body, const std::string& what);
   void check_bodies(const char* when);
-  void check_bound_bodies(const char* when);
   void collide_with_scene();  // before each step: a surface patch for each surface near each body
 
   PhysicsSettings settings_;
