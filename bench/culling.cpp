@@ -23,6 +23,7 @@
 #include "image_metrics.h"
 #include "passes/culling.h"
 #include "passes/pass.h"
+#include "physics/shader_state.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
 #include "gl/image_renderer.h"
@@ -284,18 +285,13 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     if (!world) throw BenchInputError(balls.file + " has no physics balls (the bench needs the bouncy balls example)");
     world->set_ball_count(n);
     world->run_steps(120, 0);
-    std::vector<float> pos = world->positions_floats();
-    // A shader that culls the instances reads the group boxes of the active positions beside them
-    // (driver.h, instance_groups_for), as `sdfc render` and the viewer upload them.
-    std::vector<float> groups[2];
-    for (int k = 0; k < 2; ++k) groups[k] = instance_groups_for(gen_uniforms[k], "balls", pos);
-    pos.resize(static_cast<std::size_t>(kMaxBalls) * 3, 0.0f);
-    for (int k = 0; k < 2; ++k) {
-      gen[k]->set_uniform_values(param_uniform_name("balls"), pos);
-      gen[k]->set_uniform_values(param_count_uniform_name("balls"), {static_cast<float>(n)});
-      if (!groups[k].empty()) gen[k]->set_uniform_values(param_groups_uniform_name("balls"), groups[k]);
-    }
-    seed.set_uniform_values("ballPos", pos);
+    // The culling shader also reads the group boxes of the active positions (driver.h,
+    // instance_groups_for): the uniforms `sdfc render` and the viewer set, from the same function.
+    for (int k = 0; k < 2; ++k)
+      for (const auto& u : physics::shader_uniforms(*world, gen_uniforms[k])) {
+        gen[k]->set_uniform_values(u.name, u.values);
+        if (k == 0 && u.name == param_uniform_name("balls")) seed.set_uniform_values("ballPos", u.values);  // kMaxBalls of them too
+      }
     seed.set_uniform_values("ballCount", {static_cast<float>(n)});
     BallRow row;
     row.count = n;
@@ -309,11 +305,9 @@ SectionReport run_culling(const BenchOptions& o, gl::HeadlessContext& ctx, std::
     row.culled = t[0];
     row.unculled = t[1];
     row.seed = t[2];
-    std::vector<std::vector<double>> overrides(balls.params.size());
-    overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
     render::CpuRenderStats stats;
     render::CpuRenderOptions cpu_options;
-    cpu_options.param_overrides = overrides;
+    cpu_options.param_overrides = physics::param_overrides(*world, balls.params.size());
     std::vector<render::PixelGeometry> geometry;
     cpu_options.geometry = &geometry;
     render::render_cpu(balls_module, balls.render_settings, RenderMode::Shaded, count_size, count_size, cpu_options, &stats);

@@ -12,6 +12,7 @@
 #include "driver.h"
 #include "image_metrics.h"
 #include "passes/pass.h"
+#include "physics/shader_state.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
 #include "gl/image_renderer.h"
@@ -112,18 +113,14 @@ SectionReport run_frames(const BenchOptions& o, gl::HeadlessContext& ctx, std::o
     auto world = physics::World::create(balls, 1);
     world->set_ball_count(n);
     world->run_steps(120, 0);  // one second at the scene's 120 Hz step: a settling, bouncing pile
-    std::vector<float> pos = world->positions_floats();
-    std::vector<float> groups = instance_groups_for(compiled.uniforms, "balls", pos);  // of the active ones
-    pos.resize(static_cast<std::size_t>(kMaxBalls) * 3, 0.0f);
-    balls_generated.set_uniform_values(param_uniform_name("balls"), pos);
-    balls_generated.set_uniform_values(param_count_uniform_name("balls"), {static_cast<float>(n)});
-    if (!groups.empty()) balls_generated.set_uniform_values(param_groups_uniform_name("balls"), groups);
-    balls_baseline.set_uniform_values("ballPos", pos);
+    for (const auto& u : physics::shader_uniforms(*world, compiled.uniforms)) {
+      balls_generated.set_uniform_values(u.name, u.values);
+      if (u.name == param_uniform_name("balls")) balls_baseline.set_uniform_values("ballPos", u.values);  // kMaxBalls of them too
+    }
     balls_baseline.set_uniform_values("ballCount", {static_cast<float>(n)});
-    std::vector<std::vector<double>> overrides(balls.params.size());
-    overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
     render::CpuRenderStats stats;
-    render::render_cpu(compiled.module, balls.render_settings, RenderMode::Shaded, count_size, count_size, &stats, 0, overrides);
+    render::render_cpu(compiled.module, balls.render_settings, RenderMode::Shaded, count_size, count_size, &stats, 0,
+                       physics::param_overrides(*world, balls.params.size()));
     measure("balls", "balls", n, balls_generated, balls_baseline, stats);
   }
 

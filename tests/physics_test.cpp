@@ -1,14 +1,18 @@
 // The physics block (validation) and the Bullet runtime (runtime/physics): determinism, walls, CCD,
-// resets of broken bodies, ball counts, the accumulator, and the CLI's simulate and render --time.
-// Collision with the scene (physics.collide_with_scene) is in physics_scene_test.cpp.
+// resets of broken bodies, ball counts, the accumulator, the bodies' uniforms (shader_state.h), and
+// the CLI's simulate and render --time. Collision with the scene (physics.collide_with_scene) is in
+// physics_scene_test.cpp.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
+#include "driver.h"
+#include "physics/shader_state.h"
 #include "physics/world.h"
 #include "support/test_util.h"
 
@@ -324,4 +328,76 @@ TEST_CASE("collide_with_scene is validated and off by default", "[physics]") {
   w->run_steps(10, 0);
   CHECK_FALSE(w->collides_with_scene());
   CHECK(w->total_scene_queries() == 0);  // a scene without the switch pays nothing
+}
+
+namespace {
+
+const std::vector<float>* uniform_named(const std::vector<physics::UniformValues>& values, const std::string& name) {
+  for (const auto& u : values)
+    if (u.name == name) return &u.values;
+  return nullptr;
+}
+
+CompileOutput full_shader_of(const Scene& s) {
+  CompileOptions o;
+  o.full_shader = true;
+  return compile_scene(s, o, "physics.json");
+}
+
+}  // namespace
+
+TEST_CASE("the bodies' uniforms: the whole positions array, the active count, the groups and the bound params", "[physics]") {
+  Scene s = test::scene_from(ball_scene(kBalls));  // 12 of at most 16 balls, culled in groups
+  CompileOutput out = full_shader_of(s);
+  auto w = World::create(s, 3);
+  w->run_steps(30, 0);
+  std::vector<physics::UniformValues> values = physics::shader_uniforms(*w, out.uniforms);
+  CHECK(values.size() == 3);
+  const std::vector<float>* positions = uniform_named(values, "u_balls");
+  REQUIRE(positions);
+  REQUIRE(positions->size() == 48);  // the whole array uniform
+  const std::vector<float> active = w->positions_floats();
+  CHECK(std::vector<float>(positions->begin(), positions->begin() + 36) == active);
+  CHECK(std::all_of(positions->begin() + 36, positions->end(), [](float f) { return f == 0.0f; }));
+  REQUIRE(uniform_named(values, "sdfc_count_balls"));
+  CHECK(*uniform_named(values, "sdfc_count_balls") == std::vector<float>{12.0f});
+  REQUIRE(uniform_named(values, "sdfc_groups_balls"));
+  CHECK(*uniform_named(values, "sdfc_groups_balls") == instance_groups_for(out.uniforms, "balls", active));
+  // The CPU evaluator's overrides: the centres in the balls' param, the other params' defaults.
+  auto overrides = physics::param_overrides(*w, s.params.size());
+  REQUIRE(overrides.size() == 2);
+  CHECK(overrides[static_cast<std::size_t>(s.physics_settings.balls.param)] == w->positions_doubles());
+  CHECK(overrides[static_cast<std::size_t>(1 - s.physics_settings.balls.param)].empty());
+  // No ball: a count of 0 and an array of zeros.
+  w->set_ball_count(0);
+  values = physics::shader_uniforms(*w, out.uniforms);
+  CHECK(*uniform_named(values, "sdfc_count_balls") == std::vector<float>{0.0f});
+  CHECK(uniform_named(values, "u_balls")->size() == 48);
+
+  // A bound body: its vec3 param, as floats.
+  Scene bound = test::scene_from(kBoundScene);
+  auto b = World::create(bound, 1);
+  b->run_steps(60, 0);
+  const physics::Vec3d p = b->driven_params().at(0).second;
+  values = physics::shader_uniforms(*b, full_shader_of(bound).uniforms);
+  REQUIRE(values.size() == 1);
+  CHECK(values[0].name == "u_ball");
+  CHECK(values[0].values == std::vector<float>{static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])});
+  CHECK(physics::param_overrides(*b, 1).at(0) == std::vector<double>{p[0], p[1], p[2]});
+}
+
+TEST_CASE("balls that drive no geometry have no uniforms to set", "[physics]") {
+  // The positions param is in no shape, so the shader declares no uniform for it: `sdfc render
+  // --time` used to set u_balls regardless and stop with "no uniform named u_balls".
+  Scene s = test::scene_from(R"({"version": 1,
+    "params": {"balls": {"type": "vec3_array", "default": [[0, 1, 0]], "max_count": 4}},
+    "physics": {"box": {"min": [-3, 0, -3], "max": [3, 6, 3]}, "balls": {"positions": "balls", "count": 2}},
+    "root": {"op": "sphere", "radius": 1}})");
+  auto w = World::create(s, 1);
+  REQUIRE(w);
+  w->run_steps(10, 0);
+  CompileOutput out = full_shader_of(s);
+  for (const auto& u : out.uniforms) REQUIRE(u.param != "balls");
+  CHECK(physics::shader_uniforms(*w, out.uniforms).empty());
+  CHECK(physics::param_overrides(*w, s.params.size()).at(0).size() == 6);  // the CPU evaluator still gets them
 }

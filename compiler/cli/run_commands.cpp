@@ -14,6 +14,7 @@
 #include "driver.h"
 #include "gl/image_renderer.h"
 #include "gl/shader_check.h"
+#include "physics/shader_state.h"
 #include "physics/world.h"
 #include "render/cpu_renderer.h"
 #include "support/float_format.h"
@@ -73,10 +74,7 @@ int cmd_render(int argc, char** argv) {
     auto steps = static_cast<int>(std::floor(sim_time / world->settings().time_step + 1e-9));
     world->run_steps(steps, 0);
     for (const auto& r : world->reports()) std::fprintf(stderr, "physics: %s\n", r.c_str());
-    overrides.resize(scene.params.size());
-    if (world->settings().balls.param >= 0)
-      overrides[static_cast<std::size_t>(world->settings().balls.param)] = world->positions_doubles();
-    for (const auto& [param, p] : world->driven_params()) overrides[static_cast<std::size_t>(param)] = {p[0], p[1], p[2]};
+    overrides = physics::param_overrides(*world, scene.params.size());
     if (a.has("--stats")) {
       std::fprintf(stderr, "physics: %d bodies, %d steps to t=%s\n", world->ball_count() + world->body_count(), steps,
                    shortest_double(world->simulated_time()).c_str());
@@ -121,24 +119,8 @@ int cmd_render(int argc, char** argv) {
                    ctx->renderer().c_str(), cut, max_steps, shortest_double(out.loop_iterations).c_str(),
                    shortest_double(kLlvmpipeLoopLimit).c_str());
     gl::ImageRenderer gpu(*ctx, out.glsl, out.uniforms);
-    if (world && world->settings().balls.param >= 0) {
-      const std::string u = param_uniform_name(world->positions_param());
-      std::vector<float> pos = world->positions_floats();
-      std::vector<float> groups = instance_groups_for(out.uniforms, world->positions_param(), pos);
-      pos.resize(static_cast<std::size_t>(world->max_ball_count()) * 3, 0.0f);  // the whole array uniform
-      gpu.set_uniform_values(u, pos);
-      gpu.set_uniform_values(param_count_uniform_name(world->positions_param()), {static_cast<float>(world->ball_count())});
-      if (!groups.empty()) gpu.set_uniform_values(param_groups_uniform_name(world->positions_param()), groups);
-    }
     if (world)
-      for (const auto& [param, p] : world->driven_params()) {
-        // A bound param the optimizer removed has no uniform; nothing to set then.
-        bool declared = false;
-        for (const auto& u : out.uniforms) declared |= u.name == "u_" + scene.params[static_cast<std::size_t>(param)].name;
-        if (declared)
-          gpu.set_uniform_values("u_" + scene.params[static_cast<std::size_t>(param)].name,
-                                 {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])});
-      }
+      for (const auto& u : physics::shader_uniforms(*world, out.uniforms)) gpu.set_uniform_values(u.name, u.values);
     for (const auto& [name, value] : animated)
       for (const auto& u : out.uniforms)
         if (u.name == name) gpu.set_uniform_values(name, {static_cast<float>(value)});

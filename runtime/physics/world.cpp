@@ -166,7 +166,8 @@ struct World::Body {
   std::unique_ptr<btRigidBody> rigid;        // null in a ball slot at or past ball_count()
   // Its scene patches, one per surface it touches (at most SceneCollider::kMaxSurfaces), the nearest
   // first; those not in use are out of the world. A removed ball's slot keeps them, last normals
-  // and all, for the ball added there next, as it always has.
+  // and all, for the ball added there next: the per-index patch lists before this record did, and
+  // the simulation stayed bit-identical when balls and bodies became one record (issue 27).
   Patches patches;
 };
 
@@ -191,7 +192,8 @@ struct World::Impl {
   std::vector<SceneCollider::Touch> touches;
   std::vector<const void*> touching;  // the bodies with a scene patch in contact
 
-  // Every body in the world, the balls first: the order Bullet got them in, and the reports' order.
+  // Every body in the world, the balls first: the order the checks, the scene queries and so the
+  // reports have always visited them in.
   template <class F>
   void each_body(F&& f) {
     for (std::size_t i = 0; i < ball_count; ++i) f(balls[i]);

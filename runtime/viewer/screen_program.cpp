@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 
 #include <epoxy/gl.h>
 
@@ -104,15 +105,11 @@ void ScreenProgram::draw(const SceneState& state, const OrbitCamera& camera, int
   glUseProgram(0);
 }
 
-void ScreenProgram::set_positions(const std::string& param, const std::vector<float>& xyz) const {
-  glUseProgram(program_);
-  GLint positions = glGetUniformLocation(program_, param_uniform_name(param).c_str());
-  GLint count = glGetUniformLocation(program_, param_count_uniform_name(param).c_str());
-  if (positions >= 0 && !xyz.empty()) glUniform3fv(positions, static_cast<GLsizei>(xyz.size() / 3), xyz.data());
-  if (count >= 0) glUniform1i(count, static_cast<GLint>(xyz.size() / 3));
-  GLint groups = glGetUniformLocation(program_, param_groups_uniform_name(param).c_str());
-  std::vector<float> boxes = instance_groups_for(uniforms_, param, xyz);
-  if (groups >= 0 && !boxes.empty()) glUniform3fv(groups, static_cast<GLsizei>(boxes.size() / 3), boxes.data());
+void ScreenProgram::set_uniform_values(const std::string& name, const std::vector<float>& values) const {
+  auto it = std::find_if(uniforms_.begin(), uniforms_.end(), [&](const UniformInfo& u) { return u.name == name; });
+  if (it == uniforms_.end()) throw std::invalid_argument("sdfc view: no uniform named " + name);
+  GLint location = glGetUniformLocation(program_, name.c_str());
+  if (location >= 0) gl::upload_uniform(program_, location, *it, std::vector<double>(values.begin(), values.end()));
 }
 
 }  // namespace sdfc::viewer

@@ -23,9 +23,10 @@ class ScreenProgram {
   // Draws into the bound framebuffer, `width` x `height` pixels, with the state's slider values.
   void draw(const SceneState& state, const OrbitCamera& camera, int width, int height) const;
 
-  // Uploads an array param's positions (3 floats each), its active count and, when its instances
-  // are culled, their group boxes, e.g. from physics.
-  void set_positions(const std::string& param, const std::vector<float>& xyz) const;
+  // Sets a uniform of the compiled scene (gl::upload_uniform's checks), e.g. the physics bodies'
+  // (physics/shader_state.h); nothing for one the driver optimised out.
+  void set_uniform_values(const std::string& name, const std::vector<float>& values) const;
+  const std::vector<UniformInfo>& uniforms() const { return uniforms_; }
 
   double link_ms = 0;  // GL compile and link time
 
@@ -40,7 +41,7 @@ class ScreenProgram {
   };
   unsigned program_ = 0, vertex_array_ = 0;
   unsigned table_texture_ = 0;  // the union tables' texture (gl/table_texture.h), when the shader has one
-  std::vector<UniformInfo> uniforms_;  // for the groups uniform of culled instances
+  std::vector<UniformInfo> uniforms_;
   std::vector<Slot> slots_;  // the uniforms set every frame
 };
 

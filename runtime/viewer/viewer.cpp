@@ -23,6 +23,7 @@
 #include <imgui.h>
 #include <stb/stb_image_write.h>
 
+#include "physics/shader_state.h"
 #include "physics/world.h"
 #include "viewer/camera.h"
 #include "viewer/scene_state.h"
@@ -535,7 +536,7 @@ int run(const ViewerOptions& options) {
         world->set_time(now - dt - started);
       }
       stats.physics_steps += world->advance(frame > 0 ? dt : 0.0).steps;
-      if (world->settings().balls.param >= 0) w.program->set_positions(world->positions_param(), world->positions_floats());
+      for (const auto& u : physics::shader_uniforms(*world, w.program->uniforms())) w.program->set_uniform_values(u.name, u.values);
       // A bound body moves its param's slider, which feeds the uniform like a user's drag would.
       for (const auto& [param, p] : world->driven_params())
         for (auto& c : state.params())
