@@ -50,6 +50,6 @@ target_link_libraries(sdfc_viewer_demo PRIVATE sdfc_viewer)
 # The physics runtime (`sdfc simulate`, `render --time`): Bullet, found through Debian's pkg-config file
 # (its CMake config names relative include paths).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
-add_library(sdfc_physics STATIC physics/world.cpp physics/scene_collider.cpp physics/shader_state.cpp)
+add_library(sdfc_physics STATIC physics/world.cpp physics/scene_contact.cpp physics/scene_collider.cpp physics/shader_state.cpp)
 target_include_directories(sdfc_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdfc_physics PUBLIC sdfc_compiler PRIVATE PkgConfig::BULLET)

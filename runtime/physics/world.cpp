@@ -2,13 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <stdexcept>
-
-#include <btBulletDynamicsCommon.h>
 
 #include "passes/culling.h"
-#include "physics/scene_collider.h"
+#include "physics/world_impl.h"
 
 namespace sdfc::physics {
 
@@ -21,21 +17,9 @@ std::uint64_t SplitMix64::next() {
 
 double SplitMix64::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 
+using namespace detail;
+
 namespace {
-
-btVector3 bt(const Vec3d& v) {
-  return btVector3(static_cast<btScalar>(v[0]), static_cast<btScalar>(v[1]), static_cast<btScalar>(v[2]));
-}
-Vec3d vd(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
-bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-std::string num(double d) {
-  if (!std::isfinite(d)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", d);
-  return buf;
-}
-std::string vec(const Vec3d& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
 
 // Puts a body at rest at `to`.
 void reset_body(btDiscreteDynamicsWorld& world, btRigidBody& body, const Vec3d& to) {
@@ -76,144 +60,7 @@ const char* fault(const btRigidBody& body, const PhysicsBox& box) {
   return nullptr;
 }
 
-// The scene as Bullet sees it (physics.collide_with_scene): one static box per surface a body
-// touches, its top face the surface's plane (the tangent plane at the nearest point for the first),
-// re-placed before every step from the batched distance, gradient and probes (scene_collider.h). A
-// ball in a groove or a corner gets a patch for each face: with only the nearest one, the other face
-// is air to Bullet for that step, and the ball slides into it and is pushed back out by the next
-// step's patch, over and over. Bullet's own sphere-box contact, solver, restitution, friction and
-// swept-sphere CCD then do the rest; the filter below pairs each patch with its owner only (another
-// body's patch is the surface where that body is, not where this one is). Why not a custom collision
-// algorithm: Bullet's CCD sweep casts every concave shape it meets to btConcaveShape and walks its
-// triangles, so a custom shape would have to go without CCD, and thin geometry would tunnel.
-constexpr int kScenePatchTag = 0x5DFC;
-
-struct PatchFilter : btOverlapFilterCallback {
-  bool needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy* b) const override {
-    if (!(a->m_collisionFilterGroup & b->m_collisionFilterMask) || !(b->m_collisionFilterGroup & a->m_collisionFilterMask))
-      return false;
-    auto* oa = static_cast<const btCollisionObject*>(a->m_clientObject);
-    auto* ob = static_cast<const btCollisionObject*>(b->m_clientObject);
-    bool pa = oa->getUserIndex() == kScenePatchTag, pb = ob->getUserIndex() == kScenePatchTag;
-    if (pa && pb) return false;
-    if (pa) return oa->getUserPointer() == ob;
-    if (pb) return ob->getUserPointer() == oa;
-    return true;
-  }
-};
-
-struct ScenePatch {
-  std::unique_ptr<btBoxShape> shape{std::make_unique<btBoxShape>(btVector3(1, 1, 1))};  // scaled to the patch
-  std::unique_ptr<btRigidBody> body;
-  bool in_world = false;
-  Vec3d normal{0, 1, 0};  // its surface's last normal: where a probe looks next step; the first's is kept as the fallback
-
-  explicit ScenePatch(const btCollisionObject* owner) {
-    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
-    info.m_restitution = 1;  // as the walls: Bullet multiplies, so the body's own values apply
-    info.m_friction = 1;
-    body = std::make_unique<btRigidBody>(info);
-    body->setUserIndex(kScenePatchTag);
-    body->setUserPointer(const_cast<btCollisionObject*>(owner));
-  }
-};
-
-// Puts `patch` below the plane with unit normal `nrm` at signed distance `d` from the centre p: a
-// box whose top face is the plane, centred under the point nearest p, c = p - n d. A centre inside
-// the geometry (d < 0) gets a box deep and wide enough that its top face is the nearest one, so
-// Bullet pushes the body out along n (split impulse: out, not launched).
-void place(btDiscreteDynamicsWorld& world, ScenePatch& patch, const Vec3d& p, const Vec3d& nrm, double d, double radius,
-           double motion) {
-  double depth = std::max(0.0, -d);
-  double half_thickness = radius + depth;
-  double half_width = 2.0 * radius + depth + motion;
-  Vec3d centre;
-  for (int a = 0; a < 3; ++a) centre[a] = p[a] - nrm[a] * d - nrm[a] * half_thickness;
-  // A basis whose second axis is n (the box's local +y, its top face).
-  btVector3 y = bt(nrm);
-  btVector3 x = std::fabs(nrm[0]) < 0.9 ? btVector3(1, 0, 0).cross(y) : btVector3(0, 0, 1).cross(y);
-  x.normalize();
-  btVector3 z = x.cross(y);
-  btTransform t;
-  t.setBasis(btMatrix3x3(x.x(), y.x(), z.x(), x.y(), y.y(), z.y(), x.z(), y.z(), z.z()));
-  t.setOrigin(bt(centre));
-  patch.shape->setLocalScaling(btVector3(static_cast<btScalar>(half_width), static_cast<btScalar>(half_thickness),
-                                         static_cast<btScalar>(half_width)));
-  patch.body->setWorldTransform(t);
-  patch.body->setInterpolationWorldTransform(t);
-  if (!patch.in_world) {
-    world.addRigidBody(patch.body.get());
-    patch.in_world = true;
-  } else {
-    world.updateSingleAabb(patch.body.get());
-  }
-}
-
 }  // namespace
-
-using Patches = std::vector<std::unique_ptr<ScenePatch>>;
-
-// A body Bullet simulates: a ball (one of the vec3_array param's instances) or a bound body (one
-// vec3 param). Both are this record, made, checked, reset, collided with the scene and shown by the
-// same code; `kind` and `index` say where its settings are (the balls' shared ones, or
-// settings().bodies[index]).
-struct World::Body {
-  enum class Kind { Ball, Bound };
-  Kind kind = Kind::Ball;
-  std::size_t index = 0;                     // the ball's, or the bound body's
-  btSphereShape* shape = nullptr;            // the balls' shared sphere (its radius is live), or own_shape
-  std::unique_ptr<btSphereShape> own_shape;  // a bound body's, of its own radius
-  std::unique_ptr<btRigidBody> rigid;        // null in a ball slot at or past ball_count()
-  // Its scene patches, one per surface it touches (at most SceneCollider::kMaxSurfaces), the nearest
-  // first; those not in use are out of the world. A removed ball's slot keeps them, last normals
-  // and all, for the ball added there next: the per-index patch lists before this record did, and
-  // the simulation stayed bit-identical when balls and bodies became one record (issue 27).
-  Patches patches;
-};
-
-struct World::Impl {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  std::unique_ptr<btSphereShape> ball_shape;
-  std::vector<std::unique_ptr<btBoxShape>> wall_shapes;
-  std::vector<std::unique_ptr<btRigidBody>> walls;
-  std::vector<Body> balls;  // slots: the first ball_count hold a ball
-  std::size_t ball_count = 0;
-  std::vector<Body> bound;
-  // Collision with the scene; none of it exists unless the scene asks for it.
-  std::unique_ptr<SceneCollider> collider;
-  PatchFilter filter;
-  // collide_with_scene's scratch, kept so that a step allocates nothing.
-  std::vector<Body*> near;
-  std::vector<SceneCollider::Body> queried;
-  std::vector<SceneCollider::Touch> touches;
-  std::vector<const void*> touching;  // the bodies with a scene patch in contact
-
-  // Every body in the world, the balls first: the order the checks, the scene queries and so the
-  // reports have always visited them in.
-  template <class F>
-  void each_body(F&& f) {
-    for (std::size_t i = 0; i < ball_count; ++i) f(balls[i]);
-    for (Body& b : bound) f(b);
-  }
-  Body& ball(int i) {
-    if (i < 0 || static_cast<std::size_t>(i) >= ball_count)
-      throw std::out_of_range("sdfc::physics: no ball " + std::to_string(i) + " of " + std::to_string(ball_count));
-    return balls[static_cast<std::size_t>(i)];
-  }
-
-  void park(ScenePatch& patch) {
-    if (!patch.in_world) return;
-    world.removeRigidBody(patch.body.get());
-    patch.in_world = false;
-  }
-  void park(Patches& patches, std::size_t from = 0) {
-    for (std::size_t i = from; i < patches.size(); ++i) park(*patches[i]);
-  }
-};
 
 std::unique_ptr<World> World::create(const Scene& scene, std::uint64_t seed) {
   if (!scene.physics_settings.enabled) return nullptr;
@@ -395,76 +242,6 @@ std::vector<std::pair<int, Vec3d>> World::driven_params() const {
   std::vector<std::pair<int, Vec3d>> out;
   for (const Body& body : impl_->bound) out.push_back({settings_.bodies[body.index].param, shown_position(body)});
   return out;
-}
-
-bool World::collides_with_scene() const { return impl_->collider != nullptr; }
-
-void World::set_param_values(const std::vector<std::vector<double>>& values) {
-  if (impl_->collider) impl_->collider->set_param_values(values);
-}
-
-void World::set_time(double t) {
-  if (std::isfinite(t)) clock_offset_ = t - simulated_time();
-}
-
-double World::scene_time() const { return clock_offset_ + simulated_time(); }
-
-void World::collide_with_scene() {
-  SceneCollider& scene = *impl_->collider;
-  scene.set_time(scene_time());  // the obstacle as it is now: animated params at the world's clock
-  const double h = settings_.time_step;
-  auto& near = impl_->near;
-  auto& queried = impl_->queried;
-  near.clear();
-  queried.clear();
-  // `near` points at the body records: nothing below adds or removes one.
-  impl_->each_body([&](Body& body) {
-    btRigidBody& rigid = *body.rigid;
-    Patches& patches = body.patches;
-    while (patches.size() < SceneCollider::kMaxSurfaces) patches.push_back(std::make_unique<ScenePatch>(&rigid));
-    for (auto& patch : patches) patch->body->setUserPointer(&rigid);
-    // How far the surface may be and still matter this step: the step's motion, twice (the sweep
-    // and the solver's look-ahead), and half a radius of slack for resting contact.
-    const double r = radius(body);
-    double reach = 0.5 * r + 2.0 * h * double(rigid.getLinearVelocity().length());
-    Vec3d p = vd(rigid.getWorldTransform().getOrigin());
-    if (!std::isfinite(reach) || !scene.may_touch(p, r, reach)) {
-      impl_->park(patches);
-      return;
-    }
-    near.push_back(&body);
-    SceneCollider::Body b{p, r, reach};
-    b.last[0] = patches[0]->normal;
-    b.last_count = 1;
-    for (std::size_t j = 1; j < patches.size() && patches[j]->in_world; ++j) b.last[b.last_count++] = patches[j]->normal;
-    queried.push_back(b);
-  });
-  auto& touches = impl_->touches;
-  const long long probes_before = scene.probes();
-  scene.touching(queried, touches);
-  last_queries_ = static_cast<int>(queried.size());
-  total_queries_ += last_queries_;
-  last_probes_ = static_cast<int>(scene.probes() - probes_before);
-  total_probes_ += last_probes_;
-  last_patches_ = 0;
-  for (std::size_t k = 0; k < near.size(); ++k) {
-    Body& body = *near[k];
-    const SceneCollider::Touch& touch = touches[k];
-    Patches& patches = body.patches;
-    if (!touch.finite) {
-      impl_->park(patches);
-      reset(body, "non-finite scene distance or gradient at " + vec(queried[k].centre) + " before step " + std::to_string(steps_));
-      continue;
-    }
-    const double motion = 2.0 * h * double(body.rigid->getLinearVelocity().length());
-    for (std::size_t j = 0; j < touch.count; ++j) {
-      const SceneCollider::Surface& s = touch.surfaces[j];
-      patches[j]->normal = s.normal;
-      place(impl_->world, *patches[j], queried[k].centre, s.normal, s.distance, queried[k].radius, motion);
-    }
-    last_patches_ += static_cast<int>(touch.count);
-    impl_->park(patches, touch.count);
-  }
 }
 
 void World::step() {
