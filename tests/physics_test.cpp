@@ -346,7 +346,7 @@ CompileOutput full_shader_of(const Scene& s) {
 
 }  // namespace
 
-TEST_CASE("the bodies' uniforms: the whole positions array, the active count, the groups and the bound params", "[physics]") {
+TEST_CASE("the bodies' uniforms are the whole positions array and its active count and groups and the bound params", "[physics]") {
   Scene s = test::scene_from(ball_scene(kBalls));  // 12 of at most 16 balls, culled in groups
   CompileOutput out = full_shader_of(s);
   auto w = World::create(s, 3);

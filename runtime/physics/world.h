@@ -113,7 +113,7 @@ class World {
 
  private:
   struct Impl;
-  struct Body;  // a ball or a bound body: one record for both (world.cpp)
+  struct Body;  // a ball or a bound body: one record for both (world_impl.h)
   World(const Scene& scene, std::uint64_t seed);
   void add_ball(std::size_t i);
   void add_body(Body& body, const Vec3d& at);  // the one creation path: into Bullet at `at`
