@@ -57,20 +57,20 @@ PointSet check_points(const Module& m, std::size_t count, std::uint64_t seed) {
   std::size_t n_far = count / 20;
   for (std::size_t i = 0; i < n_random; ++i) pts.push_back(random_point(extent));
   out.random = n_random;
-  for (std::size_t i = 0; i < n_planes; ++i) {
-    glm::dvec3 p = random_point(extent);
-    auto [axis, at] = planes[rng.below(planes.size())];
-    p[axis] = at;
-    pts.push_back(p);
-  }
-  out.planes = n_planes;
-  for (std::size_t i = 0; i < n_borders; ++i) {
-    glm::dvec3 p = random_point(extent);
-    auto [axis, at] = borders[rng.below(borders.size())];
-    p[axis] = at;
-    pts.push_back(p);
-  }
-  out.cell_borders = n_borders;
+  // `n` random points, each moved onto one of `where` (an axis and its coordinate) drawn at random:
+  // the fold planes, then the cell borders, in that order (the differential tests' points depend on
+  // the order in which the generator is drawn).
+  auto points_on = [&](const std::vector<std::pair<int, double>>& where, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      glm::dvec3 p = random_point(extent);
+      auto [axis, at] = where[rng.below(where.size())];
+      p[axis] = at;
+      pts.push_back(p);
+    }
+    return n;
+  };
+  out.planes = points_on(planes, n_planes);
+  out.cell_borders = points_on(borders, n_borders);
   for (std::size_t i = 0; i < n_far; ++i) {
     // Far points, out to 1e4: the documented valid range is |p| <= 1e4 (spec/tolerance.md).
     glm::dvec3 dir = random_point(1.0);
