@@ -70,6 +70,57 @@ bool read_triple(DiagnosticSink& sink, const json& obj, const std::string& ptr, 
   return true;
 }
 
+namespace {
+
+std::string quoted(const json& j, QuoteValue quote) {
+  switch (quote) {
+    case QuoteValue::None: return "";
+    case QuoteValue::Json: return " " + j.dump();
+    case QuoteValue::Shortest: return " " + value_text(j);
+  }
+  return "";
+}
+
+}  // namespace
+
+bool read_integer(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, int& out, long long lo,
+                  long long hi, QuoteValue quote, const std::string& range_note) {
+  if (!obj.contains(key)) return true;
+  const auto& j = obj[key];
+  if (!j.is_number_integer() || j.get<long long>() < lo || j.get<long long>() > hi) {
+    sink.error(pointer_join(ptr, key), std::string(key) + quoted(j, quote) + " is not allowed",
+               "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + range_note);
+    return false;
+  }
+  out = static_cast<int>(j.get<long long>());
+  return true;
+}
+
+bool read_boolean(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key, bool& out,
+                  QuoteValue quote, const std::string& allowed) {
+  if (!obj.contains(key)) return true;
+  const auto& j = obj[key];
+  if (!j.is_boolean()) {
+    sink.error(pointer_join(ptr, key), std::string(key) + quoted(j, quote) + " is not a boolean", allowed);
+    return false;
+  }
+  out = j.get<bool>();
+  return true;
+}
+
+bool read_settings_block(const json& block, DiagnosticSink& sink, const std::string& name, const std::string& contents,
+                         const std::function<void(const std::string& ptr)>& read) {
+  const std::size_t errors_before = sink.error_count();
+  if (block.is_null()) return true;
+  const std::string ptr = "/" + name;
+  if (!block.is_object()) {
+    sink.error(ptr, "\"" + name + "\" is not an object", contents);
+    return false;
+  }
+  read(ptr);
+  return sink.error_count() == errors_before;
+}
+
 bool read_object(DiagnosticSink& sink, const json& obj, const std::string& ptr, const char* key) {
   if (!obj.contains(key)) return false;
   if (!obj[key].is_object()) {

@@ -1,7 +1,9 @@
 #pragma once
-// Checks shared by the readers of the scene file's parts (nodes and params, the render block).
+// Checks shared by the readers of the scene file's parts (nodes and params, the render and physics
+// blocks): each check, and the text of its diagnostic, is written once here.
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -15,14 +17,34 @@ namespace sdfc {
 // One error per key of `obj` not in `allowed`, with a did-you-mean and the allowed list. `what`
 // names the object in the message ("in sphere"), or is empty.
 void report_unknown_keys(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr,
-                         const std::vector<std::string>& allowed, const std::string& what);
+                         const std::vector<std::string>& allowed, const std::string& what = "");
 
 // Optional fields of a settings object: absent leaves `out` alone and returns true; a present value
 // of the wrong type or outside [lo, hi] ((lo, hi] with lo_open) is reported and returns false.
 bool read_number(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr, const char* key, double& out,
-                 double lo, double hi, bool lo_open);
+                 double lo, double hi, bool lo_open = false);
 bool read_triple(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr, const char* key,
                  std::array<double, 3>& out, double lo, double hi);
+// How a diagnostic quotes the value it rejects. The render and physics readers quoted it differently
+// before they shared these checks, and their diagnostics stay byte-identical (issue 27): None writes
+// "cull is not a boolean", Json the value as JSON ("max_steps 1.0 is not allowed"), Shortest as
+// value_text ("max_steps_per_advance 1 is not allowed" for 1.0).
+enum class QuoteValue { None, Json, Shortest };
+// Optional whole-number field in [lo, hi]: absent leaves `out` alone and returns true; any other
+// value (a fraction, a number outside, another type) is reported and returns false. `range_note`
+// follows the allowed range in the diagnostic.
+bool read_integer(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr, const char* key, int& out,
+                  long long lo, long long hi, QuoteValue quote, const std::string& range_note = "");
+// Optional boolean field: absent leaves `out` alone; a value of another type is reported with
+// `allowed` (what true and false mean there).
+bool read_boolean(DiagnosticSink& sink, const nlohmann::json& obj, const std::string& ptr, const char* key, bool& out,
+                  QuoteValue quote, const std::string& allowed);
+// A top-level settings block, "render" or "physics" (`name`), at /NAME: null is no block (true, with
+// `read` not called); anything but an object is reported with `contents` as what is allowed; an
+// object is read by `read`, given the block's pointer. True when the block added no error.
+bool read_settings_block(const nlohmann::json& block, DiagnosticSink& sink, const std::string& name,
+                         const std::string& contents, const std::function<void(const std::string& ptr)>& read);
+
 // A JSON number (a double) is a finite float when it rounds to one: magnitudes below 0x1.ffffffp127
 // (3.4028235e38, the spec's spelling of the largest float, rounds to it). It underflows when it is
 // not zero but rounds to zero or a subnormal float (1.17549435e-38, the smallest normal float, is

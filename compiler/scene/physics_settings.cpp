@@ -14,42 +14,31 @@ namespace {
 
 using json = nlohmann::json;
 
-}  // namespace
+// What a ball and a body share: how they collide and how heavy they are.
+template <typename Body>
+void read_contact(DiagnosticSink& sink, const json& obj, const std::string& ptr, Body& body) {
+  read_number(sink, obj, ptr, "radius", body.radius, 0, 100, true);
+  read_number(sink, obj, ptr, "restitution", body.restitution, 0, 1);
+  read_number(sink, obj, ptr, "friction", body.friction, 0, 10);
+  read_number(sink, obj, ptr, "mass", body.mass, 0, 1e6, true);
+}
 
-bool read_physics_settings(const json& block, const std::vector<Param>& params, DiagnosticSink& sink,
-                           PhysicsSettings& out, const std::set<std::string>& invalid_params) {
-  std::size_t errors_before = sink.error_count();
-  if (block.is_null()) return true;
-  const std::string ptr = "/physics";
-  if (!block.is_object()) {
-    sink.error(ptr, "\"physics\" is not an object", "an object with gravity, time_step, box and balls");
-    return false;
-  }
-  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "collide_with_scene", "balls", "bodies"}, "");
+// The physics block's fields, at `ptr`: an object.
+void read_physics_fields(const json& block, const std::string& ptr, const std::vector<Param>& params,
+                         DiagnosticSink& sink, PhysicsSettings& out, const std::set<std::string>& invalid_params) {
+  report_unknown_keys(sink, block, ptr, {"gravity", "time_step", "max_steps_per_advance", "box", "collide_with_scene", "balls", "bodies"});
   // A block simulates something: balls, or at least one body.
   if (!block.contains("balls") && !(block.contains("bodies") && !(block["bodies"].is_array() && block["bodies"].empty())))
     sink.error(ptr, "the physics block has no balls and no bodies", "\"balls\", or \"bodies\" with at least one body");
   read_triple(sink, block, ptr, "gravity", out.gravity, -1000, 1000);
   read_number(sink, block, ptr, "time_step", out.time_step, 0, 0.1, true);
-  if (block.contains("max_steps_per_advance")) {
-    const auto& j = block["max_steps_per_advance"];
-    if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 1000)
-      sink.error(ptr + "/max_steps_per_advance", "max_steps_per_advance " + value_text(j) + " is not allowed",
-                 "a whole number from 1 to 1000");
-    else
-      out.max_steps_per_advance = static_cast<int>(j.get<long long>());
-  }
-  if (block.contains("collide_with_scene")) {
-    if (!block["collide_with_scene"].is_boolean())
-      sink.error(ptr + "/collide_with_scene", "collide_with_scene " + value_text(block["collide_with_scene"]) + " is not a boolean",
-                 "true (bodies collide with the scene's static geometry) or false (the default: the box's walls only)");
-    else
-      out.collide_with_scene = block["collide_with_scene"].get<bool>();
-  }
+  read_integer(sink, block, ptr, "max_steps_per_advance", out.max_steps_per_advance, 1, 1000, QuoteValue::Shortest);
+  read_boolean(sink, block, ptr, "collide_with_scene", out.collide_with_scene, QuoteValue::Shortest,
+               "true (bodies collide with the scene's static geometry) or false (the default: the box's walls only)");
   bool box_ok = true;
   if (read_object(sink, block, ptr, "box")) {
     const std::string bp = ptr + "/box";
-    report_unknown_keys(sink, block["box"], bp, {"min", "max"}, "");
+    report_unknown_keys(sink, block["box"], bp, {"min", "max"});
     box_ok &= read_triple(sink, block["box"], bp, "min", out.box.min, -1e4, 1e4);
     box_ok &= read_triple(sink, block["box"], bp, "max", out.box.max, -1e4, 1e4);
     if (box_ok)
@@ -67,7 +56,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
     const auto& b = block["balls"];
     const std::string bp = ptr + "/balls";
     auto& balls = out.balls;
-    report_unknown_keys(sink, b, bp, {"positions", "count", "radius", "restitution", "friction", "mass"}, "");
+    report_unknown_keys(sink, b, bp, {"positions", "count", "radius", "restitution", "friction", "mass"});
     if (!b.contains("positions")) {
       sink.error(bp, "balls have no \"positions\"", "\"positions\": the name of a vec3_array param");
     } else if (!b["positions"].is_string()) {
@@ -101,20 +90,9 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
         }
       }
     }
-    if (b.contains("count")) {
-      const auto& j = b["count"];
-      long long hi = balls.param >= 0 ? balls.max_count : 1000000;
-      if (!j.is_number_integer() || j.get<long long>() < 0 || j.get<long long>() > hi)
-        sink.error(bp + "/count", "count " + value_text(j) + " is not allowed",
-                   "a whole number from 0 to " + std::to_string(hi) +
-                       (balls.param >= 0 ? " (the max_count of \"" + balls.positions + "\")" : ""));
-      else
-        balls.count = static_cast<int>(j.get<long long>());
-    }
-    read_number(sink, b, bp, "radius", balls.radius, 0, 100, true);
-    read_number(sink, b, bp, "restitution", balls.restitution, 0, 1, false);
-    read_number(sink, b, bp, "friction", balls.friction, 0, 10, false);
-    read_number(sink, b, bp, "mass", balls.mass, 0, 1e6, true);
+    read_integer(sink, b, bp, "count", balls.count, 0, balls.param >= 0 ? balls.max_count : 1000000, QuoteValue::Shortest,
+                 balls.param >= 0 ? " (the max_count of \"" + balls.positions + "\")" : "");
+    read_contact(sink, b, bp, balls);
     if (box_ok)
       for (int i = 0; i < 3; ++i)
         if (2 * balls.radius >= out.box.max[i] - out.box.min[i]) {
@@ -137,7 +115,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
           sink.error(bp, "a body is not an object", "{\"drives\": NAME, \"radius\": 0.5}");
           continue;
         }
-        report_unknown_keys(sink, b, bp, {"drives", "radius", "restitution", "friction", "mass"}, "");
+        report_unknown_keys(sink, b, bp, {"drives", "radius", "restitution", "friction", "mass"});
         BodySettings body;
         if (!b.contains("drives") || !b["drives"].is_string()) {
           sink.error(bp, "a body needs \"drives\": the name of a vec3 param", "the name of a vec3 param that is not static");
@@ -158,10 +136,7 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
                      "the name of a vec3 param that is not static");
           continue;
         }
-        read_number(sink, b, bp, "radius", body.radius, 0, 100, true);
-        read_number(sink, b, bp, "restitution", body.restitution, 0, 1, false);
-        read_number(sink, b, bp, "friction", body.friction, 0, 10, false);
-        read_number(sink, b, bp, "mass", body.mass, 0, 1e6, true);
+        read_contact(sink, b, bp, body);
         const auto& def = params[static_cast<std::size_t>(body.param)].default_value;
         bool fits = true;
         for (int a = 0; a < 3; ++a) {
@@ -190,7 +165,14 @@ bool read_physics_settings(const json& block, const std::vector<Param>& params, 
     }
   }
   out.enabled = out.balls.param >= 0 || !out.bodies.empty();
-  return sink.error_count() == errors_before;
+}
+
+}  // namespace
+
+bool read_physics_settings(const json& block, const std::vector<Param>& params, DiagnosticSink& sink,
+                           PhysicsSettings& out, const std::set<std::string>& invalid_params) {
+  return read_settings_block(block, sink, "physics", "an object with gravity, time_step, box and balls",
+                             [&](const std::string& ptr) { read_physics_fields(block, ptr, params, sink, out, invalid_params); });
 }
 
 }  // namespace sdfc
