@@ -8,6 +8,11 @@ add_library(sdfc_compiler STATIC
   catalogue/bounds_rules.cpp
   scene/read_json.cpp
   scene/validate.cpp
+  scene/validate_params.cpp
+  scene/validate_nodes.cpp
+  scene/validate_fields.cpp
+  scene/validate_rules.cpp
+  scene/validate_graph.cpp
   scene/render_settings.cpp
   scene/physics_settings.cpp
   scene/json_checks.cpp
