@@ -84,8 +84,9 @@ sdfc_layer(math LINKS glm::glm)
 sdfc_layer(catalogue SOURCES catalogue/catalogue.cpp catalogue/bounds.cpp LINKS sdfc_support sdfc_math)
 target_include_directories(sdfc_catalogue PUBLIC $<BUILD_INTERFACE:${SDFC_KIND_IDS_DIR}>)
 sdfc_layer(kinds SOURCES ${SDFC_KIND_SOURCES} LINKS sdfc_catalogue nlohmann_json::nlohmann_json)
-sdfc_layer(scene SOURCES scene/read_json.cpp scene/validate.cpp scene/render_settings.cpp scene/physics_settings.cpp
-  scene/json_checks.cpp LINKS sdfc_kinds nlohmann_json::nlohmann_json)
+sdfc_layer(scene SOURCES scene/read_json.cpp scene/validate.cpp scene/validate_params.cpp scene/validate_nodes.cpp
+  scene/validate_fields.cpp scene/validate_rules.cpp scene/validate_graph.cpp scene/render_settings.cpp
+  scene/physics_settings.cpp scene/json_checks.cpp LINKS sdfc_kinds nlohmann_json::nlohmann_json)
 sdfc_layer(ir SOURCES ir/ir.cpp ir/print.cpp ir/lower.cpp LINKS sdfc_scene)
 sdfc_layer(passes SOURCES passes/constant_fold.cpp passes/simplify.cpp passes/dead_nodes.cpp passes/lipschitz.cpp
   passes/bounds.cpp passes/culling.cpp passes/without_params.cpp passes/without_colour.cpp passes/turn_reach.cpp
@@ -120,7 +121,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS sdfc_support sdfc_math sdfc_catalogue sdfc_kinds sdfc_scene sdfc_ir sdfc_passes sdfc_eval sdfc_glsl sdfc_driver
                 sdfc_web sdfc_compiler EXPORT sdfcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sdfc
-        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "check" EXCLUDE)
+        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "check" EXCLUDE PATTERN "validate_internal.h" EXCLUDE)
 install(FILES ${SDFC_KIND_IDS_DIR}/kind_ids.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sdfc)
 install(EXPORT sdfcTargets NAMESPACE sdfc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfc)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/sdfcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sdfcConfig.cmake

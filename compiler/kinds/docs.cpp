@@ -257,7 +257,7 @@ nlohmann::json scene_json_schema() {
       props[f.name] = s;
       if (f.required) required.push_back(f.name);
     }
-    // Any node's "color" member: a color node around it (validate.cpp).
+    // Any node's "color" member: a color node around it (validate_nodes.cpp).
     if (!props.contains("color")) {
       const FieldSpec& colour = *kind_info(KindId::Color).field("color");
       props["color"] = vec3_of(colour.range, false);
