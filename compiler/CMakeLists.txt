@@ -98,9 +98,12 @@ sdfc_layer(glsl SOURCES glsl/emit.cpp glsl/shape_glsl.cpp glsl/union_tables.cpp 
 sdfc_layer(driver SOURCES driver.cpp LINKS sdfc_glsl ENTRIES driver.h)
 sdfc_layer(web SOURCES web/web_export.cpp LINKS sdfc_driver)
 # The differential check and the fuzzing support (random scenes, shrinking, the tolerance policy):
-# for the CLI, the runtime's shader check and the tests; not part of the installed package.
-sdfc_layer(check SOURCES check/tolerance.cpp check/sample_points.cpp check/differential.cpp check/random_scene.cpp
-  check/shrink.cpp LINKS sdfc_web)
+# for the CLI, the runtime's shader check and the tests; not part of the installed package, and not
+# built for it (SDFC_COMPILER_ONLY).
+if(NOT SDFC_COMPILER_ONLY)
+  sdfc_layer(check SOURCES check/tolerance.cpp check/sample_points.cpp check/differential.cpp check/random_scene.cpp
+    check/shrink.cpp LINKS sdfc_web)
+endif()
 
 # The compiler's public API, for engines: everything but the check layer.
 add_library(sdfc_compiler INTERFACE)
