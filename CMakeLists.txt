@@ -50,6 +50,7 @@ add_executable(sdfc compiler/cli/main.cpp compiler/cli/cli_args.cpp compiler/cli
   compiler/cli/inspect_commands.cpp compiler/cli/check_commands.cpp compiler/cli/run_commands.cpp)
 target_link_libraries(sdfc PRIVATE sdfc_compiler sdfc_check sdfc_gl sdfc_render sdfc_viewer sdfc_physics sdfc_bench)
 # The CLI's own headers ("cli/commands.h"), as each compiler layer sees its own (compiler/CMakeLists.txt).
+file(MAKE_DIRECTORY ${SDFC_LAYER_ROOT}/cli)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/compiler/cli ${SDFC_LAYER_ROOT}/cli/cli SYMBOLIC)
 target_include_directories(sdfc PRIVATE ${SDFC_LAYER_ROOT}/cli)
 # `sdfc bench` reads the example scenes from the checkout unless --examples says otherwise.
