@@ -30,13 +30,13 @@ def read_layers(cmake_text):
 def reach(layers):
     out = {}
     for name in layers:
-        seen, todo = set(), [name]
-        while todo:
-            n = todo.pop()
+        seen, frontier = set(), [name]
+        while frontier:
+            n = frontier.pop()
             for d in layers.get(n, []):
                 if d not in seen:
                     seen.add(d)
-                    todo.append(d)
+                    frontier.append(d)
         out[name] = seen
     return out
 
