@@ -17,7 +17,7 @@ import sys
 
 def read_layers(cmake_text):
     layers = {}
-    for m in re.finditer(r'^sdfc_layer\((\w+)(.*?)\)$', cmake_text, re.S | re.M):
+    for m in re.finditer(r'^\s*sdfc_layer\((\w+)(.*?)\)$', cmake_text, re.S | re.M):
         name, rest = m.group(1), m.group(2)
         links = []
         lm = re.search(r'\bLINKS\b(.*?)(\bPRIVATE_LINKS\b|\bENTRIES\b|\bSOURCES\b|$)', rest, re.S)
@@ -108,6 +108,11 @@ def main():
                 path = os.path.join(dirpath, n)
                 files[os.path.relpath(path, root)] = open(path, encoding='utf-8').read()
     problems, checked = check(files, layers)
+    # Every folder of compiler/ is a layer (or the CLI on top): a folder the table misses would go unchecked.
+    for rel in sorted(files):
+        parts = rel.split('/')
+        if len(parts) > 2 and parts[1] not in layers and parts[1] != 'cli':
+            problems.append(f'{rel}: compiler/{parts[1]} is no layer of compiler/CMakeLists.txt (no sdfc_layer({parts[1]} ...))')
     for p in problems:
         print(p)
     if checked == 0:
