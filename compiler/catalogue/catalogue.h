@@ -100,7 +100,7 @@ enum class Exactness { Exact, Bound, ExactIfChildrenExact, Scaled };
 const char* exactness_name(Exactness e);
 
 struct NodeKind {
-  // The members every kind states, in order (catalogue.cpp's entries); the rest are set after. A
+  // The members every kind states, in order (each kind file's define_kind); the rest are set after. A
   // constructor rather than aggregate initialization, so that an entry that names these alone does
   // not leave -Wmissing-field-initializers on the others.
   NodeKind(KindId kind_id, std::string op_name, Category kind_category, std::string kind_summary, std::string kind_formula,

@@ -193,7 +193,7 @@ Task<> Evaluator<T>::instances(Run& run, NodeId id, const Node& n, const Points&
   }
 }
 
-// The culled union, as glsl/kinds_glsl.cpp writes it: the first child in the plan's order seeds the
+// The culled union, as glsl/shape_glsl.cpp writes it: the first child in the plan's order seeds the
 // value, then each group of the hierarchy is tested, in order, against the value so far, for the
 // points still in it; a leaf's children are evaluated at its points and folded in.
 template <typename T>
@@ -246,7 +246,7 @@ Task<> Evaluator<T>::culled_union(Run& run, const Node& n, const UnionCulling& p
   }
 }
 
-// Culled instances, as glsl/kinds_glsl.cpp writes them: the first position seeds the value; each
+// Culled instances, as glsl/shape_glsl.cpp writes them: the first position seeds the value; each
 // group of consecutive positions is tested, in order, against the value so far, and its positions
 // are folded in at the points within reach.
 template <typename T>

@@ -164,7 +164,7 @@ std::vector<ClipSide> ray_clip_sides(const Bounds& scene, bool cull, const Rende
 // The uniforms a full shader adds (camera and viewport), with defaults from the render block.
 std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& render = {});
 
-// ---- The interface the per-kind GLSL implementations (glsl/kinds_glsl.cpp) write through.
+// ---- The interface the per-kind GLSL implementations (glsl/shape_glsl.cpp, and through it the kinds' GLSL bodies) write through.
 class GlslWriter {
  public:
   GlslWriter(const Module& m, Target t, const CullPlan* cull = nullptr, TableData table_data = TableData::Constants);

@@ -1,5 +1,5 @@
 // How many loop passes one call of the generated sceneSDF may run: an upper bound from the IR and
-// the culling plan, counted as the code is written (glsl/kinds_glsl.cpp, glsl/union_tables.cpp).
+// the culling plan, counted as the code is written (glsl/shape_glsl.cpp, glsl/union_tables.cpp).
 // Why it matters: Mesa's llvmpipe (the CI renderer) ends every loop of a shader invocation once
 // their passes together reach 65,535 (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS: one counter for the
 // invocation, a batch of fragments run in lanes), after which the shader's values are not the

@@ -57,7 +57,7 @@ template <typename T> V3<T> vsaturate(V3<T> v) { return {saturate(v.x), saturate
 // is exact, and below 2^62 the result is length()'s, bit for bit. A length past the largest float
 // (|(3e38, 3e38, 0)| = 4.2e38) is the largest float: the nearest float below the length, so a
 // distance made of it still never overestimates (issue 26). The twin of the GLSL helper sdfc_length
-// (glsl/kinds_glsl.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
+// (kinds/common.cpp). cpu::length stays GLSL's built-in, for the full shader's twin.
 template <typename T> T sdf_length(V3<T> v) {
   T l = length(v);
   return l < lit<T>(0x1p62) ? l : min_(length(v * lit<T>(0x1p-66)) * lit<T>(0x1p66), largest<T>());

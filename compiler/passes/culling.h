@@ -1,6 +1,6 @@
 #pragma once
 // The culling plan: for each union and polynomial smooth union with enough children, a hierarchy of
-// boxes over its children (from the bounds analysis) that the generated code (glsl/kinds_glsl.cpp)
+// boxes over its children (from the bounds analysis) that the generated code (glsl/shape_glsl.cpp)
 // and the evaluator (eval/eval.cpp) both walk, so they cull alike. A group of children is evaluated
 // only where
 //
