@@ -135,6 +135,9 @@ struct NodeKind {
   std::vector<std::string> ir_args;
   std::vector<std::string> ir_attrs;
   bool ir_args_set = false;  // the kind gave ir_args itself (lowering derives them: rotate, instances)
+  // The IR args that are colours, not distances (is_colour_arg); kinds/table.cpp makes the mask.
+  std::vector<std::string> colour_args;
+  std::uint32_t colour_arg_mask = 0;
   // How the backends run it, and its bodies (catalogue/kind_body.h).
   CpuBody cpu;
   GlslBody glsl;
@@ -153,12 +156,10 @@ std::vector<std::string> kind_names();
 enum class Kernel : std::int32_t { Quadratic = 0, Cubic = 1, Exponential = 2 };
 const std::vector<std::string>& kernel_names();
 
-// Whether arg `i` of a shape node of kind `k` is a colour (a color node's colour, an instances
-// node's per-instance colours): values that do not shape the distance, which the distance function
-// and the passes about distances (tolerance, physics' without_params) leave out.
-constexpr bool is_colour_arg(KindId k, std::size_t i) {
-  return (k == KindId::Color && i == 0) || (k == KindId::Instances && i == 2);
-}
+// Whether arg `i` of a shape node of kind `k` is a colour (NodeKind::colour_args: a color node's
+// colour, an instances node's per-instance colours): values that do not shape the distance, which
+// the distance function and the passes about distances (tolerance, physics' without_params) leave out.
+inline bool is_colour_arg(KindId k, std::size_t i) { return i < 32 && (kind_info(k).colour_arg_mask >> i & 1u); }
 
 // Below this blend radius a smooth blend is the hard operation: GLSL may flush subnormals to zero,
 // and the blend divides by k.

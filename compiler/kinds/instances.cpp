@@ -50,6 +50,7 @@ template <> NodeKind define_kind<KindId::Instances>() {
   k.ir_args = {"positions", "k", "colors"};
   k.ir_args_set = true;
   k.ir_attrs = {"combine", "kernel"};
+  k.colour_args = {"colors"};
   k.bounds = instances_bounds;
   k.bounds_doc = "the child's box moved over the positions' hull (smooth: grown by the reach)";
   k.tolerance = instances_tolerance;

@@ -98,6 +98,7 @@ template <> NodeKind define_kind<KindId::Color>() {
   NodeKind k{KindId::Color, "color", Category::Colour, "paints the child one colour",
              "child(p); colour: the given colour, over any colour inside the child", Exactness::ExactIfChildrenExact, "",
              {vec("color", kColour, "linear RGB albedo, each component in [0, 1]"), child()}};
+  k.colour_args = {"color"};
   k.bounds = child_bounds;
   k.bounds_doc = "the child's box";
   k.tolerance = tolerance_keeps_point;

@@ -1,6 +1,7 @@
 // The catalogue's table: one entry per kind, from the define_kind specialization in its kind file,
 // in KindId order. kind_ids.h (generated from the kind files' SDFC_KIND lines) lists them, so a new
 // kind file is all a new kind needs; a kind it lists without a definition does not link.
+#include <algorithm>
 #include <map>
 
 #include "kinds/kind_api.h"
@@ -23,6 +24,16 @@ std::vector<std::string> default_ir_args(const NodeKind& k) {
   return names;
 }
 
+std::uint32_t colour_mask(const NodeKind& k) {
+  std::uint32_t mask = 0;
+  for (const auto& name : k.colour_args) {
+    auto it = std::find(k.ir_args.begin(), k.ir_args.end(), name);
+    if (it == k.ir_args.end()) throw InternalError(k.op + "'s colour arg " + name + " is none of its args");
+    mask |= 1u << (it - k.ir_args.begin());
+  }
+  return mask;
+}
+
 // One function per kind (each define_kind), so that no single frame holds every entry's temporaries:
 // under AddressSanitizer (no stack slot reuse) one function for all of them needed more than a
 // 64 KiB thread stack the first time a small-stack thread looked a kind up.
@@ -33,7 +44,8 @@ std::vector<NodeKind> build() {
   v.push_back(define_kind<KindId::kind_id>());                                                 \
   if (v.back().id != KindId::kind_id || v.back().op != (name))                                 \
     throw InternalError("the kind file of " + std::string(name) + " defines " + v.back().op);  \
-  if (!v.back().ir_args_set) v.back().ir_args = default_ir_args(v.back());
+  if (!v.back().ir_args_set) v.back().ir_args = default_ir_args(v.back());                     \
+  v.back().colour_arg_mask = colour_mask(v.back());
   SDFC_NODE_KINDS(SDFC_DEFINE)
 #undef SDFC_DEFINE
   return v;

@@ -72,15 +72,7 @@ template <typename S> Coloured<S> operator/(Coloured<S> a, Coloured<S> b) {
   if (std::isfinite(a.margin) && !std::isfinite(b.margin)) r.margin = a.margin / std::fabs(b.v);
   return r;
 }
-template <typename S> Coloured<S>& operator+=(Coloured<S>& a, Coloured<S> b) { return a = a + b; }
-template <typename S> Coloured<S>& operator-=(Coloured<S>& a, Coloured<S> b) { return a = a - b; }
-template <typename S> Coloured<S>& operator*=(Coloured<S>& a, Coloured<S> b) { return a = a * b; }
-template <typename S> Coloured<S>& operator/=(Coloured<S>& a, Coloured<S> b) { return a = a / b; }
-template <typename S> bool operator<(Coloured<S> a, Coloured<S> b) { return a.v < b.v; }
-template <typename S> bool operator>(Coloured<S> a, Coloured<S> b) { return a.v > b.v; }
-template <typename S> bool operator<=(Coloured<S> a, Coloured<S> b) { return a.v <= b.v; }
-template <typename S> bool operator>=(Coloured<S> a, Coloured<S> b) { return a.v >= b.v; }
-template <typename S> bool operator==(Coloured<S> a, Coloured<S> b) { return a.v == b.v; }
+template <typename S> inline constexpr bool kComparesByValue<Coloured<S>> = true;  // math/by_value.h
 
 template <typename S> struct ScalarOf<Coloured<S>> { using type = S; };
 template <typename T> inline constexpr bool is_coloured = false;

@@ -4,6 +4,8 @@
 // min/max/branches pick the same side as the plain evaluation does.
 #include <cmath>
 
+#include "math/by_value.h"
+
 namespace sdfc {
 
 template <typename S>
@@ -27,15 +29,7 @@ template <typename S> Dual<S> operator/(Dual<S> a, Dual<S> b) {
   S q = a.v * inv;
   return {q, (a.d[0] - q * b.d[0]) * inv, (a.d[1] - q * b.d[1]) * inv, (a.d[2] - q * b.d[2]) * inv};
 }
-template <typename S> Dual<S>& operator+=(Dual<S>& a, Dual<S> b) { return a = a + b; }
-template <typename S> Dual<S>& operator-=(Dual<S>& a, Dual<S> b) { return a = a - b; }
-template <typename S> Dual<S>& operator*=(Dual<S>& a, Dual<S> b) { return a = a * b; }
-template <typename S> Dual<S>& operator/=(Dual<S>& a, Dual<S> b) { return a = a / b; }
-template <typename S> bool operator<(Dual<S> a, Dual<S> b) { return a.v < b.v; }
-template <typename S> bool operator>(Dual<S> a, Dual<S> b) { return a.v > b.v; }
-template <typename S> bool operator<=(Dual<S> a, Dual<S> b) { return a.v <= b.v; }
-template <typename S> bool operator>=(Dual<S> a, Dual<S> b) { return a.v >= b.v; }
-template <typename S> bool operator==(Dual<S> a, Dual<S> b) { return a.v == b.v; }
+template <typename S> inline constexpr bool kComparesByValue<Dual<S>> = true;  // math/by_value.h
 
 template <typename T> struct ScalarOf { using type = T; };
 template <typename S> struct ScalarOf<Dual<S>> { using type = S; };
