@@ -55,7 +55,7 @@ CompileOutput compile_scene(const Scene& scene, const CompileOptions& options, c
                               ? (options.optimize ? optimize(without_colour(out.lowered)) : without_colour(out.lowered))
                               : Module{};
   // The culling stage: planned once, here, of the module sceneSDF is written from; the emitter
-  // writes it as code (the CPU evaluator's culled path plans its own, without tables: eval/eval.h).
+  // writes it as code, and an Evaluator given it walks the same groups and tables (eval/eval.h).
   const Module& sdf_module = distance.root == kNoNode ? out.module : distance;
   if (render.cull) out.culling = plan_culling(sdf_module, options.tables);
   SceneGlsl parts = emit_scene(out.module, options.target, render.cull ? &out.culling : nullptr, options.table_data,

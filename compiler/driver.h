@@ -44,8 +44,9 @@ struct CompileOutput {
   std::vector<std::uint32_t> spirv;
   std::vector<UniformInfo> uniforms;
   double loop_iterations = 0;  // at most this many loop passes per call of sceneSDF (glsl/emit.h)
-  // The pipeline's culling stage: the plan (groups, tables) of the module sceneSDF was written from,
-  // which the emitter wrote as code; empty without culling. `sdfc compile --stats` reports it.
+  // The pipeline's culling stage: the plan (groups, tables) of the module sceneSDF was written from
+  // (`module` for a scene without colour), which the emitter wrote as code and an Evaluator walks
+  // when given it; empty without culling. `sdfc compile --stats` reports it.
   CullPlan culling;
   std::string vertex_glsl;  // with CompileOptions::vertex_shader
   std::vector<std::uint32_t> vertex_spirv;  // with CompileOptions::spirv_vertex

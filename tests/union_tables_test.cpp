@@ -98,6 +98,29 @@ TEST_CASE("a union keeps 16 or more children of one shape in tables and every ch
   CHECK(plan_culling(optimized(scene_from(scattered_union("union", 75, 7).dump()))).tables() == 0);
 }
 
+// The pipeline's culling stage is data both backends read (issue 27): the evaluator given the
+// compile's plan, tables included, walks the tables' hierarchies as the shader's loops do. A hard
+// union's value does not depend on the grouping, so it must equal the unculled evaluation and the
+// evaluator's own plan bit for bit.
+TEST_CASE("the evaluator walks the compile's own culling plan with its tables") {
+  const Scene s = scene_from(scattered_union("union", 300, 11).dump());
+  CompileOutput out = compile_scene(s, {}, "u.json");
+  REQUIRE(out.culling.tables() >= 5);  // the plan holds tables: the walk below reaches them
+  Evaluator<float> with_tables(out.module, out.culling);
+  Evaluator<float> own(out.module);
+  Evaluator<float> unculled(out.module, {}, false);
+  std::size_t compared = 0;
+  for (const auto& p : random_points(11, 4000, 12.0)) {
+    const float a = with_tables.distance_at(p), b = own.distance_at(p), c = unculled.distance_at(p);
+    CHECK(a == c);
+    CHECK(b == c);
+    ++compared;
+  }
+  CHECK(compared == 4000);
+  CompileOutput other = compile_scene(scene_from(scattered_union("union", 40, 2).dump()), {}, "v.json");
+  CHECK_THROWS_AS(Evaluator<float>(out.module, other.culling), InternalError);
+}
+
 TEST_CASE("the code of a union of tables does not grow with its children") {
   CompileOutput small = compile_scene(scene_from(scattered_union("union", 200, 3).dump()), {}, "u.json");
   CompileOutput big = compile_scene(scene_from(scattered_union("union", 2000, 3).dump()), {}, "u.json");

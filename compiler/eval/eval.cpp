@@ -9,13 +9,21 @@
 
 namespace sdfc {
 
+// Its own plan without tables: one hierarchy over all of a union's children culls best here. A hard
+// union's value does not depend on the hierarchy (a skipped child is farther than the minimum), so
+// the values are the shader's either way.
 template <typename T>
 Evaluator<T>::Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides, bool cull)
-    : module_(m), values_(m.size()), users_(m.size(), 0) {
-  // Without tables: they are how the shader writes a union's children, and one hierarchy over all
-  // of them culls best here. A hard union's value does not depend on the hierarchy (a skipped child
-  // is farther than the minimum), so the values are the shader's either way.
-  if (cull) cull_ = plan_culling(m, false);
+    : Evaluator(m, cull ? plan_culling(m, false) : CullPlan{}, overrides) {}
+
+// A table's hierarchy is groups of the plan like any other (passes/culling.h), walked depth first,
+// left before right, with the same test: what glsl/union_tables.cpp writes as a loop over the
+// flattened boxes, the culled walk below visits, evaluating each row's own child.
+template <typename T>
+Evaluator<T>::Evaluator(const Module& m, const CullPlan& cull_plan, const std::vector<std::vector<double>>& overrides)
+    : module_(m), values_(m.size()), users_(m.size(), 0), cull_(cull_plan) {
+  if (!cull_.index.empty() && cull_.index.size() != m.size())
+    throw InternalError("the evaluator was given the culling plan of another module");
   for (NodeId id = 0; id < m.size(); ++id) {
     const Node& n = m.node(id);
     for (NodeId k : n.kids) ++users_[k];

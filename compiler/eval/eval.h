@@ -34,6 +34,11 @@ class Evaluator {
   // Params take their defaults; `overrides[i]`, when non-empty, replaces param i's value. With
   // `cull`, large unions skip far children exactly as the generated code does (passes/culling.h).
   explicit Evaluator(const Module& m, const std::vector<std::vector<double>>& overrides = {}, bool cull = true);
+  // Culled by a plan made beforehand: the pipeline's culling stage (CompileOutput::culling, union
+  // tables included), so that the evaluator walks exactly the groups and boxes the shader walks.
+  // `plan` must be m's (of the module sceneSDF was written from); a plan of another is an
+  // internal error.
+  Evaluator(const Module& m, const CullPlan& plan, const std::vector<std::vector<double>>& overrides = {});
 
   T distance(const vec3& p) const;
   // The same at a double-precision point, rounded to the evaluator's precision first.

@@ -35,7 +35,8 @@ struct CullGroup {
 // values, differing only in constants): the generated code holds their differing constants in a
 // const array, one row per child, and evaluates them by one copy of the model child's code in a loop
 // over the table's hierarchy, so code size and driver compile time do not grow with the rows
-// (spec/nodes.md, "Union tables"). The evaluator has no tables (it plans with tables off).
+// (spec/nodes.md, "Union tables"). The evaluator walks a table's hierarchy as groups like any other
+// (given the compile's plan, eval/eval.h); planning for itself it has no tables.
 struct TableColumn {
   NodeId model_value = kNoNode;  // the model child's constant that this column replaces
   ValueType type = ValueType::Float;
