@@ -27,7 +27,10 @@ sanitized_regex="^($(IFS='|'; echo "${sanitized_suites[*]}"))[.]"
 
 if [[ "${SDFC_SANITIZED:-1}" == 1 ]]; then
   echo "test.sh: the test suite under ASan + UBSan (build-asan)"
-  if cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSDFC_BUILD_TESTS=ON -DSDFC_WERROR=ON -DSDFC_SANITIZE=address,undefined &&
+  # Without -Werror here: under -fsanitize GCC 12 warns -Wmaybe-uninitialized inside <functional>
+  # (std::function in std::regex, through catch.hpp), false positives of the instrumented code; the
+  # main build above holds the project's own code to no warnings.
+  if cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSDFC_BUILD_TESTS=ON -DSDFC_SANITIZE=address,undefined &&
     cmake --build build-asan -j"$jobs" --target "${sanitized_targets[@]}"; then
     # The suites that run only sdfc's code (compiler, interpreter, physics, CPU renderer, the fuzz
     # regressions): the GL suites and the CLI and bench tests that draw run Mesa's llvmpipe inside
