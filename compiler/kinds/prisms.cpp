@@ -53,6 +53,36 @@ template <> NodeKind define_kind<KindId::BoxFrame>() {
   return k;
 }
 
+// ---- the regular prisms' fold and section, which hex_prism and octagon_prism share
+namespace {
+
+// (x, z) reflected across the line through 0 of unit normal (nx, nz) where it lies on the line's
+// negative side: one mirror of the polygon (as sdfc_fold_across spells it).
+template <typename T> void fold_across(T& x, T& z, T nx, T nz) {
+  T f = T(2) * min_(nx * x + nz * z, T(0));
+  x = x - f * nx;
+  z = z - f * nz;
+}
+// A regular prism's distance from its section point (x, z), folded into the wedge by the +z side
+// (the side at z = r, half as long as t r), and its caps at |y| = h (as sdfc_regular_prism spells it).
+template <typename T> T regular_prism(T x, T z, T t, T r, T y, T h) {
+  V2<T> e(x - clamp(x, -t * r, t * r), z - r);
+  return capped(V2<T>(sdf_length(e) * side_(e.y), abs_(y) - h));
+}
+
+const HelperSource kFoldAcross{"sdfc_fold_across", {}, R"(// q reflected across the line of unit normal n where it lies on its negative side.
+vec2 sdfc_fold_across(vec2 q, vec2 n) {
+  float f = 2.0 * min(n.x * q.x + n.y * q.y, 0.0);
+  return vec2(q.x - f * n.x, q.y - f * n.y);
+})"};
+const HelperSource kRegularPrism{"sdfc_regular_prism", {"sdfc_capped"}, R"(// The section point q in the wedge by the +z side (half length t r), capped at |y| = h.
+float sdfc_regular_prism(vec2 q, float t, float r, float y, float h) {
+  vec2 e = vec2(q.x - clamp(q.x, -t * r, t * r), q.y - r);
+  return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(y) - h));
+})"};
+
+}  // namespace
+
 // ---- hex_prism
 namespace {
 
@@ -61,11 +91,8 @@ namespace {
 template <typename T> T hex_prism(V3<T> p, T r, T h) {
   const T nx = lit<T>(-0.8660254037844386), nz = lit<T>(0.5), tan30 = lit<T>(0.5773502691896258);
   T x = abs_(p.x), z = abs_(p.z);
-  T f = T(2) * min_(nx * x + nz * z, T(0));
-  x = x - f * nx;
-  z = z - f * nz;
-  V2<T> e(x - clamp(x, -tan30 * r, tan30 * r), z - r);
-  return capped(V2<T>(sdf_length(e) * side_(e.y), abs_(p.y) - h));
+  fold_across(x, z, nx, nz);
+  return regular_prism(x, z, tan30, r, p.y, h);
 }
 struct HexPrismBody {
   static constexpr std::array<const char*, 2> fields{"radius", "half_height"};
@@ -90,15 +117,10 @@ template <> NodeKind define_kind<KindId::HexPrism>() {
   k.bounds_doc = "xz: radius / cos(30 degrees); y: half_height";
   k.tolerance = tolerance_keeps_point;
   k.cpu = cpu_body<HexPrismBody>(Form::Leaf);
-  k.glsl = glsl_call("sdfc_hex_prism", {{"sdfc_hex_prism", {"sdfc_capped"}, R"(// abs(p).xz folded across the hexagon's mirror into the wedge by the +z side.
+  k.glsl = glsl_call("sdfc_hex_prism", {kFoldAcross, kRegularPrism, {"sdfc_hex_prism", {"sdfc_fold_across", "sdfc_regular_prism"}, R"(// abs(p).xz folded across the hexagon's mirror into the wedge by the +z side.
 float sdfc_hex_prism(vec3 p, float r, float h) {
-  float x = abs(p.x);
-  float z = abs(p.z);
-  float f = 2.0 * min(-0.8660254 * x + 0.5 * z, 0.0);
-  x = x - f * -0.8660254;
-  z = z - f * 0.5;
-  vec2 e = vec2(x - clamp(x, -0.57735026 * r, 0.57735026 * r), z - r);
-  return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
+  vec2 q = sdfc_fold_across(abs(p.xz), vec2(-0.8660254, 0.5));
+  return sdfc_regular_prism(q, 0.57735026, r, p.y, h);
 })"}});
   return k;
 }
@@ -112,14 +134,9 @@ template <typename T> T octagon_prism(V3<T> p, T r, T h) {
   // -inf and inf, and the second inf - inf (issue 26). Clamping projects the point onto a box that
   // holds the prism (of radius below 7.8e37), so the value at the clamped point is no larger.
   T x = min_(abs_(p.x), lit<T>(0x1p126)), z = min_(abs_(p.z), lit<T>(0x1p126));
-  T f = T(2) * min_(nx * x + nz * z, T(0));
-  x = x - f * nx;
-  z = z - f * nz;
-  f = T(2) * min_(-nx * x + nz * z, T(0));
-  x = x + f * nx;
-  z = z - f * nz;
-  V2<T> e(x - clamp(x, -tan22 * r, tan22 * r), z - r);
-  return capped(V2<T>(sdf_length(e) * side_(e.y), abs_(p.y) - h));
+  fold_across(x, z, nx, nz);
+  fold_across(x, z, -nx, nz);  // x - f (-nx) is x + f nx, bit for bit
+  return regular_prism(x, z, tan22, r, p.y, h);
 }
 struct OctagonPrismBody {
   static constexpr std::array<const char*, 2> fields{"radius", "half_height"};
@@ -143,18 +160,12 @@ template <> NodeKind define_kind<KindId::OctagonPrism>() {
   k.bounds_doc = "xz: radius / cos(22.5 degrees); y: half_height";
   k.tolerance = tolerance_keeps_point;
   k.cpu = cpu_body<OctagonPrismBody>(Form::Leaf);
-  k.glsl = glsl_call("sdfc_octagon_prism", {{"sdfc_octagon_prism", {"sdfc_capped"}, R"(// x and z at most 2^126, so that the two reflections stay finite.
+  k.glsl = glsl_call("sdfc_octagon_prism", {{"sdfc_octagon_prism", {"sdfc_fold_across", "sdfc_regular_prism"}, R"(// x and z at most 2^126, so that the two reflections stay finite.
 float sdfc_octagon_prism(vec3 p, float r, float h) {
-  float x = min(abs(p.x), 8.507059e37);
-  float z = min(abs(p.z), 8.507059e37);
-  float f = 2.0 * min(-0.9238795 * x + 0.38268343 * z, 0.0);
-  x = x - f * -0.9238795;
-  z = z - f * 0.38268343;
-  f = 2.0 * min(0.9238795 * x + 0.38268343 * z, 0.0);
-  x = x + f * -0.9238795;
-  z = z - f * 0.38268343;
-  vec2 e = vec2(x - clamp(x, -0.41421357 * r, 0.41421357 * r), z - r);
-  return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
+  vec2 q = min(abs(p.xz), 8.507059e37);
+  q = sdfc_fold_across(q, vec2(-0.9238795, 0.38268343));
+  q = sdfc_fold_across(q, vec2(0.9238795, 0.38268343));
+  return sdfc_regular_prism(q, 0.41421357, r, p.y, h);
 })"}});
   return k;
 }

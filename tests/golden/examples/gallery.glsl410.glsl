@@ -88,28 +88,27 @@ float sdfc_box_frame(vec3 p, vec3 b, float e) {
   float dz = sdfc_length(max(vec3(w.x, w.y, q.z), 0.0)) + min(max(w.x, max(w.y, q.z)), 0.0);
   return min(min(dx, dy), dz);
 }
+// q reflected across the line of unit normal n where it lies on its negative side.
+vec2 sdfc_fold_across(vec2 q, vec2 n) {
+  float f = 2.0 * min(n.x * q.x + n.y * q.y, 0.0);
+  return vec2(q.x - f * n.x, q.y - f * n.y);
+}
+// The section point q in the wedge by the +z side (half length t r), capped at |y| = h.
+float sdfc_regular_prism(vec2 q, float t, float r, float y, float h) {
+  vec2 e = vec2(q.x - clamp(q.x, -t * r, t * r), q.y - r);
+  return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(y) - h));
+}
 // abs(p).xz folded across the hexagon's mirror into the wedge by the +z side.
 float sdfc_hex_prism(vec3 p, float r, float h) {
-  float x = abs(p.x);
-  float z = abs(p.z);
-  float f = 2.0 * min(-0.8660254 * x + 0.5 * z, 0.0);
-  x = x - f * -0.8660254;
-  z = z - f * 0.5;
-  vec2 e = vec2(x - clamp(x, -0.57735026 * r, 0.57735026 * r), z - r);
-  return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
+  vec2 q = sdfc_fold_across(abs(p.xz), vec2(-0.8660254, 0.5));
+  return sdfc_regular_prism(q, 0.57735026, r, p.y, h);
 }
 // x and z at most 2^126, so that the two reflections stay finite.
 float sdfc_octagon_prism(vec3 p, float r, float h) {
-  float x = min(abs(p.x), 8.507059e37);
-  float z = min(abs(p.z), 8.507059e37);
-  float f = 2.0 * min(-0.9238795 * x + 0.38268343 * z, 0.0);
-  x = x - f * -0.9238795;
-  z = z - f * 0.38268343;
-  f = 2.0 * min(0.9238795 * x + 0.38268343 * z, 0.0);
-  x = x + f * -0.9238795;
-  z = z - f * 0.38268343;
-  vec2 e = vec2(x - clamp(x, -0.41421357 * r, 0.41421357 * r), z - r);
-  return sdfc_capped(vec2(sdfc_length(e) * (e.y < 0.0 ? -1.0 : 1.0), abs(p.y) - h));
+  vec2 q = min(abs(p.xz), 8.507059e37);
+  q = sdfc_fold_across(q, vec2(-0.9238795, 0.38268343));
+  q = sdfc_fold_across(q, vec2(0.9238795, 0.38268343));
+  return sdfc_regular_prism(q, 0.41421357, r, p.y, h);
 }
 float sdfc_tri_prism(vec3 p, float r, float h) {
   float d = max(abs(p.y) - h, max(abs(p.x) * 0.8660254 + p.z * 0.5, -p.z) - r * 0.5);
