@@ -46,7 +46,7 @@ inline constexpr unsigned kGeneratedKindCount = ${sdfc_kind_count};
 # The layers, bottom to top, each a target that links only the layers below it. Each layer's include
 # directory (build/compiler/layers/NAME) holds one link, NAME -> its folder, so a file sees the headers
 # of the layers its target links and no others: an upward #include does not compile (the ctest
-# "source_tree.an upward include fails the build" shows it; tests/source_tree/layers.py checks every
+# layers.an_upward_include_fails_the_build shows it; tests/source_tree/layers.py checks every
 # #include against the LINKS below).
 set(SDFC_LAYER_ROOT ${CMAKE_CURRENT_BINARY_DIR}/layers CACHE INTERNAL "the layers' include directories")
 set_property(GLOBAL PROPERTY SDFC_COMPILER_SOURCES "")
