@@ -77,13 +77,12 @@ template <typename K, typename T> void fields_leaf_batch(const Args<T>& a, const
 template <typename K> constexpr bool has_to_child = requires(const Args<float>& a) { K::template to_child<float>(a); };
 template <typename K> constexpr bool has_from_child = requires(const Args<float>& a) { K::template from_child<float>(a); };
 
-template <typename K, typename T> void fill(Form form, CpuHooks<T>& h) {
+template <typename K, typename T> void fill(CpuHooks<T>& h) {
   if constexpr (requires(const Args<T>& a) { K::template distance<T>(a); }) h.leaf = &leaf_batch<K, T>;
   if constexpr (requires { K::fields; K::template fn<T>; }) h.leaf = &fields_leaf_batch<K, T>;
   if constexpr (has_to_child<K>) h.to_child = &to_child_batch<K, T>;
   if constexpr (has_from_child<K>) h.from_child = &from_child_batch<K, T>;
   if constexpr (requires(const Args<T>& a) { K::template combine<T>(a); }) h.combine = &combine_batch<K, T>;
-  (void)form;
 }
 
 }  // namespace kinds_detail
@@ -92,12 +91,12 @@ template <typename K, typename T> void fill(Form form, CpuHooks<T>& h) {
 template <typename K> CpuBody cpu_body(Form form) {
   CpuBody b;
   b.form = form;
-  kinds_detail::fill<K>(form, b.f32);
-  kinds_detail::fill<K>(form, b.f64);
-  kinds_detail::fill<K>(form, b.dual32);
-  kinds_detail::fill<K>(form, b.dual64);
-  kinds_detail::fill<K>(form, b.colour32);
-  kinds_detail::fill<K>(form, b.colour64);
+  kinds_detail::fill<K>(b.f32);
+  kinds_detail::fill<K>(b.f64);
+  kinds_detail::fill<K>(b.dual32);
+  kinds_detail::fill<K>(b.dual64);
+  kinds_detail::fill<K>(b.colour32);
+  kinds_detail::fill<K>(b.colour64);
   return b;
 }
 
