@@ -90,7 +90,7 @@ sdfc_layer(scene SOURCES scene/read_json.cpp scene/validate.cpp scene/validate_p
 sdfc_layer(ir SOURCES ir/ir.cpp ir/print.cpp ir/lower.cpp LINKS sdfc_scene)
 sdfc_layer(passes SOURCES passes/constant_fold.cpp passes/simplify.cpp passes/dead_nodes.cpp passes/lipschitz.cpp
   passes/bounds.cpp passes/culling.cpp passes/without_params.cpp passes/without_colour.cpp passes/turn_reach.cpp
-  passes/pipeline.cpp LINKS sdfc_ir)
+  passes/fold_stretch.cpp passes/local_factors.cpp passes/factor_report.cpp passes/pipeline.cpp LINKS sdfc_ir)
 sdfc_layer(eval SOURCES eval/eval.cpp LINKS sdfc_passes)
 sdfc_layer(glsl SOURCES glsl/emit.cpp glsl/shape_glsl.cpp glsl/union_tables.cpp glsl/loop_bound.cpp glsl/full_shader.cpp
   glsl/targets.cpp glsl/validate_glslang.cpp LINKS sdfc_eval

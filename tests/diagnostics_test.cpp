@@ -462,8 +462,10 @@ TEST_CASE("a twist or bend whose radius is smaller than its child's reach warns 
     Scene s;
     REQUIRE(load_scene_text(text, sink, s));
     std::vector<Diagnostic> w;
+    // The turns' warnings: a turn at the root also carries its Lipschitz factor there, which its own
+    // warning says (tests/local_factors_test.cpp).
     for (const auto& d : sink.all())
-      if (d.severity == Severity::Warning) w.push_back(d);
+      if (d.severity == Severity::Warning && d.message.find("Lipschitz factor") == std::string::npos) w.push_back(d);
     return w;
   };
   // A box reaching sqrt(1 + 0.25) = 1.118 from the y axis in xz, twisted within 0.5.

@@ -68,26 +68,32 @@ TEST_CASE("ellipsoids of any aspect ratio are 1-Lipschitz") {
 }
 
 TEST_CASE("the examples report their Lipschitz bounds and honour them") {
-  // 1 for every example but the one of the deformations, whose twist (up to 120 degrees per unit
-  // within radius 0.75) has the largest factor: 1 + (2 pi / 3) 0.75, + 1.
+  // As written, 1 for every example but the one of the deformations, whose twist (up to 120 degrees
+  // per unit within radius 0.75) has the largest factor: 1 + (2 pi / 3) 0.75, + 1. As lowered, 1 for
+  // all: each deformed part is under the root's union and divided there (passes/local_factors.cpp).
   for (const auto& path : example_paths()) {
     INFO(path);
-    Module m = optimize(lower_scene(scene_from(read_text(path))));
+    const Scene s = scene_from(read_text(path));
     const bool deformed = path.find("deformations.json") != std::string::npos;
-    CHECK(scene_lipschitz(m) == Approx(deformed ? 2.0 + 2.0 * 3.14159265358979 / 3.0 * 0.75 : 1.0).epsilon(1e-12));
+    Module written = optimize(lower_graph(s));
+    CHECK(scene_lipschitz(written) == Approx(deformed ? 2.0 + 2.0 * 3.14159265358979 / 3.0 * 0.75 : 1.0).epsilon(1e-12));
+    Module m = optimize(lower_scene(s));
+    CHECK(scene_lipschitz(m) == 1.0);
     CHECK(max_gradient_norm(m, random_points(4, 3000, 6.0)) <= scene_lipschitz(m) * (1 + 1e-9));
+    if (deformed) CHECK(max_gradient_norm(written, random_points(4, 3000, 6.0)) > 1.05);  // the written field needed its factor
   }
 }
 
 TEST_CASE("the full shader steps by distance / Lipschitz bound") {
   // A factor of 1 (every kind but the deformations) steps the distance itself, with no division to
-  // pay for; a stretch of 4 steps d / 4.
+  // pay for; a stretch of 4 at the root (a prism stretched unequally across its section does not
+  // fold, and nothing above it divides) steps d / 4.
   CompileOptions o;
   o.full_shader = true;
   auto out = compile_scene(scene_from(R"({"version": 1, "root": {"op": "sphere", "radius": 1}})"), o, "t.json");
   CHECK(out.glsl.find("t += d;") != std::string::npos);
   auto stretched = compile_scene(scene_from(R"({"version": 1, "root": {"op": "stretch", "factor": [4, 1, 2],
-      "child": {"op": "sphere", "radius": 1}}})"), o, "t.json");
+      "child": {"op": "tri_prism", "radius": 1, "half_height": 1}}})"), o, "t.json");
   CHECK(stretched.glsl.find("t += d * 0.25;") != std::string::npos);
 }
 
@@ -116,7 +122,8 @@ TEST_CASE("deformations have factors above 1 from their fields and params and th
                    "child": {"op": "box", "half_size": [2, 0.2, 0.3]}}})", 2.0 + 3.14159265358979 / 4 * 2.5},
   };
   for (const auto& c : cases) {
-    Module m = optimize(lower_scene(scene_from(c.json)));
+    // The graph as written: lowering would fold the stretched spheres and boxes (local_factors_test).
+    Module m = optimize(lower_graph(scene_from(c.json)));
     double seen = max_gradient_norm(m, random_points(8, 20000, 3.0));
     INFO(c.json << ": claimed " << scene_lipschitz(m) << ", sampled " << seen);
     CHECK(scene_lipschitz(m) == Approx(c.bound).epsilon(1e-12));
@@ -128,14 +135,20 @@ TEST_CASE("deformations have factors above 1 from their fields and params and th
 TEST_CASE("random graphs' gradient norms are within their claimed Lipschitz bounds") {
   // The generator's graphs nest the deformations inside one another and inside every other kind,
   // where a factor that composes wrongly would show; the ascent climbs from the largest norms.
+  // Both as written and as lowered (with its divides: passes/local_factors.cpp, whose factors the
+  // rules compose the same way).
   std::size_t above_one = 0;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
-    Module m = optimize(lower_scene(scene_from(random_scene(seed).dump())));
-    double bound = scene_lipschitz(m);
-    double seen = max_gradient_norm(m, random_points(static_cast<std::uint32_t>(seed), 400, 4.0));
-    INFO("random scene " << seed << ": claimed " << bound << ", sampled " << seen << "\n" << print_module(m));
-    CHECK(seen <= bound * (1 + 1e-9));  // the dual-number gradient is exact up to double rounding
-    above_one += seen > 1.05;
+    const Scene s = scene_from(random_scene(seed).dump());
+    for (bool lowered : {false, true}) {
+      Module m = optimize(lowered ? lower_scene(s) : lower_graph(s));
+      double bound = scene_lipschitz(m);
+      double seen = max_gradient_norm(m, random_points(static_cast<std::uint32_t>(seed), 400, 4.0));
+      INFO("random scene " << seed << (lowered ? " lowered" : " as written") << ": claimed " << bound << ", sampled " << seen << "\n"
+                           << print_module(m));
+      CHECK(seen <= bound * (1 + 1e-9));  // the dual-number gradient is exact up to double rounding
+      if (!lowered) above_one += seen > 1.05;
+    }
   }
   CHECK(above_one > 3);  // some graphs do reach past 1 (their deformations' factors count)
 }

@@ -57,7 +57,7 @@ constexpr double kExact = 1 + 1e-5;
 
 Module compiled(const json& root, const json& params = json::object()) {
   json scene = {{"version", 1}, {"params", params}, {"root", root}};
-  return optimize(lower_scene(scene_from(scene.dump())));
+  return optimize(lower_graph(scene_from(scene.dump())));
 }
 
 // Param values by name, as the evaluator takes them (index order is the module's).

@@ -45,6 +45,15 @@ const char* exactness_name(Exactness e) {
   return "?";
 }
 
+const char* factor_placement_name(FactorPlacement p) {
+  switch (p) {
+    case FactorPlacement::Keeps: return "keeps";
+    case FactorPlacement::PassesThrough: return "passes through";
+    case FactorPlacement::DividesEach: return "divides each child";
+  }
+  return "?";
+}
+
 std::string Range::describe() const {
   bool lo = min != -std::numeric_limits<double>::infinity();
   bool hi = max != std::numeric_limits<double>::infinity();

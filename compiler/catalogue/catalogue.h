@@ -99,6 +99,19 @@ struct FieldLimit {
 enum class Exactness { Exact, Bound, ExactIfChildrenExact, Scaled };
 const char* exactness_name(Exactness e);
 
+// Where a Lipschitz factor above 1 may be divided out (passes/local_factors.cpp, spec/nodes.md,
+// "Local Lipschitz factors"). Dividing a field by a positive constant keeps its zero set and sign,
+// so a node whose own zero set and sign follow from its children's alone keeps its shape when a child
+// is divided; a node that reads its children's values (an offset, a blend, a displacement) does not.
+enum class FactorPlacement : std::uint8_t {
+  Keeps,          // reads its children's values: its subtree keeps its factor and is divided above it
+  PassesThrough,  // a map of the point and a positive scaling of the value (translate, stretch, a fold,
+                  // colour): dividing its child is dividing it, so the division can happen below
+  DividesEach     // min or max of its children (the hard booleans): each child is divided by its own
+                  // factor, and the node's factor is 1
+};
+const char* factor_placement_name(FactorPlacement p);
+
 struct NodeKind {
   // The members every kind states, in order (each kind file's define_kind); the rest are set after. A
   // constructor rather than aggregate initialization, so that an entry that names these alone does
@@ -122,6 +135,11 @@ struct NodeKind {
   // children's (1 for leaves). passes/lipschitz.cpp composes it, tests/lipschitz_test.cpp samples it.
   double (*lipschitz_rule)(const BoundsInput& in, double children) = nullptr;
   std::string lipschitz_doc;
+  // Where a child's factor above 1 is divided out (FactorPlacement); `placement_of`, when set, decides
+  // per node from its attrs (instances: a hard union divides its child, a smooth one keeps it).
+  FactorPlacement placement = FactorPlacement::Keeps;
+  FactorPlacement (*placement_of)(const std::vector<std::int32_t>& attrs) = nullptr;
+  FactorPlacement placement_for(const std::vector<std::int32_t>& attrs) const { return placement_of ? placement_of(attrs) : placement; }
   // The node's conservative box from its args and children's boxes (catalogue/bounds.h);
   // passes/bounds.cpp applies it, tests/bounds_test.cpp samples it.
   BoundsRule bounds = nullptr;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <string>
 
 #include "driver.h"
@@ -78,6 +79,22 @@ int cmd_compile(int argc, char** argv) {
     for (const auto& s : out.stats)
       std::fprintf(stderr, "%-14s %8zu %8zu %8zu %8zu\n", s.pass.c_str(), s.nodes_before, s.nodes_after, s.shapes_before, s.shapes_after);
     std::fprintf(stderr, "Lipschitz bound of the scene: %s\n", shortest_double(scene_lipschitz(out.module)).c_str());
+    // Each node that raises a factor above 1, where it is divided out, and whether it reaches the
+    // root (an iterate's copies share their node's pointer: one line each).
+    std::set<std::string> factor_lines;
+    for (const FactorSite& site : factor_sites(out.module)) {
+      std::string line = "  " + out.module.provenance(site.node) + " (" + kind_info(out.module.node(site.node).kind()).op +
+                         "): " + shortest_double(site.factor);
+      std::set<std::string> at;
+      for (NodeId d : site.divided_at) at.insert(out.module.provenance(d));
+      std::string where;
+      for (const auto& p : at) where += (where.empty() ? "" : ", ") + p;
+      if (!where.empty()) line += ", divided at " + where;
+      if (site.reaches_root) line += std::string(where.empty() ? ", " : "; ") + "reaches the root";
+      factor_lines.insert(line);
+    }
+    if (!factor_lines.empty()) std::fprintf(stderr, "Lipschitz factors above 1:\n");
+    for (const auto& line : factor_lines) std::fprintf(stderr, "%s\n", line.c_str());
     std::fprintf(stderr, "bounds of the scene: %s\n", describe_bounds(scene_bounds(out.module)).c_str());
     const bool cull = opt.cull && scene.render_settings.cull;
     const CullPlan& plan = out.culling;  // the compile's own plan stage

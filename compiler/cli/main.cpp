@@ -75,8 +75,9 @@ const Command kCommands[] = {
      "                     (const arrays in the code: self-contained, but drivers limit constant data;\n"
      "                     Shadertoy output always uses const arrays)\n"
      "  --stats            print node counts before and after each pass, the scene's Lipschitz bound,\n"
-     "                     its bounding box, how many unions are culled and how many children are in\n"
-     "                     tables (to standard error)\n"
+     "                     each node whose factor is above 1 with where it is divided (or that it\n"
+     "                     reaches the root), its bounding box, how many unions are culled and how\n"
+     "                     many children are in tables (to standard error)\n"
      "  --dump-ir          print the IR as text to standard output instead of the GLSL\n"
      "                     (the optimized IR; with --no-opt the lowered one)\n",
      cmd_compile},

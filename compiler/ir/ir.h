@@ -100,8 +100,9 @@ const std::vector<std::string>& shape_arg_names(KindId k);
 // The IR as text, one node per line: "%3 = translate offset=%2 child=%1   ; /root".
 std::string print_module(const Module& m, bool with_provenance = true);
 
-// Scene → IR. Expands iterate nodes; folds static params into constants.
-Module lower_scene(const Scene& scene);
+// Scene → IR, node for node. Expands iterate nodes; folds static params into constants. The field a
+// scene means is this graph's after the lowering passes (passes/pass.h, lower_scene).
+Module lower_graph(const Scene& scene);
 
 // Whether the scene has colour: a color node, or instances with colours (spec/nodes.md, "Colour").
 // A scene without colour gets no colour function and is drawn in kDefaultColour.

@@ -124,6 +124,16 @@ class Lowering {
         n.kids = {child};
         co_return m_.add(std::move(n), sn.pointer);
       }
+      case KindId::Divide: {
+        // No box yet: passes/local_factors.cpp gives every divide its child's box (it has the bounds).
+        Node n = shape_node(KindId::Divide);
+        NodeId zero = m_.constant(ValueType::Vec3, {0.0, 0.0, 0.0}, sn.pointer);
+        n.args = {value_of(sn, "factor"), zero, zero};
+        n.attrs = {0};
+        NodeId child = co_await shape(sn.field("child").children.at(0));
+        n.kids = {child};
+        co_return m_.add(std::move(n), sn.pointer);
+      }
       default: break;
     }
     // The generic shape: value fields become args, enums and axes attrs, children kids, in field order.
@@ -204,7 +214,7 @@ class Lowering {
 
 }  // namespace
 
-Module lower_scene(const Scene& scene) {
+Module lower_graph(const Scene& scene) {
   Module m;
   m.file = scene.file;
   m.params = scene.params;

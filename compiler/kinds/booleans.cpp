@@ -151,6 +151,9 @@ NodeKind fold_kind(NodeKind k, BoundsRule bounds, const char* bounds_doc, CpuBod
   k.cpu = std::move(cpu);
   k.glsl = glsl_emit(emit);
   if (k.category == Category::SmoothBlend) k.ir_attrs = {"kernel"};
+  // min and max of the children: each child's sign and zero set are all the result's depend on, so
+  // each may be divided by its own factor (the blends read their children's values: they keep it).
+  if (k.category == Category::Boolean) k.placement = FactorPlacement::DividesEach;
   return k;
 }
 

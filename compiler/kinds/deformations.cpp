@@ -66,6 +66,7 @@ template <> NodeKind define_kind<KindId::Stretch>() {
   k.bounds = stretch_bounds;
   k.bounds_doc = "the child's box scaled per axis by both ends of each factor's range";
   k.tolerance = stretch_tolerance;
+  k.placement = FactorPlacement::PassesThrough;  // max(s) * child(p / s): a positive scaling of the value
   k.cpu = cpu_body<StretchBody>(Form::Map);
   k.glsl = glsl_emit(emit_stretch);
   return k;

@@ -61,6 +61,11 @@ std::string catalogue_markdown() {
     bool has_children = false;
     for (const auto& f : k.fields) has_children |= f.type == FieldType::Node || f.type == FieldType::NodeList;
     std::string lipschitz = k.lipschitz_rule ? k.lipschitz_doc : std::string("1") + (has_children ? " × children's" : "");
+    // Where a child's factor above 1 is divided out (spec/nodes.md, "Local Lipschitz factors").
+    if (has_children)
+      lipschitz += std::string("; ") + (k.placement_of ? std::string(factor_placement_name(k.placement_of({0, 0}))) + " (union), " +
+                                                             factor_placement_name(k.placement_of({1, 0})) + " (smooth_union)"
+                                                       : factor_placement_name(k.placement));
     out += "| `" + k.op + "` | " + category_name(k.category) + " | " + fields + " | " + escape_cell(k.summary) +
            ": `" + escape_cell(k.formula) + "` | " + escape_cell(exact) + " | " + lipschitz + " | " +
            escape_cell(k.bounds_doc.empty() ? "expanded before bounds are computed" : k.bounds_doc) + " |\n";

@@ -85,6 +85,7 @@ template <> NodeKind define_kind<KindId::Mirror>() {
   k.bounds = mirror_bounds;
   k.bounds_doc = "the child's box clipped to the kept side and its mirror image";
   k.tolerance = mirror_tolerance;
+  k.placement = FactorPlacement::PassesThrough;  // the child at a folded point, its value as it is
   k.cpu = cpu_body<MirrorBody>(Form::Map);
   k.glsl = glsl_emit(emit_mirror);
   return k;
@@ -134,6 +135,7 @@ template <> NodeKind define_kind<KindId::Repeat>() {
   k.bounds = repeat_bounds;
   k.bounds_doc = "unbounded on repeated axes, the child's box on the others";
   k.tolerance = repeat_tolerance;
+  k.placement = FactorPlacement::PassesThrough;  // the child at a folded point, its value as it is
   k.cpu = cpu_body<RepeatBody>(Form::Map);
   k.glsl = glsl_emit(emit_repeat, {{"sdfc_repeat", {}, R"(// Floor-based mod, per axis; a period of 0 leaves that axis alone.
 float sdfc_repeat_axis(float x, float c) {
@@ -209,6 +211,7 @@ template <> NodeKind define_kind<KindId::RepeatFinite>() {
   k.bounds = repeat_finite_bounds;
   k.bounds_doc = "the child's box widened by period * (count - 1) / 2";
   k.tolerance = repeat_finite_tolerance;
+  k.placement = FactorPlacement::PassesThrough;  // the child at a folded point, its value as it is
   k.cpu = cpu_body<RepeatFiniteBody>(Form::Map);
   k.glsl = glsl_emit(emit_repeat_finite, {{"sdfc_repeat_finite", {}, R"(// n copies spaced s apart, centred on 0; floor(x + 0.5) because GLSL leaves round() ties open.
 float sdfc_repeat_finite_axis(float x, float s, float n) {

@@ -54,6 +54,11 @@ template <> NodeKind define_kind<KindId::Instances>() {
   k.bounds = instances_bounds;
   k.bounds_doc = "the child's box moved over the positions' hull (smooth: grown by the reach)";
   k.tolerance = instances_tolerance;
+  // A hard union of copies divides its child as a union divides each child; a smooth one reads the
+  // copies' values and keeps the child's factor.
+  k.placement_of = [](const std::vector<std::int32_t>& attrs) {
+    return attrs.at(0) == 0 ? FactorPlacement::DividesEach : FactorPlacement::Keeps;
+  };
   k.cpu.form = Form::Instances;
   return k;
 }

@@ -102,6 +102,7 @@ template <> NodeKind define_kind<KindId::Color>() {
   k.bounds = child_bounds;
   k.bounds_doc = "the child's box";
   k.tolerance = tolerance_keeps_point;
+  k.placement = FactorPlacement::PassesThrough;  // the child's value as it is
   k.cpu = cpu_body<ColorBody>(Form::Map);
   k.glsl = glsl_emit(emit_color);
   return k;

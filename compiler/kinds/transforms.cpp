@@ -47,6 +47,7 @@ template <> NodeKind define_kind<KindId::Translate>() {
   k.bounds = translate_bounds;
   k.bounds_doc = "the child's box moved by the offset's range";
   k.tolerance = translate_tolerance;
+  k.placement = FactorPlacement::PassesThrough;
   k.cpu = cpu_body<TranslateBody>(Form::Map);
   k.glsl = glsl_emit(emit_translate);
   return k;
@@ -136,6 +137,7 @@ template <> NodeKind define_kind<KindId::Rotate>() {
   k.bounds = rotate_bounds;
   k.bounds_doc = "the turned corners' box (a param angle: the cube around the farthest corner's ball)";
   k.tolerance = rotate_tolerance;
+  k.placement = FactorPlacement::PassesThrough;
   k.cpu = cpu_body<RotateBody>(Form::Map);
   k.glsl = glsl_emit(emit_rotate);
   return k;
@@ -186,6 +188,7 @@ template <> NodeKind define_kind<KindId::Scale>() {
   k.bounds = scale_bounds;
   k.bounds_doc = "the child's box scaled by both ends of the factor's range";
   k.tolerance = scale_tolerance;
+  k.placement = FactorPlacement::PassesThrough;  // s * child(p / s): a positive scaling of the value
   k.cpu = cpu_body<ScaleBody>(Form::Map);
   k.glsl = glsl_emit(emit_scale);
   return k;

@@ -11,6 +11,14 @@
 
 namespace sdfc {
 
+// Scene → the IR of the field it means (spec/nodes.md): the graph (ir/ir.h, lower_graph), its
+// stretches folded into the kinds closed under them, and its local Lipschitz factors divided out
+// where that keeps its shape. Every later stage (the optimizer, the shader, `check`) keeps this field.
+Module lower_scene(const Scene& scene);
+// The lowering passes, each in its own file: values change, the surface does not.
+Module fold_stretches(const Module& m);
+Module place_local_factors(const Module& m);
+
 Module constant_fold(const Module& m);
 Module simplify(const Module& m);
 Module eliminate_dead_nodes(const Module& m);
@@ -47,6 +55,23 @@ Module without_colour(const Module& m);
 // than its child's box's reach from the axis: past the radius the child is not turned but continued
 // straight out, so it silently becomes another shape.
 void warn_turns_beyond_radius(const Scene& scene, DiagnosticSink& sink);
+
+// Where the Lipschitz factors above 1 arise (passes/factor_report.cpp): each node that raises one
+// itself (a stretch, a displace, a turn), the divides above it that divide it out, and whether it
+// still reaches the root; `kept_by`: the first node above it that keeps its children's factor (an
+// offset, a blend: why it was not divided lower), kNoNode if none.
+struct FactorSite {
+  NodeId node;
+  double factor;
+  std::vector<NodeId> divided_at;
+  bool reaches_root;
+  NodeId kept_by;
+};
+std::vector<FactorSite> factor_sites(const Module& m);
+// Warns (into `sink`, at the node's pointer) when the scene's factor after lower_scene is above this:
+// every ray then steps at most half the distance, and the node that carries it there is named.
+inline constexpr double kRootFactorWarning = 2.0;
+void warn_root_factor(const Scene& scene, DiagnosticSink& sink);
 
 struct PassStats {
   std::string pass;

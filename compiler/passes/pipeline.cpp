@@ -16,6 +16,12 @@ Module rebuild(const Module& m, const RewriteFn& rewrite) {
   return out;
 }
 
+Module lower_scene(const Scene& scene) {
+  Module m = fold_stretches(lower_graph(scene));
+  verify_module(m, "fold-stretches");
+  return place_local_factors(m);
+}
+
 Module optimize(const Module& input, std::vector<PassStats>* stats) {
   Module m = input;
   auto run = [&](const char* name, Module (*pass)(const Module&)) {

@@ -15,7 +15,7 @@ void warn_turns_beyond_radius(const Scene& scene, DiagnosticSink& sink) {
   for (const SceneNode& n : scene.nodes)
     any = any || (n.kind && (n.kind->id == KindId::Twist || n.kind->id == KindId::Bend));
   if (!any) return;  // lowering again costs a large scene's time: only where a turn is
-  const Module m = lower_scene(scene);
+  const Module m = lower_graph(scene);  // the graph alone: the turns and their children as written
   const BoundsAnalysis analysis = analyze_bounds(m);
   std::set<std::string> warned;  // an iterate's copies share their node's pointer: one warning each
   for (NodeId id = 0; id < m.size(); ++id) {

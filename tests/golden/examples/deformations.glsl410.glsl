@@ -34,6 +34,12 @@ float sdfc_round_box(vec3 p, vec3 b, float r) {
   vec3 q = abs(p) - b + vec3(r);
   return sdfc_length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0) - r;
 }
+// (|p/r| - 1) * min(r): a bound with Lipschitz constant 1 (exact for spheres), written so
+// that nothing overflows for tiny radii.
+float sdfc_ellipsoid(vec3 p, vec3 r) {
+  float m = min(r.x, min(r.y, r.z));
+  return sdfc_length(p * (vec3(m) / r)) - m;
+}
 // The point clamped as sdfc_turn_angle clamps x, once for the three sines.
 float sdfc_displacement(vec3 p, float a, float f) {
   float limit = 1.7014117e38 / max(abs(f), 0.5);
@@ -69,60 +75,68 @@ vec4 sdfc_bend(vec3 p, float rate, float r) {
 }
 float sceneSDF(vec3 p) {
   precise vec3 p0 = p - vec3(-4.2, 0.3, 0.0);
-  vec3 p1 = clamp(p0 / vec3(0.6, 1.3, 0.6), -3.4028235e38, 3.4028235e38);
-  float d0 = sdfc_sphere(p1, 1.0);
-  float d1 = clamp(d0 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z)), -3.4028235e38, 3.4028235e38);
-  float d2 = d1;
-  if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.7500175, 1e+30)) <= max(d2, 0.0)) {
-    if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.2300124, 1e+30)) <= max(d2, 0.0)) {
-      precise vec3 p2 = p - vec3(-1.4, 0.2, 0.0);
-      float d3 = sdfc_sphere(p2, 0.95);
-      float d4 = d3 + sdfc_displacement(p2, 0.08, 6.0);
-      d2 = min(d2, d4);
+  float d0 = sdfc_ellipsoid(p0, vec3(0.6, 1.3, 0.6));
+  float d1 = d0;
+  if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.7500175, 1e+30)) <= max(d1, 0.0)) {
+    if (sdfc_box_distance(p, vec3(-1e+30), vec3(1e+30, 1.2300124, 1e+30)) <= max(d1, 0.0)) {
+      precise vec3 p1 = p - vec3(-1.4, 0.2, 0.0);
+      float d2 = sdfc_sphere(p1, 0.95);
+      float d3 = d2 + sdfc_displacement(p1, 0.08, 6.0);
+      float d4 = d3 / 1.48;
+      if (d4 > 0.0) d4 = max(d4, sdfc_box_distance(p, vec3(-2.43, -0.83, -1.03), vec3(-0.37, 1.23, 1.03)));
+      d1 = min(d1, d4);
       float d5 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
-      d2 = min(d2, d5);
+      d1 = min(d1, d5);
     }
-    if (sdfc_box_distance(p, vec3(0.8168506, -1.1166067, -0.5831494), vec3(5.416607, 1.7500542, 0.5831494)) <= max(d2, 0.0)) {
-      precise vec3 p3 = p - vec3(1.4, 0.4, 0.0);
-      vec4 t0 = sdfc_twist(p3, u_twist_rate, 0.75);
-      vec3 p4 = t0.xyz;
-      float d6 = sdfc_box(p4, vec3(0.5, 1.35, 0.3));
+    if (sdfc_box_distance(p, vec3(0.8168506, -1.1166067, -0.5831494), vec3(5.416607, 1.7500542, 0.5831494)) <= max(d1, 0.0)) {
+      precise vec3 p2 = p - vec3(1.4, 0.4, 0.0);
+      vec4 t0 = sdfc_twist(p2, u_twist_rate, 0.75);
+      vec3 p3 = t0.xyz;
+      float d6 = sdfc_box(p3, vec3(0.5, 1.35, 0.3));
       float d7 = clamp(d6 + t0.w, -3.4028235e38, 3.4028235e38);
-      d2 = min(d2, d7);
-      precise vec3 p5 = p - vec3(4.2, 0.1, 0.0);
-      vec4 t1 = sdfc_bend(p5, u_bend_rate, 1.4);
-      vec3 p6 = t1.xyz;
-      float d8 = sdfc_round_box(p6, vec3(1.2, 0.2, 0.3), 0.08);
-      float d9 = clamp(d8 + t1.w, -3.4028235e38, 3.4028235e38);
-      d2 = min(d2, d9);
+      float d8 = d7 / 3.5707965;
+      if (d8 > 0.0) d8 = max(d8, sdfc_box_distance(p, vec3(0.8169048, -0.95, -0.5830952), vec3(1.9830952, 1.75, 0.5830952)));
+      d1 = min(d1, d8);
+      precise vec3 p4 = p - vec3(4.2, 0.1, 0.0);
+      vec4 t1 = sdfc_bend(p4, u_bend_rate, 1.4);
+      vec3 p5 = t1.xyz;
+      float d9 = sdfc_round_box(p5, vec3(1.2, 0.2, 0.3), 0.08);
+      float d10 = clamp(d9 + t1.w, -3.4028235e38, 3.4028235e38);
+      float d11 = d10 / 2.9773846;
+      if (d11 > 0.0) d11 = max(d11, sdfc_box_distance(p, vec3(2.9834476, -1.1165525, -0.3), vec3(5.4165525, 1.3165525, 0.3)));
+      d1 = min(d1, d11);
     }
   }
-  return d2;
+  return d1;
 }
 vec3 sceneColor(vec3 p) {
-  precise vec3 p7 = p - vec3(-4.2, 0.3, 0.0);
-  vec3 p8 = clamp(p7 / vec3(0.6, 1.3, 0.6), -3.4028235e38, 3.4028235e38);
-  float d10 = sdfc_sphere(p8, 1.0);
-  float d11 = clamp(d10 * max(vec3(0.6, 1.3, 0.6).x, max(vec3(0.6, 1.3, 0.6).y, vec3(0.6, 1.3, 0.6).z)), -3.4028235e38, 3.4028235e38);
-  precise vec3 p9 = p - vec3(-1.4, 0.2, 0.0);
-  float d12 = sdfc_sphere(p9, 0.95);
-  float d13 = d12 + sdfc_displacement(p9, 0.08, 6.0);
-  precise vec3 p10 = p - vec3(1.4, 0.4, 0.0);
-  vec4 t2 = sdfc_twist(p10, u_twist_rate, 0.75);
-  vec3 p11 = t2.xyz;
-  float d14 = sdfc_box(p11, vec3(0.5, 1.35, 0.3));
-  float d15 = clamp(d14 + t2.w, -3.4028235e38, 3.4028235e38);
-  precise vec3 p12 = p - vec3(4.2, 0.1, 0.0);
-  vec4 t3 = sdfc_bend(p12, u_bend_rate, 1.4);
-  vec3 p13 = t3.xyz;
-  float d16 = sdfc_round_box(p13, vec3(1.2, 0.2, 0.3), 0.08);
-  float d17 = clamp(d16 + t3.w, -3.4028235e38, 3.4028235e38);
-  float d18 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
-  float d19 = d11;
+  precise vec3 p6 = p - vec3(-4.2, 0.3, 0.0);
+  float d12 = sdfc_ellipsoid(p6, vec3(0.6, 1.3, 0.6));
+  precise vec3 p7 = p - vec3(-1.4, 0.2, 0.0);
+  float d13 = sdfc_sphere(p7, 0.95);
+  float d14 = d13 + sdfc_displacement(p7, 0.08, 6.0);
+  float d15 = d14 / 1.48;
+  if (d15 > 0.0) d15 = max(d15, sdfc_box_distance(p, vec3(-2.43, -0.83, -1.03), vec3(-0.37, 1.23, 1.03)));
+  precise vec3 p8 = p - vec3(1.4, 0.4, 0.0);
+  vec4 t2 = sdfc_twist(p8, u_twist_rate, 0.75);
+  vec3 p9 = t2.xyz;
+  float d16 = sdfc_box(p9, vec3(0.5, 1.35, 0.3));
+  float d17 = clamp(d16 + t2.w, -3.4028235e38, 3.4028235e38);
+  float d18 = d17 / 3.5707965;
+  if (d18 > 0.0) d18 = max(d18, sdfc_box_distance(p, vec3(0.8169048, -0.95, -0.5830952), vec3(1.9830952, 1.75, 0.5830952)));
+  precise vec3 p10 = p - vec3(4.2, 0.1, 0.0);
+  vec4 t3 = sdfc_bend(p10, u_bend_rate, 1.4);
+  vec3 p11 = t3.xyz;
+  float d19 = sdfc_round_box(p11, vec3(1.2, 0.2, 0.3), 0.08);
+  float d20 = clamp(d19 + t3.w, -3.4028235e38, 3.4028235e38);
+  float d21 = d20 / 2.9773846;
+  if (d21 > 0.0) d21 = max(d21, sdfc_box_distance(p, vec3(2.9834476, -1.1165525, -0.3), vec3(5.4165525, 1.3165525, 0.3)));
+  float d22 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
+  float d23 = d12;
   vec3 c0 = vec3(0.9, 0.35, 0.3);
-  if (d13 < d19) { d19 = d13; c0 = vec3(0.95, 0.75, 0.3); }
-  if (d15 < d19) { d19 = d15; c0 = vec3(0.35, 0.8, 0.45); }
-  if (d17 < d19) { d19 = d17; c0 = vec3(0.35, 0.55, 0.95); }
-  if (d18 < d19) { d19 = d18; c0 = vec3(0.72, 0.7, 0.66); }
+  if (d15 < d23) { d23 = d15; c0 = vec3(0.95, 0.75, 0.3); }
+  if (d18 < d23) { d23 = d18; c0 = vec3(0.35, 0.8, 0.45); }
+  if (d21 < d23) { d23 = d21; c0 = vec3(0.35, 0.55, 0.95); }
+  if (d22 < d23) { d23 = d22; c0 = vec3(0.72, 0.7, 0.66); }
   return c0;
 }
