@@ -246,6 +246,9 @@ std::vector<BoundsCase> transform_cases() {
        {{{3 + d, 0, 0}}, {{0, 1 + d, 0}, 3 * kExact}, {{0, 0, 0.5 + d}, 6 * kExact}}},
       {"stretch by a param", j(R"({"op": "stretch", "factor": [{"param": "s"}, 1, 1], "child": {"op": "sphere", "radius": 1}})"),
        {{{2 + d, 0, 0}}}, j(R"({"s": {"type": "float", "default": 1, "min": 0.5, "max": 2}})"), {{"s", {2}}}},
+      // child / factor without a box of its own (as written; lowering gives it its child's): growth
+      // the child's / factor, met on the child's surface's box.
+      {"divide", j(R"({"op": "divide", "factor": 2, "child": {"op": "sphere", "radius": 1}})"), {{{1 + d, 0, 0}}}},
       // child - r and |child| - t with the child at growth 1/4: the box grows by 4 r on the long axis.
       {"round over an ellipsoid", {{"op", "round"}, {"radius", 0.2}, {"child", j(kLongEllipsoid)}}, {{{0, 4.8 + d, 0}}}},
       {"onion over an ellipsoid", {{"op", "onion"}, {"thickness", 0.2}, {"child", j(kLongEllipsoid)}}, {{{0, -4.8 - d, 0}}}},
@@ -367,6 +370,8 @@ std::vector<LipschitzCase> lipschitz_cases() {
   // point that maps to the stretch's (0, 0, 1).
   return {
       {"stretch along its smallest factor", hot, {0, 0, 1}, 6, exact},
+      // The children's factor over the divide's: the stretch's 6 at its hot point, halved.
+      {"divide of a stretch", {{"op", "divide"}, {"factor", 2}, {"child", hot}}, {0, 0, 1}, 3, exact},
       // Over the param's whole range the rule takes max / min = 2 / 0.5, but no one value of s
       // reaches it: the worst, s = 2 or 0.5, has max / min = 2 (the rule is loose by 2 here).
       {"stretch by a param", j(R"({"op": "stretch", "factor": [{"param": "s"}, 1, 1], "child": {"op": "sphere", "radius": 1}})"),

@@ -63,9 +63,13 @@ std::vector<ClipSide> ray_clip_sides(const Bounds& b, bool cull, const RenderSet
     float f = static_cast<float>(v);
     return f < v ? std::nextafter(f, std::numeric_limits<float>::max()) : f;
   };
+  // A side beyond 1e30 clips nothing a ray reaches (max_distance is far below it), and a tiny growth
+  // (an ellipsoid of radii 1e-38 and 2.4: 4e-39) pads a side past float's range, where its constant
+  // would be inf: such a side is left out.
+  auto reachable = [](double v) { return std::fabs(v) <= 1e30; };
   for (int a = 0; a < 3; ++a) {
-    if (std::isfinite(b.lo[a])) sides.push_back({a, -1.0f, up(-(b.lo[a] - pad))});
-    if (std::isfinite(b.hi[a])) sides.push_back({a, 1.0f, up(b.hi[a] + pad)});
+    if (std::isfinite(b.lo[a]) && reachable(b.lo[a] - pad)) sides.push_back({a, -1.0f, up(-(b.lo[a] - pad))});
+    if (std::isfinite(b.hi[a]) && reachable(b.hi[a] + pad)) sides.push_back({a, 1.0f, up(b.hi[a] + pad)});
   }
   return sides;
 }
