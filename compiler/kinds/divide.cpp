@@ -17,13 +17,18 @@ using namespace cpu;
 
 namespace {
 
-// Inside the shape (value <= 0) the box says nothing (the box distance is 0 there): child / factor.
+// Inside the box the box says nothing (its distance is 0 there): child / factor. Outside it the child
+// is positive, so the box's distance is taken whatever the sign of child / factor: a test of the
+// point against the box, not of the child's sign, which float can get wrong where the child's
+// value is tiny (an ellipsoid of radii 1e-30 is -5e-31 in float 5 units from its box, where the
+// box says 5.36: the fuzzer's seed 217).
 struct DivideBody {
   template <typename T> static auto from_child(const Args<T>& a) {
     return [f = a.f("factor"), boxed = a.attr("box") != 0, lo = a.v3("lo"), hi = a.v3("hi")](V3<T> p, T d) {
       T v = d / f;
-      if (!boxed || !(v > T(0))) return v;
+      if (!boxed) return v;
       T b = box_distance(p, lo, hi);
+      if (!(b > T(0))) return v;
       // The box's distance is the child's surface's bound: with colour, the child's colour.
       if constexpr (is_coloured<T>) return v < b ? with_value(v, b.v) : v;
       else return max_(v, b);
@@ -37,8 +42,8 @@ Task<std::string> emit_divide(KindEmitter& w, std::string p) {
   std::string v = w.dist(d + " / " + f);
   if (w.attr("box") != 0) {
     w.use_helper("sdfc_box_distance");
-    w.statement("if (" + v + " > 0.0) " + v + " = max(" + v + ", sdfc_box_distance(" + p + ", " + w.arg("lo") + ", " +
-                w.arg("hi") + "));");
+    const std::string b = w.dist("sdfc_box_distance(" + p + ", " + w.arg("lo") + ", " + w.arg("hi") + ")");
+    w.statement("if (" + b + " > 0.0) " + v + " = max(" + v + ", " + b + ");");
   }
   co_return v;
 }
@@ -82,7 +87,7 @@ SDFC_KIND(Divide, "divide", 46);
 template <> NodeKind define_kind<KindId::Divide>() {
   NodeKind k{KindId::Divide, "divide", Category::DistanceOffset,
              "divides the child's value by factor (the compiler writes it above each part whose Lipschitz factor is above 1)",
-             "child(p) / factor; where positive, at least the distance to the child's box", Exactness::Bound,
+             "child(p) / factor; outside the child's box, at least the distance to it", Exactness::Bound,
              "a bound when factor is at least the child's Lipschitz bound; exact where the box is nearer than the child",
              {flt("factor", Range{1.0, 1e6}, "what the child's value is divided by: at least 1"), child()}};
   // Lowering gives "lo" and "hi" as zeros and "box" 0; passes/local_factors.cpp sets the child's box.
