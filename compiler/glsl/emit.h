@@ -135,9 +135,11 @@ bool uniform_must_be_set(const UniformInfo& u, Target target);
 GlslCode assemble_snippet(const SceneGlsl& s, Target target, const std::string& source_name);
 
 // Heatmap: march steps per pixel instead of colour; HitMask: white where a ray hits, black elsewhere
-// (how the tests compare the GL and CPU renderers' silhouettes). Geometry, for a float render target
-// (the benchmarks' accuracy measurements): (octahedral-encoded normal x, y, hit distance t or -1 for
-// a miss, march steps) per pixel; decode the normal with decode_octahedral_normal.
+// (how the tests compare the GL and CPU renderers' silhouettes). Geometry, for float render targets
+// (the benchmarks' accuracy measurements, the march tests): at location 0 (octahedral-encoded normal
+// x, y, hit distance t or -1 for a miss, march steps) per pixel, decode the normal with
+// decode_octahedral_normal; at location 1 (not on Shadertoy, which has one output) the lit shading's
+// shadow rays (evaluations on them, rays traced, the sum of their results, 0), all 0 without shadows.
 enum class RenderMode { Shaded, Heatmap, HitMask, Geometry };
 
 // Inverts the Geometry mode's encoding of a unit normal (Cigolle et al.'s octahedral map: uniform

@@ -224,7 +224,15 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   std::vector<UniformInfo> uniforms = s.uniforms;
   for (const auto& u : full_shader_uniforms(r)) uniforms.push_back(u);
   c.append(declare_uniforms(uniforms, target, s.vulkan));
-  if (target != Target::Shadertoy) c.add(target_frag_output(target, "sdfc_frag_color"));
+  // Geometry writes a second float target, the shadow rays' counts (below); two outputs need
+  // explicit locations. Shadertoy has one output only: no shadow target there.
+  const bool shadow_target = mode == RenderMode::Geometry && target != Target::Shadertoy;
+  if (shadow_target) {
+    c.add("layout(location = 0) out vec4 sdfc_frag_color;");
+    c.add("layout(location = 1) out vec4 sdfc_frag_shadows;");
+  } else if (target != Target::Shadertoy) {
+    c.add(target_frag_output(target, "sdfc_frag_color"));
+  }
   c.append(s.globals);
   c.append(s.helpers);
   c.append(s.function);
@@ -241,6 +249,13 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
                                        : "";
   bool shaded = mode == RenderMode::Shaded;
   bool lit = shaded && r.shading == Shading::Lit;
+  // The shadow functions: for the lit shading, and for Geometry's shadow target, which traces the
+  // same rays from the same points (and counts their steps) so that the tests can hold them to the
+  // CPU twin ray by ray.
+  const bool shadow_rays = (lit || (shadow_target && r.shading == Shading::Lit)) && r.shadows != Shadows::None;
+  // Geometry counts every shadow-ray evaluation; the other modes pay nothing for it.
+  const std::string count = shadow_target ? "    sdfc_shadow_steps += 1;\n" : "";
+  if (shadow_target && shadow_rays) text += "int sdfc_shadow_steps = 0;  // evaluations on this pixel's shadow rays\n";
   if (shaded || mode == RenderMode::Geometry) text += normal_function(r.march);
   if (mode == RenderMode::Geometry)
     text += "vec2 sdfc_octahedral(vec3 n) {\n"
@@ -254,7 +269,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   const std::string safe_h = factor != 1.0 ? "h * " + f(factor) : "h";
   const std::string shadow_steps = std::to_string(r.march.shadow_steps);
   const std::string shadow_eps = r.march.shadow_epsilon > 0.0 ? f(r.march.shadow_epsilon) : "SDFC_EPSILON";
-  if (lit && r.shadows == Shadows::Hard && r.march.method == MarchMethod::Relaxed)
+  if (shadow_rays && r.shadows == Shadows::Hard && r.march.method == MarchMethod::Relaxed)
     text += "// Hard shadows, relaxed as sdfc_march is.\n"
             "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             (clip ? "" : "  float t_end = SDFC_MAX_DISTANCE;\n") +
@@ -263,7 +278,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  float r_prev = 0.0;\n"
             "  float taken = 0.0;\n"
             "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
-            "    float h = sceneSDF(ro + rd * t);\n"
+            "    float h = sceneSDF(ro + rd * t);\n" + count +
             "    float r = " + safe_h + ";\n"
             "    if (sdfc_relax_back(r, t, omega, r_prev, taken)) continue;\n"
             "    if (h < " + shadow_eps + ") return 0.0;\n"
@@ -271,24 +286,24 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  }\n"
             "  return 1.0;\n"
             "}\n";
-  else if (lit && r.shadows == Shadows::Hard)
+  else if (shadow_rays && r.shadows == Shadows::Hard)
     text += "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             "  float t = 0.01;\n"
             "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
-            "    float h = sceneSDF(ro + rd * t);\n"
+            "    float h = sceneSDF(ro + rd * t);\n" + count +
             "    if (h < " + shadow_eps + ") return 0.0;\n"
             "    t += " + safe_h + ";\n"
             "    if (t > " + shadow_end + ") break;\n"
             "  }\n"
             "  return 1.0;\n"
             "}\n";
-  if (lit && r.shadows == Shadows::Soft)
+  if (shadow_rays && r.shadows == Shadows::Soft)
     text += "// Penumbra from the closest miss along the shadow ray (Quilez's soft shadows).\n"
             "float sdfc_shadow(vec3 ro, vec3 rd) {\n" + shadow_clip +
             "  float res = 1.0;\n"
             "  float t = 0.01;\n"
             "  for (int i = 0; i < " + shadow_steps + "; ++i) {\n"
-            "    float h = sceneSDF(ro + rd * t);\n"
+            "    float h = sceneSDF(ro + rd * t);\n" + count +
             "    res = min(res, " + f(r.shadow_softness) + " * h / t);\n"
             "    t += clamp(" + safe_h + ", 0.01, " + f(r.march.shadow_max_step) + ");\n"
             "    if (res < 0.001 || t > " + shadow_end + ") break;\n"
@@ -332,8 +347,26 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
           "  int steps;\n"
           "  float t = sdfc_march(sdfc_camera_position, rd, steps);\n";
   if (mode == RenderMode::Geometry) {
-    text += "  vec2 n = t >= 0.0 ? sdfc_octahedral(sdfc_normal(sdfc_camera_position + rd * t)) : vec2(0.0);\n"
-            "  sdfc_frag_color = vec4(n, t, float(steps));\n}\n";
+    text += "  vec2 n = vec2(0.0);\n";
+    if (shadow_target) text += "  vec4 shadows = vec4(0.0);  // steps, rays, the sum of their results, 0\n";
+    text += "  if (t >= 0.0) {\n"
+            "    vec3 pos = sdfc_camera_position + rd * t;\n"
+            "    vec3 normal = sdfc_normal(pos);\n"
+            "    n = sdfc_octahedral(normal);\n";
+    // The lit shading's shadow rays, light by light, from the same point as in Shaded.
+    if (shadow_target && shadow_rays)
+      for (const auto& l : r.lights)
+        text += "    {\n"
+                "      float facing = dot(normal, " + v3(normalized(l.direction)) + ");\n"
+                "      if (facing > 0.0) shadows.yz += vec2(1.0, sdfc_shadow(pos + normal * 0.002, " + v3(normalized(l.direction)) + "));\n"
+                "    }\n";
+    text += "  }\n"
+            "  sdfc_frag_color = vec4(n, t, float(steps));\n";
+    if (shadow_target) {
+      if (shadow_rays) text += "  shadows.x = float(sdfc_shadow_steps);\n";
+      text += "  sdfc_frag_shadows = shadows;\n";
+    }
+    text += "}\n";
     add_lines(c, with_eye(text, main_at, target));
     return c;
   }

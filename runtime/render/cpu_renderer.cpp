@@ -144,6 +144,8 @@ class RowRenderer {
       if (ray.hit) hits.push_back(ray);
     // Per hit: the evaluations its normal, shadow rays and occlusion took (added to its pixel below).
     std::vector<int> evals(hits.size(), 0);
+    std::vector<int> shadow_steps(hits.size(), 0), shadow_rays(hits.size(), 0);  // per hit, all lights together
+    std::vector<T> shadow_sum(hits.size(), T(0));
     std::vector<V> pos(hits.size()), n(hits.size());
     for (std::size_t i = 0; i < hits.size(); ++i) pos[i] = hits[i].ro + hits[i].rd * hits[i].t;
     normals(pos, n, evals, stats);
@@ -160,7 +162,11 @@ class RowRenderer {
         V dir = to_v<T>({l.direction[0] / len, l.direction[1] / len, l.direction[2] / len});
         V light_color = to_v<T>({l.color[0] * l.intensity, l.color[1] * l.intensity, l.color[2] * l.intensity});
         std::vector<T> shadow(hits.size(), T(1));
-        if (r_.shadows != Shadows::None) shadows(pos, n, dir, shadow, evals, stats);
+        if (r_.shadows != Shadows::None) {
+          shadows(pos, n, dir, shadow, evals, shadow_steps, stats);
+          for (std::size_t i = 0; i < hits.size(); ++i)
+            if (cpu::dot(n[i], dir) > T(0)) ++shadow_rays[i], shadow_sum[i] += shadow[i];  // the rays traced
+        }
         for (std::size_t i = 0; i < hits.size(); ++i)
           color[i] = color[i] + albedo[i] * light_color * (std::max(cpu::dot(n[i], dir), T(0)) * shadow[i]);
       }
@@ -176,6 +182,9 @@ class RowRenderer {
         g.normal[1] = static_cast<double>(n[i].y);
         g.normal[2] = static_cast<double>(n[i].z);
         g.evaluations += evals[i];
+        g.shadow_steps = shadow_steps[i];
+        g.shadow_rays = shadow_rays[i];
+        g.shadow = static_cast<double>(shadow_sum[i]);
       }
   }
 
@@ -301,7 +310,7 @@ class RowRenderer {
   }
 
   void shadows(const std::vector<V>& pos, const std::vector<V>& n, V dir, std::vector<T>& out, std::vector<int>& evals,
-               CpuRenderStats& stats) {
+               std::vector<int>& shadow_steps, CpuRenderStats& stats) {
     std::vector<V> ro(pos.size());
     for (std::size_t i = 0; i < pos.size(); ++i) ro[i] = pos[i] + n[i] * T(0.002);
     std::vector<T> t(pos.size(), T(0.01)), res(pos.size(), T(1));
@@ -332,6 +341,7 @@ class RowRenderer {
       for (std::size_t a = 0; a < active.size(); ++a) {
         std::size_t j = active[a];
         ++evals[j];  // this hit's shadow ray took one evaluation this step
+        ++shadow_steps[j];
         const T safe = step_scale_ == T(1) ? h[a] : h[a] * step_scale_;
         if (!soft) {
           if (relaxed && relax[j].back(safe, t[j])) {

@@ -29,6 +29,11 @@ struct PixelGeometry {
   double normal[3] = {0, 0, 0};  // the estimated unit normal at the hit (zero for a miss)
   int steps = 0;                 // march steps this ray took
   int evaluations = 0;           // sceneSDF evaluations for this pixel: march + normals + shadow rays + occlusion
+  // The lit shading's shadow rays, as the full shader's Geometry mode writes them (its second target):
+  // one per light the surface faces, from the hit nudged along the normal.
+  int shadow_steps = 0;   // evaluations on this pixel's shadow rays, all lights together
+  int shadow_rays = 0;    // shadow rays traced
+  double shadow = 0;      // the sum of their results: 1 lit, 0 blocked, between for soft shadows
 };
 
 struct CpuRenderOptions {
@@ -37,7 +42,8 @@ struct CpuRenderOptions {
   // `param_overrides[i]`, when non-empty, replaces param i's value (e.g. ball centres from physics).
   std::vector<std::vector<double>> param_overrides;
   // When set: resized to width*height, rows top to bottom like the image, and filled in every
-  // RenderMode. HitMask and Heatmap compute no normals: normal stays zero and evaluations == steps.
+  // RenderMode. HitMask and Heatmap compute no normals: normal stays zero and evaluations == steps;
+  // the shadow fields are filled where the lit shading traces shadow rays (Shaded and Geometry).
   // The pixels' evaluations sum to CpuRenderStats::evaluations and their mean steps is mean_steps.
   std::vector<PixelGeometry>* geometry = nullptr;
 };
