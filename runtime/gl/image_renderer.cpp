@@ -95,41 +95,60 @@ std::vector<Pixel> flip_rows(const std::vector<Pixel>& rows, int width, int heig
 }  // namespace
 
 template <typename Pixel>
-std::vector<Pixel> ImageRenderer::draw_and_read(int width, int height, unsigned internal_format, unsigned type) {
+std::vector<std::vector<Pixel>> ImageRenderer::draw_and_read(int width, int height, unsigned internal_format, unsigned type,
+                                                             int count) {
   check_image_size(width, height);
+  if (count < 1 || count > 8) throw std::invalid_argument("sdfc::gl: " + std::to_string(count) + " render targets");
   ctx_.require_current();
   clear_gl_errors();
   set_draw_state();
-  GLuint color = 0, fbo = 0;
-  glGenTextures(1, &color);
-  glBindTexture(GL_TEXTURE_2D, color);
-  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_format), width, height, 0, GL_RGBA, type, nullptr);
+  const auto n = static_cast<std::size_t>(count);
+  std::vector<GLuint> colors(n, 0);
+  std::vector<GLenum> buffers(n);
+  GLuint fbo = 0;
+  glGenTextures(count, colors.data());
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    glBindTexture(GL_TEXTURE_2D, colors[i]);
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_format), width, height, 0, GL_RGBA, type, nullptr);
+    buffers[i] = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, buffers[i], GL_TEXTURE_2D, colors[i], 0);
+  }
+  glDrawBuffers(count, buffers.data());
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-  std::vector<Pixel> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+  std::vector<std::vector<Pixel>> images;
   if (status == GL_FRAMEBUFFER_COMPLETE) {
     draw_full_screen(program_, vertex_array_, table_texture_, width, height);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width, height, GL_RGBA, type, rows.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<Pixel> rows(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+      glReadBuffer(buffers[i]);
+      glReadPixels(0, 0, width, height, GL_RGBA, type, rows.data());
+      images.push_back(flip_rows(rows, width, height));
+    }
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);  // GL's default, for whoever reads pixels next
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &color);
+  glDeleteTextures(count, colors.data());
   if (status != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("sdfc::gl: image framebuffer incomplete: " + framebuffer_status_name(status));
   check_gl("rendering an image");
-  return flip_rows(rows, width, height);
+  return images;
 }
 
 std::vector<unsigned char> ImageRenderer::render(int width, int height) {
-  return draw_and_read<unsigned char>(width, height, GL_RGBA8, GL_UNSIGNED_BYTE);
+  return draw_and_read<unsigned char>(width, height, GL_RGBA8, GL_UNSIGNED_BYTE).front();
 }
 
 std::vector<float> ImageRenderer::render_float(int width, int height) {
-  return draw_and_read<float>(width, height, GL_RGBA32F, GL_FLOAT);
+  return draw_and_read<float>(width, height, GL_RGBA32F, GL_FLOAT).front();
+}
+
+std::vector<std::vector<float>> ImageRenderer::render_float_targets(int width, int height, int count) {
+  return draw_and_read<float>(width, height, GL_RGBA32F, GL_FLOAT, count);
 }
 
 void ImageRenderer::draw_and_finish(int width, int height) {

@@ -29,6 +29,9 @@ class ImageRenderer {
   // The same into an RGBA32F target: width*height*4 floats exactly as the shader wrote them (for
   // RenderMode::Geometry), rows from the top down.
   std::vector<float> render_float(int width, int height);
+  // The same into `count` RGBA32F targets at once (locations 0 to count - 1; RenderMode::Geometry
+  // writes two), one image per target.
+  std::vector<std::vector<float>> render_float_targets(int width, int height, int count);
   // Draws into a target of the given format and waits for the GPU (glFinish) without reading the
   // pixels back: what the benchmarks time. The target is kept between calls of the same size.
   void draw_and_finish(int width, int height);
@@ -40,9 +43,9 @@ class ImageRenderer {
   unsigned table_texture_ = 0;  // the union tables' texture (gl/table_texture.h), when the shader has one
   unsigned timing_texture_ = 0, timing_framebuffer_ = 0;  // draw_and_finish's target, kept between calls
   int timing_width_ = 0, timing_height_ = 0;
-  // Draws one frame into a fresh texture of `internal_format` and reads it back (rows bottom-up).
+  // Draws one frame into `count` fresh textures of `internal_format` and reads each back (rows top-down).
   template <typename Pixel>
-  std::vector<Pixel> draw_and_read(int width, int height, unsigned internal_format, unsigned type);
+  std::vector<std::vector<Pixel>> draw_and_read(int width, int height, unsigned internal_format, unsigned type, int count = 1);
 };
 
 }  // namespace sdfc::gl
