@@ -38,7 +38,7 @@ add_dependencies(test_cpu_renderer sdfc)
 catch_discover_tests(test_cpu_renderer TEST_PREFIX "cpu_renderer." EXTRA_ARGS --warn=NoTests PROPERTIES ${SDFC_TREE_FIXTURE})
 
 # Suites that run generated GLSL on the headless GL evaluator (EGL surfaceless; Mesa llvmpipe in CI).
-foreach(suite gl differential numerics fuzz render union_tables)
+foreach(suite gl differential numerics fuzz render union_tables march)
   add_executable(test_${suite} ${suite}_test.cpp)
   target_link_libraries(test_${suite} PRIVATE sdfc_test_support sdfc_gl sdfc_render)
   target_compile_options(test_${suite} PRIVATE -ffp-contract=off)
