@@ -134,6 +134,10 @@ Covered compare_rays(const Scene& base, MarchMethod method, Variant variant) {
       continue;
     }
     ++c.rays;
+    c.hits += b.t >= 0;
+    c.shadow_rays += static_cast<std::size_t>(b.shadow_rays);
+    c.shadow_steps += static_cast<std::size_t>(b.shadow_steps);
+    if (r.shadows == Shadows::Hard) c.blocked += static_cast<std::size_t>(b.shadow_rays - std::lround(b.shadow));
     // Step counts, hits and shadow-ray counts: exactly, but for kMostDiffer rays (above).
     if (a.steps != b.steps || (a.t >= 0) != (b.t >= 0) || a.shadow_rays != b.shadow_rays || a.shadow_steps != b.shadow_steps) {
       if (c.differ++ == 0)
@@ -158,17 +162,13 @@ Covered compare_rays(const Scene& base, MarchMethod method, Variant variant) {
     if (!same && wrong++ == 0)
       UNSCOPED_INFO("first ray whose t or shadow results differ: pixel " << i % kWidth << "," << i / kWidth << ": GL t " << a.t
                     << " shadow " << a.shadow << "; CPU t " << b.t << " shadow " << b.shadow << " (steps " << b.steps << ")");
-    c.hits += b.t >= 0;
-    c.shadow_rays += static_cast<std::size_t>(b.shadow_rays);
-    c.shadow_steps += static_cast<std::size_t>(b.shadow_steps);
-    if (r.shadows == Shadows::Hard) c.blocked += static_cast<std::size_t>(b.shadow_rays - std::lround(b.shadow));
   }
   INFO(c.differ << " rays' counts and " << wrong << " rays' t or shadows differ of " << c.rays << " compared");
   CHECK(wrong == 0);
   CHECK(c.differ <= kMostDiffer);
   CHECK(c.rays + c.cut == kRays);
   CHECK(c.rays >= kRays / 2);  // a comparison that compared few rays held little
-  // Shadow rays where the variant has them, none where it has not; hits the surface's facing decides.
+  // Shadow rays where the variant has them (each at least one step), none where it has not.
   if (r.shadows == Shadows::None) CHECK(c.shadow_steps == 0);
   else CHECK(c.shadow_steps >= c.shadow_rays);
   return c;
