@@ -324,7 +324,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   // The camera's normalize, spelled as the CPU twin computes it: llvmpipe's normalize() multiplies
   // by an approximate inversesqrt, which left ray directions an ulp off the twin's v / length(v) and
   // moved a grazing ray's step count (issue 28: tests/march_test.cpp holds the two ray by ray).
-  text += "vec3 sdfc_normalize(vec3 v) {\n"
+  text += "vec3 sdfc_unit(vec3 v) {\n"
           "  return v / length(v);\n"
           "}\n";
   const std::size_t main_at = text.size();
@@ -344,12 +344,12 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
     text += "void main() {\n  vec2 frag = gl_FragCoord.xy;\n";
   if (target == Target::Vulkan450) text += "  frag.y = sdfc_resolution.y - frag.y;  // Vulkan's window origin is the top left\n";
   text += "  vec2 uv = (2.0 * frag - sdfc_resolution) / sdfc_resolution.y;\n"
-          "  vec3 forward = sdfc_normalize(sdfc_camera_target - sdfc_camera_position);\n"
+          "  vec3 forward = sdfc_unit(sdfc_camera_target - sdfc_camera_position);\n"
           "  vec3 side = cross(forward, vec3(0.0, 1.0, 0.0));\n"
-          "  vec3 right = length(side) > 0.0 ? sdfc_normalize(side) : vec3(1.0, 0.0, 0.0);\n"
+          "  vec3 right = length(side) > 0.0 ? sdfc_unit(side) : vec3(1.0, 0.0, 0.0);\n"
           "  vec3 up = cross(right, forward);\n"
           "  float focal = 1.0 / tan(radians(sdfc_camera_fov) * 0.5);\n"
-          "  vec3 rd = sdfc_normalize(uv.x * right + uv.y * up + focal * forward);\n"
+          "  vec3 rd = sdfc_unit(uv.x * right + uv.y * up + focal * forward);\n"
           "  int steps;\n"
           "  float t = sdfc_march(sdfc_camera_position, rd, steps);\n";
   if (mode == RenderMode::Geometry) {
