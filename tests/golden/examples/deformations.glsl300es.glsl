@@ -83,60 +83,66 @@ float sceneSDF(vec3 p) {
       float d2 = sdfc_sphere(p1, 0.95);
       float d3 = d2 + sdfc_displacement(p1, 0.08, 6.0);
       float d4 = d3 / 1.48;
-      if (d4 > 0.0) d4 = max(d4, sdfc_box_distance(p, vec3(-2.43, -0.83, -1.03), vec3(-0.37, 1.23, 1.03)));
+      float d5 = sdfc_box_distance(p, vec3(-2.43, -0.83, -1.03), vec3(-0.37, 1.23, 1.03));
+      if (d5 > 0.0) d4 = max(d4, d5);
       d1 = min(d1, d4);
-      float d5 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
-      d1 = min(d1, d5);
+      float d6 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
+      d1 = min(d1, d6);
     }
     if (sdfc_box_distance(p, vec3(0.8168506, -1.1166067, -0.5831494), vec3(5.416607, 1.7500542, 0.5831494)) <= max(d1, 0.0)) {
       vec3 p2 = p - vec3(1.4, 0.4, 0.0);
       vec4 t0 = sdfc_twist(p2, u_twist_rate, 0.75);
       vec3 p3 = t0.xyz;
-      float d6 = sdfc_box(p3, vec3(0.5, 1.35, 0.3));
-      float d7 = clamp(d6 + t0.w, -3.4028235e38, 3.4028235e38);
-      float d8 = d7 / 3.5707965;
-      if (d8 > 0.0) d8 = max(d8, sdfc_box_distance(p, vec3(0.8169048, -0.95, -0.5830952), vec3(1.9830952, 1.75, 0.5830952)));
-      d1 = min(d1, d8);
+      float d7 = sdfc_box(p3, vec3(0.5, 1.35, 0.3));
+      float d8 = clamp(d7 + t0.w, -3.4028235e38, 3.4028235e38);
+      float d9 = d8 / 3.5707965;
+      float d10 = sdfc_box_distance(p, vec3(0.8169048, -0.95, -0.5830952), vec3(1.9830952, 1.75, 0.5830952));
+      if (d10 > 0.0) d9 = max(d9, d10);
+      d1 = min(d1, d9);
       vec3 p4 = p - vec3(4.2, 0.1, 0.0);
       vec4 t1 = sdfc_bend(p4, u_bend_rate, 1.4);
       vec3 p5 = t1.xyz;
-      float d9 = sdfc_round_box(p5, vec3(1.2, 0.2, 0.3), 0.08);
-      float d10 = clamp(d9 + t1.w, -3.4028235e38, 3.4028235e38);
-      float d11 = d10 / 2.9773846;
-      if (d11 > 0.0) d11 = max(d11, sdfc_box_distance(p, vec3(2.9834476, -1.1165525, -0.3), vec3(5.4165525, 1.3165525, 0.3)));
-      d1 = min(d1, d11);
+      float d11 = sdfc_round_box(p5, vec3(1.2, 0.2, 0.3), 0.08);
+      float d12 = clamp(d11 + t1.w, -3.4028235e38, 3.4028235e38);
+      float d13 = d12 / 2.9773846;
+      float d14 = sdfc_box_distance(p, vec3(2.9834476, -1.1165525, -0.3), vec3(5.4165525, 1.3165525, 0.3));
+      if (d14 > 0.0) d13 = max(d13, d14);
+      d1 = min(d1, d13);
     }
   }
   return d1;
 }
 vec3 sceneColor(vec3 p) {
   vec3 p6 = p - vec3(-4.2, 0.3, 0.0);
-  float d12 = sdfc_ellipsoid(p6, vec3(0.6, 1.3, 0.6));
+  float d15 = sdfc_ellipsoid(p6, vec3(0.6, 1.3, 0.6));
   vec3 p7 = p - vec3(-1.4, 0.2, 0.0);
-  float d13 = sdfc_sphere(p7, 0.95);
-  float d14 = d13 + sdfc_displacement(p7, 0.08, 6.0);
-  float d15 = d14 / 1.48;
-  if (d15 > 0.0) d15 = max(d15, sdfc_box_distance(p, vec3(-2.43, -0.83, -1.03), vec3(-0.37, 1.23, 1.03)));
+  float d16 = sdfc_sphere(p7, 0.95);
+  float d17 = d16 + sdfc_displacement(p7, 0.08, 6.0);
+  float d18 = d17 / 1.48;
+  float d19 = sdfc_box_distance(p, vec3(-2.43, -0.83, -1.03), vec3(-0.37, 1.23, 1.03));
+  if (d19 > 0.0) d18 = max(d18, d19);
   vec3 p8 = p - vec3(1.4, 0.4, 0.0);
   vec4 t2 = sdfc_twist(p8, u_twist_rate, 0.75);
   vec3 p9 = t2.xyz;
-  float d16 = sdfc_box(p9, vec3(0.5, 1.35, 0.3));
-  float d17 = clamp(d16 + t2.w, -3.4028235e38, 3.4028235e38);
-  float d18 = d17 / 3.5707965;
-  if (d18 > 0.0) d18 = max(d18, sdfc_box_distance(p, vec3(0.8169048, -0.95, -0.5830952), vec3(1.9830952, 1.75, 0.5830952)));
+  float d20 = sdfc_box(p9, vec3(0.5, 1.35, 0.3));
+  float d21 = clamp(d20 + t2.w, -3.4028235e38, 3.4028235e38);
+  float d22 = d21 / 3.5707965;
+  float d23 = sdfc_box_distance(p, vec3(0.8169048, -0.95, -0.5830952), vec3(1.9830952, 1.75, 0.5830952));
+  if (d23 > 0.0) d22 = max(d22, d23);
   vec3 p10 = p - vec3(4.2, 0.1, 0.0);
   vec4 t3 = sdfc_bend(p10, u_bend_rate, 1.4);
   vec3 p11 = t3.xyz;
-  float d19 = sdfc_round_box(p11, vec3(1.2, 0.2, 0.3), 0.08);
-  float d20 = clamp(d19 + t3.w, -3.4028235e38, 3.4028235e38);
-  float d21 = d20 / 2.9773846;
-  if (d21 > 0.0) d21 = max(d21, sdfc_box_distance(p, vec3(2.9834476, -1.1165525, -0.3), vec3(5.4165525, 1.3165525, 0.3)));
-  float d22 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
-  float d23 = d12;
+  float d24 = sdfc_round_box(p11, vec3(1.2, 0.2, 0.3), 0.08);
+  float d25 = clamp(d24 + t3.w, -3.4028235e38, 3.4028235e38);
+  float d26 = d25 / 2.9773846;
+  float d27 = sdfc_box_distance(p, vec3(2.9834476, -1.1165525, -0.3), vec3(5.4165525, 1.3165525, 0.3));
+  if (d27 > 0.0) d26 = max(d26, d27);
+  float d28 = clamp(dot(p * 0.5, vec3(0.0, 1.0, 0.0)) * 2.0 - (-1.0), -3.4028235e38, 3.4028235e38);
+  float d29 = d15;
   vec3 c0 = vec3(0.9, 0.35, 0.3);
-  if (d15 < d23) { d23 = d15; c0 = vec3(0.95, 0.75, 0.3); }
-  if (d18 < d23) { d23 = d18; c0 = vec3(0.35, 0.8, 0.45); }
-  if (d21 < d23) { d23 = d21; c0 = vec3(0.35, 0.55, 0.95); }
-  if (d22 < d23) { d23 = d22; c0 = vec3(0.72, 0.7, 0.66); }
+  if (d18 < d29) { d29 = d18; c0 = vec3(0.95, 0.75, 0.3); }
+  if (d22 < d29) { d29 = d22; c0 = vec3(0.35, 0.8, 0.45); }
+  if (d26 < d29) { d29 = d26; c0 = vec3(0.35, 0.55, 0.95); }
+  if (d28 < d29) { d29 = d28; c0 = vec3(0.72, 0.7, 0.66); }
   return c0;
 }
