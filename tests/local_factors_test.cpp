@@ -240,3 +240,25 @@ TEST_CASE("rays that never come near a divided part take the steps they take wit
   for (std::size_t i = g_with.size() - 80 * 10; i < g_with.size(); ++i, ++bottom) same += g_with[i].steps == g_without[i].steps;
   CHECK(same == bottom);
 }
+
+TEST_CASE("ambient occlusion reads a divided part's value over its gradient") {
+  // A floor divided by 4 (a plane has no box: its value is y / 4 everywhere) seen from above with
+  // occlusion: value / |gradient| is y again, so the image is the undivided floor's, where the
+  // divided value alone would read as occluded (1 - 3 x 0.75 x 0.27: a third of the light).
+  const std::string render = R"("render": {"camera": {"position": [0, 3, 2], "target": [0, 0, 0]}, "shading": "lit",
+      "ambient": 0.8, "ambient_occlusion": true, "lights": [{"direction": [0, 1, 0], "intensity": 0.2}]})";
+  const Scene divided = scene_from(R"({"version": 1, )" + render + R"(, "root": {"op": "divide", "factor": 4,
+      "child": {"op": "plane", "normal": [0, 1, 0], "offset": 0}}})");
+  const Scene plain = scene_from(R"({"version": 1, )" + render + R"(, "root": {"op": "plane", "normal": [0, 1, 0], "offset": 0}})");
+  const auto a = render::render_cpu(optimize(lower_scene(divided)), divided.render_settings, RenderMode::Shaded, 32, 24);
+  const auto b = render::render_cpu(optimize(lower_scene(plain)), plain.render_settings, RenderMode::Shaded, 32, 24);
+  REQUIRE(a.size() == b.size());
+  int worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(int(a[i]) - int(b[i])));
+  CHECK(worst <= 2);  // the gradient by differences of 1e-3 is 1/4 to about 1e-4 relative
+  // The shader reads the slope only where the field has a divide: the plain floor pays nothing.
+  CompileOptions o;
+  o.full_shader = true;
+  CHECK(compile_scene(divided, o, "t.json").glsl.find("sceneSDF(p + h * n) / slope") != std::string::npos);
+  CHECK(compile_scene(plain, o, "t.json").glsl.find("slope") == std::string::npos);
+}

@@ -95,11 +95,6 @@ const std::vector<typename Args<T>::S>& Args<T>::values(std::string_view name) c
     }
   throw InternalError(kind_->op + " has no arg named " + std::string(name));
 }
-template <typename T> bool Args<T>::has(std::string_view name) const {
-  for (std::size_t i = 0; i < kind_->ir_args.size(); ++i)
-    if (kind_->ir_args[i] == name) return i < values_.size();
-  throw InternalError(kind_->op + " has no arg named " + std::string(name));
-}
 template <typename T> std::int32_t Args<T>::attr(std::string_view name) const {
   for (std::size_t i = 0; i < kind_->ir_attrs.size(); ++i)
     if (kind_->ir_attrs[i] == name) return (*attrs_)[i];

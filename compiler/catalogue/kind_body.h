@@ -40,7 +40,6 @@ class Args {
   Args(const NodeKind& kind, std::vector<const std::vector<S>*> values, const std::vector<std::int32_t>& attrs)
       : kind_(&kind), values_(std::move(values)), attrs_(&attrs) {}
   const std::vector<S>& values(std::string_view name) const;  // every component of the arg
-  bool has(std::string_view name) const;                        // an optional trailing arg given
   T f(std::string_view name) const { return T(values(name)[0]); }
   cpu::V3<T> v3(std::string_view name) const {
     const auto& v = values(name);

@@ -381,6 +381,7 @@ SceneGlsl emit_scene(const Module& coloured, Target target, const CullPlan* cull
   // validate_generated): the colour function's, of the other module, name none.
   for (NodeId& owner : out.colour_function.owners) owner = kNoNode;
   out.lipschitz = scene_lipschitz(m);
+  out.divided = has_divide(m);
   out.bounds = scene_bounds(m);
   out.cull = cull;
   // sceneColor is written from the coloured module without culling, where copies that sceneSDF's

@@ -87,6 +87,9 @@ std::size_t std140_block_size(const std::vector<Std140Member>& members);
 
 struct SceneGlsl {
   double lipschitz = 1.0;  // the scene's Lipschitz bound; the full shader's march steps d / lipschitz
+  // The field has divide nodes (spec/nodes.md, "Local Lipschitz factors"): near a divided part its
+  // values are the part's over its factor, so ambient occlusion reads value / |gradient| (full_shader.cpp).
+  bool divided = false;
   Bounds bounds;           // the scene's box (passes/bounds.cpp); the full shader clips rays to it
   bool cull = true;        // emitted with culling (and so with ray clipping in the full shader)
   double loop_iterations = 0;  // at most this many loop passes per call of sceneSDF (loop_iterations)
@@ -162,6 +165,11 @@ struct ClipSide {
 // outside the surface): no sides when culling is off or the scene has no box.
 std::vector<ClipSide> ray_clip_sides(const SceneGlsl& s, const RenderSettings& render);
 std::vector<ClipSide> ray_clip_sides(const Bounds& scene, bool cull, const RenderSettings& render);
+
+// The normal's difference vector over the field's gradient, to first order, for the march's normal
+// method: where the field has divided parts, ambient occlusion reads value / (|difference| / this)
+// (SceneGlsl::divided), in the full shader and its CPU twin alike.
+double gradient_scale(const MarchSettings& m);
 
 // The uniforms a full shader adds (camera and viewport), with defaults from the render block.
 std::vector<UniformInfo> full_shader_uniforms(const RenderSettings& render = {});

@@ -180,7 +180,20 @@ std::string march_function(const RenderSettings& r, double lipschitz, bool clip)
          "}\n";
 }
 
-std::string normal_function(const MarchSettings& m) {
+// The factor between the normal's difference vector g and the field's gradient: g = scale * grad
+// to first order (forward: h; central: 2 h; tetrahedral: the four corners' k k^T sum to 4 I, 4 h).
+double gradient_scale(const MarchSettings& m) {
+  switch (m.normals) {
+    case NormalMethod::Forward: return m.normal_step;
+    case NormalMethod::Central: return 2.0 * m.normal_step;
+    case NormalMethod::Tetrahedral: return 4.0 * m.normal_step;
+  }
+  return 1.0;
+}
+
+// With `slope`, the field's gradient norm too (sdfc_normal_and_slope's w): where the field has
+// divided parts, ambient occlusion reads value / slope, the distance to first order.
+std::string normal_function(const MarchSettings& m, bool slope) {
   std::string h = f(m.normal_step);
   std::string body;
   switch (m.normals) {
@@ -200,6 +213,12 @@ std::string normal_function(const MarchSettings& m) {
              "           k.yxy * sceneSDF(p + k.yxy * " + h + ") + k.xxx * sceneSDF(p + k.xxx * " + h + ");\n";
       break;
   }
+  if (slope)
+    return "vec4 sdfc_normal_and_slope(vec3 p) {\n" + body +
+           "  float l = length(g);\n"
+           "  return l > 0.0 ? vec4(g / l, l / " + f(gradient_scale(m)) + ") : vec4(0.0, 1.0, 0.0, 1.0);\n"
+           "}\n"
+           "vec3 sdfc_normal(vec3 p) { return sdfc_normal_and_slope(p).xyz; }\n";
   return "vec3 sdfc_normal(vec3 p) {\n" + body +
          "  float l = length(g);\n"
          "  return l > 0.0 ? g / l : vec3(0.0, 1.0, 0.0);\n"
@@ -260,7 +279,10 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   // Geometry counts every shadow-ray evaluation; the other modes pay nothing for it.
   const std::string count = shadow_target ? "    sdfc_shadow_steps += 1;\n" : "";
   if (shadow_target && shadow_rays) text += "int sdfc_shadow_steps = 0;  // evaluations on this pixel's shadow rays\n";
-  if (shaded || mode == RenderMode::Geometry) text += normal_function(r.march);
+  // Occlusion by value / |gradient| only where the field has divided parts: elsewhere the gradient
+  // is 1 and the scene pays nothing for it.
+  const bool occlusion_slope = lit && r.ambient_occlusion && s.divided;
+  if (shaded || mode == RenderMode::Geometry) text += normal_function(r.march, occlusion_slope);
   if (mode == RenderMode::Geometry)
     text += "vec2 sdfc_octahedral(vec3 n) {\n"
             "  n /= abs(n.x) + abs(n.y) + abs(n.z);\n"
@@ -315,12 +337,13 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
             "  return clamp(res, 0.0, 1.0);\n"
             "}\n";
   if (lit && r.ambient_occlusion)
-    text += "float sdfc_ambient_occlusion(vec3 p, vec3 n) {\n"
+    text += std::string(occlusion_slope ? "float sdfc_ambient_occlusion(vec3 p, vec3 n, float slope) {\n"
+                                        : "float sdfc_ambient_occlusion(vec3 p, vec3 n) {\n") +
             "  float occ = 0.0;\n"
             "  float sca = 1.0;\n"
             "  for (int i = 0; i < 5; ++i) {\n"
-            "    float h = 0.01 + 0.03 * float(i);\n"
-            "    occ += (h - sceneSDF(p + h * n)) * sca;\n"
+            "    float h = 0.01 + 0.03 * float(i);\n" +
+            (occlusion_slope ? "    occ += (h - sceneSDF(p + h * n) / slope) * sca;\n" : "    occ += (h - sceneSDF(p + h * n)) * sca;\n") +
             "    sca *= 0.95;\n"
             "  }\n"
             "  return clamp(1.0 - 3.0 * occ, 0.0, 1.0);\n"
@@ -395,13 +418,15 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
   }
   text += "  vec3 color = mix(" + v3(r.background_bottom) + ", " + v3(r.background_top) + ", 0.5 + 0.5 * rd.y);\n"
           "  if (t >= 0.0) {\n"
-          "    vec3 pos = sdfc_camera_position + rd * t;\n"
-          "    vec3 n = sdfc_normal(pos);\n";
+          "    vec3 pos = sdfc_camera_position + rd * t;\n" +
+          std::string(occlusion_slope ? "    vec4 normal_and_slope = sdfc_normal_and_slope(pos);\n"
+                                        "    vec3 n = normal_and_slope.xyz;\n"
+                                      : "    vec3 n = sdfc_normal(pos);\n");
   if (!lit) {
     text += "    color = 0.5 + 0.5 * n;  // normal colours, as in the seed report's balls\n";
   } else {
     std::string ambient = f(r.ambient);
-    if (r.ambient_occlusion) ambient += " * sdfc_ambient_occlusion(pos, n)";
+    if (r.ambient_occlusion) ambient += occlusion_slope ? " * sdfc_ambient_occlusion(pos, n, normal_and_slope.w)" : " * sdfc_ambient_occlusion(pos, n)";
     // The scene's colour where it has one (spec/nodes.md, "Colour"), else the default grey.
     const std::string albedo = s.colour_function.lines.empty() ? glsl_vec3_literal(kDefaultColour) : "sceneColor(pos)";
     text += "    vec3 albedo = " + albedo + ";\n"

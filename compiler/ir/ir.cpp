@@ -135,6 +135,12 @@ bool uses_colour(const Module& m) {
   return false;
 }
 
+bool has_divide(const Module& m) {
+  for (const Node& n : m.nodes())
+    if (n.is_shape && n.kind() == KindId::Divide) return true;
+  return false;
+}
+
 void verify_module(const Module& m, const std::string& after) {
   auto fail = [&](NodeId id, const std::string& what) {
     throw InternalError("IR invalid after " + after + ": %" + std::to_string(id) + " " + what);

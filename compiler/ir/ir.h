@@ -108,6 +108,10 @@ Module lower_graph(const Scene& scene);
 // A scene without colour gets no colour function and is drawn in kDefaultColour.
 bool uses_colour(const Module& m);
 
+// Whether the field has a divide node (spec/nodes.md, "Local Lipschitz factors"): its values near a
+// divided part are bounds that fall short of the distance by up to the part's factor.
+bool has_divide(const Module& m);
+
 // Checks the invariants every pass must keep (children before parents, operand types, arities).
 // Throws InternalError naming the broken node.
 void verify_module(const Module& m, const std::string& after);

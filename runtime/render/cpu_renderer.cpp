@@ -92,6 +92,8 @@ class RowRenderer {
         colour_eval_(uses_colour(m) ? std::make_unique<Evaluator<Coloured<T>>>(m, overrides, false) : nullptr),
         r_(r), mode_(mode), width_(width), height_(height),
         step_scale_(static_cast<T>(march_step_factor(r.march, scene_lipschitz(m)))),
+        occlusion_slope_(r.shading == Shading::Lit && r.ambient_occlusion && has_divide(m)),
+        gradient_scale_(static_cast<T>(static_cast<float>(gradient_scale(r.march)))),
         clip_(ray_clip_sides(scene_bounds(m), r.cull, r)) {}
 
   // Rows [y0, y1) into out (their first pixel) and, when non-null, geometry (the same pixel).
@@ -147,14 +149,15 @@ class RowRenderer {
     std::vector<int> shadow_steps(hits.size(), 0), shadow_rays(hits.size(), 0);  // per hit, all lights together
     std::vector<T> shadow_sum(hits.size(), T(0));
     std::vector<V> pos(hits.size()), n(hits.size());
+    std::vector<T> slope(hits.size(), T(1));
     for (std::size_t i = 0; i < hits.size(); ++i) pos[i] = hits[i].ro + hits[i].rd * hits[i].t;
-    normals(pos, n, evals, stats);
+    normals(pos, n, slope, evals, stats);
     std::vector<V> color(hits.size());
     if (r_.shading == Shading::Normals) {
       for (std::size_t i = 0; i < hits.size(); ++i) color[i] = V(T(0.5)) + n[i] * T(0.5);
     } else {
       std::vector<T> ambient(hits.size(), static_cast<T>(r_.ambient));
-      if (r_.ambient_occlusion) occlusion(pos, n, ambient, evals, stats);
+      if (r_.ambient_occlusion) occlusion(pos, n, slope, ambient, evals, stats);
       const std::vector<V> albedo = albedos(pos);
       for (std::size_t i = 0; i < hits.size(); ++i) color[i] = albedo[i] * ambient[i];
       for (const Light& l : r_.lights) {
@@ -210,6 +213,8 @@ class RowRenderer {
   RenderMode mode_;
   int width_, height_;
   T step_scale_;
+  bool occlusion_slope_;  // the shader's occlusion_slope: lit, occlusion, a field with divided parts
+  T gradient_scale_;      // the normal's difference vector over the gradient (the shader's constant)
   std::vector<ClipSide> clip_;  // the full shader's sdfc_clip sides (none: no clipping)
 
   // The shader's sdfc_clip, operation for operation.
@@ -278,7 +283,8 @@ class RowRenderer {
     }
   }
 
-  void normals(const std::vector<V>& pos, std::vector<V>& n, std::vector<int>& evals, CpuRenderStats& stats) {
+  // The unit normals and, as the shader's sdfc_normal_and_slope, the gradient norms (1 for a miss).
+  void normals(const std::vector<V>& pos, std::vector<V>& n, std::vector<T>& slope, std::vector<int>& evals, CpuRenderStats& stats) {
     const T h = static_cast<T>(r_.march.normal_step);
     std::vector<V> offsets;
     switch (r_.march.normals) {
@@ -306,6 +312,7 @@ class RowRenderer {
       }
       T l = cpu::length(g);
       n[i] = l > T(0) ? g / l : V(0, 1, 0);
+      slope[i] = l > T(0) ? l / gradient_scale_ : T(1);
     }
   }
 
@@ -370,8 +377,9 @@ class RowRenderer {
     for (std::size_t i = 0; i < pos.size(); ++i) out[i] = soft ? clamp01(res[i]) : res[i];
   }
 
-  void occlusion(const std::vector<V>& pos, const std::vector<V>& n, std::vector<T>& ambient, std::vector<int>& evals,
-                 CpuRenderStats& stats) {
+  // As the shader's sdfc_ambient_occlusion; where the field has divided parts, value / slope.
+  void occlusion(const std::vector<V>& pos, const std::vector<V>& n, const std::vector<T>& slope, std::vector<T>& ambient,
+                 std::vector<int>& evals, CpuRenderStats& stats) {
     std::vector<T> occ(pos.size(), T(0));
     T sca = T(1);
     std::vector<V> p(pos.size());
@@ -380,7 +388,7 @@ class RowRenderer {
       T h = T(0.01) + T(0.03) * static_cast<T>(i);
       for (std::size_t j = 0; j < pos.size(); ++j) p[j] = pos[j] + n[j] * h;
       distances(p, d, stats);
-      for (std::size_t j = 0; j < pos.size(); ++j) occ[j] += (h - d[j]) * sca;
+      for (std::size_t j = 0; j < pos.size(); ++j) occ[j] += (h - (occlusion_slope_ ? d[j] / slope[j] : d[j])) * sca;
       sca *= T(0.95);
     }
     for (std::size_t j = 0; j < pos.size(); ++j) {
