@@ -59,7 +59,9 @@ SDFC_KIND(Stretch, "stretch", 41);
 template <> NodeKind define_kind<KindId::Stretch>() {
   NodeKind k{KindId::Stretch, "stretch", Category::Transform, "scales the child by a factor per axis",
              "child(p / factor) * max(factor)", Exactness::Scaled,
-             "exact along the largest factor's axis for an exact child; elsewhere up to max / min times the distance",
+             "exact along the largest factor's axis for an exact child; elsewhere up to max / min times the distance. A stretched box, "
+             "sphere, ellipsoid, or y-axis cylinder or prism stretched equally in x and z is lowered to that kind stretched (spec/nodes.md, "
+             "\"Local Lipschitz factors\")",
              {vec("factor", kScaleFactor, "scale factor per axis"), child()}};
   k.lipschitz_rule = stretch_lipschitz;
   k.lipschitz_doc = "max(factor) / min(factor) × children's";
