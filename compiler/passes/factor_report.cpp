@@ -24,7 +24,7 @@ std::vector<FactorSite> factor_sites(const Module& m) {
     double kids = n.kids.empty() ? 1.0 : 0.0;
     for (NodeId k : n.kids) kids = std::max(kids, factor[k]);
     // A site raises the factor above 1 itself (a stretch, a displace, a turn), not one that inherits it.
-    if (!(factor[id] > 1.0 + 1e-9 && factor[id] > kids * (1.0 + 1e-9))) continue;
+    if (!factor_above(factor[id]) || !factor_above(factor[id], kids)) continue;
     FactorSite site{id, factor[id], {}, false, kNoNode};
     // Up from the node, breadth first, each node once: a divide ends a path; reaching the root
     // without one carries the factor to the scene. The first node on the way that keeps its

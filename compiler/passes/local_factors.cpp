@@ -27,9 +27,6 @@ namespace {
 // shader's constants and its box distances stay finite.
 constexpr double kLargestWritten = 1e30;
 
-// A factor above 1 by more than the rounding of the rules' products and quotients.
-bool above_one(double factor) { return factor > 1.0 + 1e-9; }
-
 class Placement {
  public:
   explicit Placement(const Module& m) : m_(m), analysis_(analyze_bounds(m)), out_(m.fresh()) {}
@@ -79,7 +76,7 @@ class Placement {
           for (NodeId k : node.kids) {
             // An unbounded factor (a param without a range) would divide the part to 0: kept.
             // (and one past float's range would print as inf): kept.
-            const bool divide = above_one(exact_factor_[k]) && exact_factor_[k] <= kLargestWritten;
+            const bool divide = factor_above(exact_factor_[k]) && exact_factor_[k] <= kLargestWritten;
             kids.push_back(divide ? divided(k) : exact_[k]);
             factors.push_back(divide ? 1.0 : exact_factor_[k]);
           }

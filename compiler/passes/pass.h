@@ -60,6 +60,11 @@ void warn_turns_beyond_radius(const Scene& scene, DiagnosticSink& sink);
 // itself (a stretch, a displace, a turn), the divides above it that divide it out, and whether it
 // still reaches the root; `kept_by`: the first node above it that keeps its children's factor (an
 // offset, a blend: why it was not divided lower), kNoNode if none.
+// Whether a Lipschitz factor is above `than` by more than the rounding of the rules' products and
+// quotients (a divide by exactly a child's factor gives 1 to within it): what the placement divides
+// and what the report calls a factor above 1 agree.
+inline bool factor_above(double factor, double than = 1.0) { return factor > than * (1.0 + 1e-9); }
+
 struct FactorSite {
   NodeId node;
   double factor;
