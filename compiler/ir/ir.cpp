@@ -129,6 +129,16 @@ std::size_t value_arity(ValueOp op) {
 }
 }  // namespace
 
+Node shape_node(KindId k, std::vector<NodeId> args, std::vector<NodeId> kids) {
+  Node n;
+  n.is_shape = true;
+  n.op = static_cast<std::uint16_t>(k);
+  n.type = ValueType::Shape;
+  n.args = std::move(args);
+  n.kids = std::move(kids);
+  return n;
+}
+
 bool uses_colour(const Module& m) {
   for (const Node& n : m.nodes())
     if (n.is_shape && (n.kind() == KindId::Color || (n.kind() == KindId::Instances && n.args.size() > 2))) return true;

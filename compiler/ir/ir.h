@@ -94,6 +94,10 @@ class Module {
   std::unordered_multimap<std::size_t, NodeId> index_;
 };
 
+// A shape node of kind k with these args and children (attrs, where the kind has any, are the
+// caller's to add): what lowering and the passes that write new shapes build.
+Node shape_node(KindId k, std::vector<NodeId> args = {}, std::vector<NodeId> kids = {});
+
 // Names of a shape node's args, for the printer and for emitters (e.g. {"offset"} for translate).
 const std::vector<std::string>& shape_arg_names(KindId k);
 

@@ -172,13 +172,6 @@ class Lowering {
     return uniform(param, ptr);
   }
 
-  static Node shape_node(KindId k) {
-    Node n;
-    n.is_shape = true;
-    n.op = static_cast<std::uint16_t>(k);
-    n.type = ValueType::Shape;
-    return n;
-  }
 
   // iterate → combine(...combine(base, scale(s^0, body))..., scale(s^(count-1), body)).
   Task<NodeId> lower_iterate(const SceneNode& sn) {

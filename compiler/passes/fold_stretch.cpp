@@ -75,13 +75,7 @@ class StretchFolder {
     return out_.value(ValueOp::Mul, t, {a, b}, ptr_);
   }
   NodeId with(KindId kind, std::vector<NodeId> args, std::vector<NodeId> kids) {
-    Node n;
-    n.is_shape = true;
-    n.op = static_cast<std::uint16_t>(kind);
-    n.type = ValueType::Shape;
-    n.args = std::move(args);
-    n.kids = std::move(kids);
-    return out_.add(std::move(n), ptr_);
+    return out_.add(shape_node(kind, std::move(args), std::move(kids)), ptr_);
   }
 
   Module& out_;

@@ -116,16 +116,11 @@ class Placement {
   // The exact-context version of `child` divided by its factor, at the child's place in the scene.
   NodeId divided(NodeId child) {
     const std::string& ptr = m_.provenance(child);
-    Node n;
-    n.is_shape = true;
-    n.op = static_cast<std::uint16_t>(KindId::Divide);
-    n.type = ValueType::Shape;
     // The factor as a float no smaller than it (the shader divides by the float): still a bound.
     const float f = static_cast<float>(exact_factor_[child]);
     const double factor = f < exact_factor_[child] ? std::nextafter(f, INFINITY) : f;
-    n.args = {out_.constant_float(factor, ptr), kNoNode, kNoNode};
+    Node n = shape_node(KindId::Divide, {out_.constant_float(factor, ptr), kNoNode, kNoNode}, {exact_[child]});
     n.attrs = {0};
-    n.kids = {exact_[child]};
     give_box(n, child, ptr);
     return out_.add(std::move(n), ptr);
   }
