@@ -15,8 +15,7 @@ bool load_scene_text(const std::string& bytes, DiagnosticSink& sink, Scene& scen
   nlohmann::json doc;
   if (!read_scene_json(bytes, sink, doc)) return false;
   if (!validate_scene(doc, sink, scene)) return false;
-  warn_turns_beyond_radius(scene, sink);
-  warn_root_factor(scene, sink);
+  warn_from_ir(scene, sink);
   return true;
 }
 

@@ -52,11 +52,7 @@ std::vector<FactorSite> factor_sites(const Module& m) {
   return sites;
 }
 
-void warn_root_factor(const Scene& scene, DiagnosticSink& sink) {
-  bool any = false;
-  for (const SceneNode& n : scene.nodes) any = any || (n.kind && n.kind->lipschitz_rule);
-  if (!any) return;  // lowering again costs a large scene's time: only where a factor can arise
-  const Module m = lower_scene(scene);
+void warn_root_factor(const Module& m, DiagnosticSink& sink) {
   const double root = scene_lipschitz(m);
   if (!(root > kRootFactorWarning)) return;
   const std::vector<FactorSite> sites = factor_sites(m);

@@ -51,10 +51,14 @@ Module without_params(const Module& m, const std::vector<int>& params);
 // colours): what the distance function is written from.
 Module without_colour(const Module& m);
 
-// Warns (into `sink`, at the node's pointer) for each twist or bend whose largest radius is smaller
-// than its child's box's reach from the axis: past the radius the child is not turned but continued
-// straight out, so it silently becomes another shape.
-void warn_turns_beyond_radius(const Scene& scene, DiagnosticSink& sink);
+// The load-time warnings that read the IR, from one lowering (only for a scene with a kind that has a
+// Lipschitz rule: the turns and the other deformations, divide): warn_turns_beyond_radius on the graph,
+// warn_root_factor on the lowered field.
+void warn_from_ir(const Scene& scene, DiagnosticSink& sink);
+// Warns (into `sink`, at the node's pointer) for each twist or bend of the graph (lower_graph) whose
+// largest radius is smaller than its child's box's reach from the axis: past the radius the child is
+// not turned but continued straight out, so it silently becomes another shape.
+void warn_turns_beyond_radius(const Module& graph, DiagnosticSink& sink);
 
 // Where the Lipschitz factors above 1 arise (passes/factor_report.cpp): each node that raises one
 // itself (a stretch, a displace, a turn), the divides above it that divide it out, and whether it
@@ -73,10 +77,10 @@ struct FactorSite {
   NodeId kept_by;
 };
 std::vector<FactorSite> factor_sites(const Module& m);
-// Warns (into `sink`, at the node's pointer) when the scene's factor after lower_scene is above this:
-// every ray then steps at most half the distance, and the node that carries it there is named.
+// Warns (into `sink`, at the node's pointer) when the factor of the lowered field (lower_scene) is
+// above this: every ray then steps at most half the distance, and the node that carries it is named.
 inline constexpr double kRootFactorWarning = 2.0;
-void warn_root_factor(const Scene& scene, DiagnosticSink& sink);
+void warn_root_factor(const Module& lowered, DiagnosticSink& sink);
 
 struct PassStats {
   std::string pass;

@@ -16,10 +16,23 @@ Module rebuild(const Module& m, const RewriteFn& rewrite) {
   return out;
 }
 
-Module lower_scene(const Scene& scene) {
-  Module m = fold_stretches(lower_graph(scene));
+namespace {
+Module lowering_passes(const Module& graph) {
+  Module m = fold_stretches(graph);
   verify_module(m, "fold-stretches");
   return place_local_factors(m);
+}
+}  // namespace
+
+Module lower_scene(const Scene& scene) { return lowering_passes(lower_graph(scene)); }
+
+void warn_from_ir(const Scene& scene, DiagnosticSink& sink) {
+  bool any = false;
+  for (const SceneNode& n : scene.nodes) any = any || (n.kind && n.kind->lipschitz_rule);
+  if (!any) return;  // lowering before the compile costs a large scene's time: only where it can warn
+  const Module graph = lower_graph(scene);
+  warn_turns_beyond_radius(graph, sink);
+  warn_root_factor(lowering_passes(graph), sink);
 }
 
 Module optimize(const Module& input, std::vector<PassStats>* stats) {

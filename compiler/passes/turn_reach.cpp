@@ -1,7 +1,8 @@
 // The warning for a twist or bend whose radius is smaller than its child's reach from the axis
 // (issue 26): past the radius the child is not turned but continued straight out from the disc
 // (spec/nodes.md, "twist and bend"), so the part of the child beyond it becomes another shape, and
-// nothing else says so. An analysis of the lowered IR: the children's boxes are the bounds pass's.
+// nothing else says so. An analysis of the graph as written (lower_graph): the children's boxes are
+// the bounds pass's.
 #include <cmath>
 #include <set>
 
@@ -10,12 +11,10 @@
 
 namespace sdfc {
 
-void warn_turns_beyond_radius(const Scene& scene, DiagnosticSink& sink) {
+void warn_turns_beyond_radius(const Module& m, DiagnosticSink& sink) {
   bool any = false;
-  for (const SceneNode& n : scene.nodes)
-    any = any || (n.kind && (n.kind->id == KindId::Twist || n.kind->id == KindId::Bend));
-  if (!any) return;  // lowering again costs a large scene's time: only where a turn is
-  const Module m = lower_graph(scene);  // the graph alone: the turns and their children as written
+  for (const Node& n : m.nodes()) any = any || (n.is_shape && (n.kind() == KindId::Twist || n.kind() == KindId::Bend));
+  if (!any) return;
   const BoundsAnalysis analysis = analyze_bounds(m);
   std::set<std::string> warned;  // an iterate's copies share their node's pointer: one warning each
   for (NodeId id = 0; id < m.size(); ++id) {
