@@ -226,6 +226,13 @@ std::string normal_function(const MarchSettings& m, bool slope) {
 }
 
 namespace {
+// The shadow ray towards a light from the hit `pos`, started 0.002 along the normal (outside the
+// hit's epsilon shell): one spelling for the shading and for Geometry's shadow target, which the
+// march tests hold to the CPU twin's (cpu_renderer.cpp, shadows).
+std::string shadow_ray(const std::string& normal, const std::string& light_direction) {
+  return "sdfc_shadow(pos + " + normal + " * 0.002, " + light_direction + ")";
+}
+
 // Shadertoy's main body reads the orbiting eye (above) where the others read the camera uniform.
 std::string with_eye(std::string text, std::size_t main_at, Target target) {
   if (target != Target::Shadertoy) return text;
@@ -391,7 +398,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
       for (const auto& l : r.lights)
         text += "    {\n"
                 "      float facing = dot(normal, " + v3(normalized(l.direction)) + ");\n"
-                "      if (facing > 0.0) shadows.yz += vec2(1.0, sdfc_shadow(pos + normal * 0.002, " + v3(normalized(l.direction)) + "));\n"
+                "      if (facing > 0.0) shadows.yz += vec2(1.0, " + shadow_ray("normal", v3(normalized(l.direction))) + ");\n"
                 "    }\n";
     text += "  }\n"
             "  sdfc_frag_color = vec4(n, t, float(steps));\n";
@@ -441,7 +448,7 @@ GlslCode assemble_full_shader(const SceneGlsl& s, Target target, const std::stri
       // A surface facing away from the light gets none of it, shadowed or not: no shadow ray there.
       text += "    {\n"
               "      float facing = dot(n, " + dir + ");\n"
-              "      if (facing > 0.0) light += albedo * " + color + " * facing * sdfc_shadow(pos + n * 0.002, " + dir + ");\n"
+              "      if (facing > 0.0) light += albedo * " + color + " * facing * " + shadow_ray("n", dir) + ";\n"
               "    }\n";
     }
     text += "    color = light;\n";
